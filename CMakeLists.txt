@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.20)
+project(ascentopt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(ASCENTOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ASCENTOPT_BUILD_TESTS "Build the test suite" ON)
+option(ASCENTOPT_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(ASCENTOPT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# The read-only project material (thesis data) sits beside the repository.
+get_filename_component(ASCENTOPT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_library(ascentopt_core
+  core/integrator.cpp
+  core/simulate.cpp)
+target_include_directories(ascentopt_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(ascentopt_core PUBLIC Eigen3::Eigen)
+
+add_library(ascentopt_problems
+  problems/config_reader.cpp
+  problems/mission_config.cpp
+  problems/outputs.cpp)
+target_link_libraries(ascentopt_problems PUBLIC ascentopt_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
+
+add_executable(ascentopt app/main.cpp)
+target_link_libraries(ascentopt PRIVATE ascentopt_problems CLI11::CLI11 fmt::fmt)
+set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(ASCENTOPT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB ASCENTOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
+  foreach(src ${ASCENTOPT_TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ascentopt_problems GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      ASCENTOPT_SHARED_DIR="${ASCENTOPT_SHARED_DIR}"
+      ASCENTOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      ASCENTOPT_BINARY="$<TARGET_FILE:ascentopt>")
+    add_dependencies(${name} ascentopt)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()
+
+if(ASCENTOPT_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(ascentopt_microbench bench/micro_bench.cpp)
+    target_link_libraries(ascentopt_microbench PRIVATE ascentopt_core benchmark::benchmark)
+  endif()
+endif()

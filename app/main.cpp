@@ -1,0 +1,86 @@
+// ascentopt: one binary, subcommands. Parses arguments, calls the library,
+// prints, and maps errors to exit codes (0 success, 1 mission failure,
+// 2 bad input or usage). The only place exceptions are caught.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "core/errors.hpp"
+#include "core/simulate.hpp"
+#include "problems/mission_config.hpp"
+#include "problems/outputs.hpp"
+
+namespace {
+
+using namespace ascentopt;
+
+void print_summary(const core::Mission& mission, const core::SimulationResult& r) {
+  fmt::print("mission: {}\n", mission.name);
+  for (const auto& e : r.events) {
+    fmt::print("  {:>9.2f} s  {:<40} h = {:>10.1f} m  V = {:>8.1f} m/s  m = {:>11.1f} kg\n", e.time, e.name,
+               e.altitude, e.speed, e.mass);
+  }
+  if (r.reached_orbit) {
+    fmt::print("reached the {:.0f} m circular orbit: final mass {:.1f} kg (payload {:.1f} kg, margin {:+.1f} kg)\n",
+               mission.target.orbital_altitude, r.final_mass, mission.vehicle.payload_mass, r.payload_margin);
+    fmt::print("circularisation dV {:.1f} m/s using {:.1f} kg; burnout at {:.1f} s, {:.0f} m, {:.1f} m/s\n",
+               r.circularisation_delta_v, r.circularisation_propellant, r.burnout_time, r.burnout_altitude,
+               r.burnout_speed);
+  } else {
+    fmt::print("FAILED: {}\n  advice: {}\n", r.failure_message, core::failure_advice(r.failure));
+  }
+  fmt::print("max q {:.0f} Pa, max axial acceleration {:.2f} g; {} RHS evaluations, {} steps, {:.3f} s\n",
+             r.max_dynamic_pressure, r.max_axial_accel_g, r.stats.rhs_evaluations, r.stats.accepted_steps,
+             r.wall_seconds);
+  for (const auto& w : r.warnings) fmt::print("warning: {}\n", w);
+}
+
+int run_simulate(const std::string& config, const std::string& out_dir) {
+  const problems::LoadedMission loaded = problems::load_mission(config);
+  for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
+  const core::SimulationResult result = core::simulate(loaded.mission);
+  print_summary(loaded.mission, result);
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(result));
+    problems::write_file_atomically(out_dir + "/summary.json",
+                                    problems::summary_json(loaded.mission, result).dump(2) + "\n");
+    fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+  }
+  return result.reached_orbit ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ascentopt: access-to-space trajectory simulation, second-law analysis and optimisation"};
+  app.require_subcommand(1);
+
+  std::string config, out_dir;
+  auto* simulate = app.add_subcommand("simulate", "Fly a mission under its hand-tuned guidance (thesis models)");
+  simulate->add_option("config", config, "Mission YAML file")->required();
+  simulate->add_option("--out", out_dir, "Directory for summary.json and trajectory.csv");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*simulate) return run_simulate(config, out_dir);
+  } catch (const problems::ConfigError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const core::ModelDomainError& e) {
+    fmt::print(stderr, "error: model domain: {} at t = {} s {}\n", e.what(), e.time_s(), e.state());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  return 2;
+}

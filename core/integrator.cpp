@@ -1,0 +1,187 @@
+#include "core/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/errors.hpp"
+
+namespace ascentopt::core {
+
+void IntegratorOptions::validate() const {
+  if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0))
+    throw std::invalid_argument("integrator relative tolerance must be in (0, 1)");
+  if (!(fixed_step > 0.0)) throw std::invalid_argument("integrator fixed step must be > 0");
+  if (!(initial_step > 0.0) || !(max_step >= initial_step))
+    throw std::invalid_argument("integrator steps must satisfy 0 < initial_step <= max_step");
+}
+
+Integrator::Integrator(IntegratorOptions options) : options_(options) { options_.validate(); }
+
+namespace {
+// Dormand-Prince 5(4) tableau.
+constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+constexpr double a21 = 1.0 / 5;
+constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                 a65 = -5103.0 / 18656;
+constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                 e6 = 22.0 / 525, e7 = -1.0 / 40;
+
+bool all_finite(const StateVector& v) { return v.allFinite(); }
+}  // namespace
+
+double Integrator::step(const RightHandSide& f, double t, const StateVector& y, const StateVector& f0,
+                        double h, StateVector& y_out, StateVector* f_out,
+                        IntegrationStats& stats) const {
+  const Eigen::Index n = y.size();
+  if (options_.method == IntegrationMethod::fixed_step) {
+    StateVector k2(n), k3(n), k4(n);
+    f(t + 0.5 * h, y + 0.5 * h * f0, k2);
+    f(t + 0.5 * h, y + 0.5 * h * k2, k3);
+    f(t + h, y + h * k3, k4);
+    stats.rhs_evaluations += 3;
+    y_out = y + (h / 6.0) * (f0 + 2.0 * k2 + 2.0 * k3 + k4);
+    return 0.0;
+  }
+  StateVector k2(n), k3(n), k4(n), k5(n), k6(n), k7(n);
+  f(t + c2 * h, y + h * (a21 * f0), k2);
+  f(t + c3 * h, y + h * (a31 * f0 + a32 * k2), k3);
+  f(t + c4 * h, y + h * (a41 * f0 + a42 * k2 + a43 * k3), k4);
+  f(t + c5 * h, y + h * (a51 * f0 + a52 * k2 + a53 * k3 + a54 * k4), k5);
+  f(t + h, y + h * (a61 * f0 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5), k6);
+  y_out = y + h * (b1 * f0 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
+  f(t + h, y_out, k7);
+  stats.rhs_evaluations += 6;
+  const StateVector err = h * (e1 * f0 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
+  double norm = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double atol = abs_tol_.size() == n ? abs_tol_[i] : options_.relative_tolerance;
+    const double scale = atol + options_.relative_tolerance * std::max(std::abs(y[i]), std::abs(y_out[i]));
+    norm = std::max(norm, std::abs(err[i]) / scale);
+  }
+  if (!all_finite(y_out) || !all_finite(k7)) return std::numeric_limits<double>::infinity();
+  if (f_out) *f_out = k7;
+  return norm;
+}
+
+StateVector hermite_interpolate(double t0, const StateVector& y0, const StateVector& f0, double t1,
+                                const StateVector& y1, const StateVector& f1, double t) {
+  const double h = t1 - t0;
+  if (h <= 0.0) return y1;
+  const double s = (t - t0) / h;
+  const double h00 = (1 + 2 * s) * (1 - s) * (1 - s);
+  const double h10 = s * (1 - s) * (1 - s);
+  const double h01 = s * s * (3 - 2 * s);
+  const double h11 = s * s * (s - 1);
+  return h00 * y0 + h10 * h * f0 + h01 * y1 + h11 * h * f1;
+}
+
+IntegrationOutcome Integrator::integrate(const RightHandSide& f, double t0, const StateVector& y0,
+                                         double t_end, const std::vector<EventFunction>& events,
+                                         const StepObserver& observer, IntegrationStats& stats) const {
+  const bool adaptive = options_.method == IntegrationMethod::adaptive;
+  double t = t0;
+  StateVector y = y0;
+  StateVector f0(y.size());
+  f(t, y, f0);
+  ++stats.rhs_evaluations;
+  if (!all_finite(f0)) throw ModelDomainError("non-finite right-hand side", t);
+
+  std::vector<double> g_prev(events.size());
+  for (std::size_t k = 0; k < events.size(); ++k) g_prev[k] = events[k].value(t, y);
+
+  double h = adaptive ? (stats.last_step > 0.0 ? stats.last_step : options_.initial_step) : options_.fixed_step;
+  StateVector y1(y.size()), f1(y.size());
+  while (t < t_end) {
+    double h_try = std::min(h, t_end - t);
+    if (adaptive) h_try = std::min(h_try, options_.max_step);
+    double err = step(f, t, y, f0, h_try, y1, &f1, stats);
+    if (adaptive) {
+      int rejections = 0;
+      while (!(err <= 1.0)) {
+        ++stats.rejected_steps;
+        const double factor = std::isfinite(err) ? std::max(0.2, 0.9 * std::pow(err, -0.2)) : 0.25;
+        h_try *= factor;
+        if (h_try < options_.min_step || ++rejections > 200)
+          throw ModelDomainError("integrator step size underflow", t);
+        err = step(f, t, y, f0, h_try, y1, &f1, stats);
+      }
+      const double grow = err > 0.0 ? std::min(5.0, 0.9 * std::pow(err, -0.2)) : 5.0;
+      h = std::min(h_try * grow, options_.max_step);
+      stats.last_step = h_try;
+    } else if (!all_finite(y1)) {
+      throw ModelDomainError("non-finite state in fixed-step integration", t);
+    }
+    const double t1 = t + h_try;
+
+    // Earliest event bracketed in this step.
+    int hit = -1;
+    double hit_time = t1;
+    std::vector<double> g_new(events.size());
+    for (std::size_t k = 0; k < events.size(); ++k) {
+      g_new[k] = events[k].value(t1, y1);
+      const bool rising = g_prev[k] < 0.0 && g_new[k] >= 0.0;
+      const bool falling = g_prev[k] > 0.0 && g_new[k] <= 0.0;
+      const bool crossed = (events[k].direction >= 0 && rising) || (events[k].direction <= 0 && falling);
+      if (!crossed) continue;
+      // Illinois iteration on the step length, re-stepping from (t, y).
+      double a = 0.0, b = h_try, ga = g_prev[k], gb = g_new[k];
+      int side = 0;
+      StateVector ym(y.size());
+      IntegrationStats scratch;
+      for (int it = 0; it < 100 && (b - a) > options_.event_time_tolerance; ++it) {
+        double m = (a * gb - b * ga) / (gb - ga);
+        if (!(m > a && m < b)) m = 0.5 * (a + b);
+        step(f, t, y, f0, m, ym, nullptr, scratch);
+        const double gm = events[k].value(t + m, ym);
+        if ((gm < 0.0) == (ga < 0.0)) {
+          a = m;
+          ga = gm;
+          if (side == -1) gb *= 0.5;
+          side = -1;
+        } else {
+          b = m;
+          gb = gm;
+          if (side == +1) ga *= 0.5;
+          side = +1;
+        }
+      }
+      stats.rhs_evaluations += scratch.rhs_evaluations;
+      if (t + b < hit_time || hit < 0) {
+        hit = static_cast<int>(k);
+        hit_time = t + b;
+      }
+    }
+
+    if (hit >= 0) {
+      IntegrationStats scratch;
+      step(f, t, y, f0, hit_time - t, y1, nullptr, scratch);
+      stats.rhs_evaluations += scratch.rhs_evaluations;
+      f(hit_time, y1, f1);
+      ++stats.rhs_evaluations;
+      ++stats.accepted_steps;
+      if (observer) observer(t, y, f0, hit_time, y1, f1);
+      return {hit_time, y1, events[static_cast<std::size_t>(hit)].id};
+    }
+
+    if (!adaptive) {
+      f(t1, y1, f1);
+      ++stats.rhs_evaluations;
+    }
+    if (!all_finite(f1)) throw ModelDomainError("non-finite right-hand side", t1);
+    ++stats.accepted_steps;
+    if (observer) observer(t, y, f0, t1, y1, f1);
+    t = t1;
+    y = y1;
+    f0 = f1;
+    g_prev = g_new;
+  }
+  return {t, y, -1};
+}
+
+}  // namespace ascentopt::core

@@ -1,0 +1,74 @@
+#pragma once
+// Everything a forward simulation needs: the vehicle, the models, the launch
+// and target, and the hand-tuned guidance constants of the thesis.
+#include <optional>
+#include <string>
+
+#include "core/aero.hpp"
+#include "core/atmosphere.hpp"
+#include "core/constants.hpp"
+#include "core/dynamics.hpp"
+#include "core/gravity.hpp"
+#include "core/integrator.hpp"
+#include "core/vehicle.hpp"
+
+namespace ascentopt::core {
+
+// Thrust-vector altitude targeting (the thesis's Apollo 11 control): above a
+// start altitude the thrust is turned off the velocity so the flight path
+// follows a commanded climb rate toward a target altitude.
+struct ThrustVectorControl {
+  double start_altitude = 0.0;   // m
+  double target_altitude = 0.0;  // m
+  double altitude_time_constant = 60.0;  // s: commanded climb rate = (h_t - h) / tau_h
+  double path_time_constant = 10.0;      // s: flight-path-angle tracking
+  double max_climb_rate = 500.0;         // m/s
+  double max_angle = 0.3;                // rad
+};
+
+struct Guidance {
+  double launch_angle = 0.0;         // rad from the horizon
+  double initial_wing_angle = 0.0;   // rad
+  double max_wing_angle = 0.0;       // rad: larger is a failure ("increase the wing area")
+  double max_horizon_angle = 0.0;    // rad: body-angle limits
+  double min_horizon_angle = 0.0;    // rad
+  double wing_correction_rate = 0.1; // rad/s (thesis: dac = 0.001 rad per 0.01 s step)
+  double limiter_band = 0.001;       // rad: proportional band of the correction
+  std::optional<ThrustVectorControl> thrust_vector;
+};
+
+struct Launch {
+  double altitude = 0.0;  // m
+  double speed = 1.0;     // m/s, small so the equations of motion are defined
+};
+
+struct Target {
+  double orbital_altitude = 0.0;  // m
+  double burnout_altitude = 0.0;  // m: engines cut off here, then coast
+};
+
+struct Models {
+  AtmosphereModel atmosphere;
+  GravityModel gravity;
+  EarthShape earth = EarthShape::round;
+  AeroOptions aero;
+  PhysicalConstants constants;
+};
+
+struct SimulationSettings {
+  IntegratorOptions integrator;
+  double max_time = 10000.0;      // s
+  double output_interval = 1.0;   // s between trajectory rows
+};
+
+struct Mission {
+  std::string name;
+  Vehicle vehicle;
+  Models models;
+  Launch launch;
+  Target target;
+  Guidance guidance;
+  SimulationSettings simulation;
+};
+
+}  // namespace ascentopt::core

@@ -1,0 +1,66 @@
+#pragma once
+// Engine models of thesis section 4.2.4: the rocket (eq 53) and the
+// air-breather (eq 54 with the burner energy balance of Appendix A).
+#include <stdexcept>
+#include <string>
+
+#include "core/atmosphere_state.hpp"
+#include "core/scalar.hpp"
+
+namespace ascentopt::core {
+
+struct RocketEngine {
+  double exhaust_speed = 0.0;  // C, m/s (Isp * g0)
+  double mass_flow = 0.0;      // kg/s, per engine
+  double accelerator_efficiency = 1.0;  // rae: share of C^2/2 counted as fuel energy
+
+  void validate() const {
+    if (!(exhaust_speed > 0.0)) throw std::invalid_argument("rocket exhaust speed must be > 0");
+    if (!(mass_flow > 0.0)) throw std::invalid_argument("rocket mass flow must be > 0");
+    if (!(accelerator_efficiency > 0.0 && accelerator_efficiency <= 1.0))
+      throw std::invalid_argument("rocket accelerator efficiency must be in (0, 1]");
+  }
+  double thrust() const { return mass_flow * exhaust_speed; }  // eq 53
+  // The thesis books a rocket's propellant energy as rae * C^2 / 2.
+  double heating_value() const { return accelerator_efficiency * exhaust_speed * exhaust_speed / 2.0; }
+};
+
+template <typename T>
+struct AirBreatherOutput {
+  T thrust;          // N
+  T air_flow;        // kg/s
+  T fuel_flow;       // kg/s
+  T inlet_total_temperature;  // K
+  bool burner_overheated;     // Tt0 >= Tt4: no heat can be added
+};
+
+struct AirBreatherEngine {
+  double capture_area = 0.0;          // m^2 (capture-to-cross-section ratio times A_c)
+  double burner_exit_temperature = 0.0;  // Tt4, K
+  double cp = 1005.0;                 // J/(kg K)
+  double fuel_heating_value = 0.0;    // J/kg of fuel
+
+  void validate() const {
+    if (!(capture_area > 0.0)) throw std::invalid_argument("air-breather capture area must be > 0");
+    if (!(burner_exit_temperature > 0.0)) throw std::invalid_argument("air-breather Tt4 must be > 0");
+    if (!(cp > 0.0)) throw std::invalid_argument("air-breather cp must be > 0");
+    if (!(fuel_heating_value > 0.0)) throw std::invalid_argument("air-breather heating value must be > 0");
+  }
+
+  // eq 54: T = mdot_air (sqrt(2 cp Tt4) - V); fuel from the burner balance
+  // mdot_f H = mdot_air cp (Tt4 - Tt0) with Tt0 = T_inf (1 + (g-1)/2 M^2).
+  template <typename T>
+  AirBreatherOutput<T> evaluate(const AtmosphereState<T>& atm, const T& speed, const T& mach,
+                                double gamma) const {
+    using std::sqrt;
+    const T air_flow = atm.density * speed * capture_area;
+    const T inlet_tt = atm.temperature * (1.0 + 0.5 * (gamma - 1.0) * mach * mach);
+    const bool overheated = value_of(inlet_tt) >= burner_exit_temperature;
+    const T fuel_flow = overheated ? T(0.0)
+                                   : air_flow * cp * (burner_exit_temperature - inlet_tt) / fuel_heating_value;
+    const T thrust = overheated ? T(0.0) : air_flow * (sqrt(2.0 * cp * burner_exit_temperature) - speed);
+    return {thrust, air_flow, fuel_flow, inlet_tt, overheated};
+  }
+};
+
+}  // namespace ascentopt::core

@@ -1,0 +1,617 @@
+#include "core/simulate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.hpp"
+#include "core/orbit.hpp"
+
+namespace ascentopt::core {
+
+std::string to_string(FailureReason reason) {
+  switch (reason) {
+    case FailureReason::none: return "none";
+    case FailureReason::below_90_percent_of_max_altitude: return "dropped below 90% of the highest attained altitude";
+    case FailureReason::out_of_fuel: return "out of fuel before reaching the orbital altitude";
+    case FailureReason::wing_angle_too_large: return "wing angle too large";
+    case FailureReason::below_burnout_altitude: return "dropped below the burnout altitude";
+    case FailureReason::below_phase_min_altitude: return "dropped below the transition altitude";
+    case FailureReason::ground_impact: return "hit the ground";
+    case FailureReason::apex_below_orbit: return "coast apex below the orbital altitude";
+    case FailureReason::circularisation_propellant: return "not enough propellant for the circularisation burn";
+    case FailureReason::burner_overheated: return "air-breather inlet total temperature reached the burner exit temperature";
+    case FailureReason::time_limit: return "mission time limit reached";
+    case FailureReason::model_domain: return "model evaluated outside its domain";
+  }
+  return "unknown";
+}
+
+std::string failure_advice(FailureReason reason) {
+  switch (reason) {
+    case FailureReason::below_90_percent_of_max_altitude:
+      return "angle of attack may not be large enough; launch angle may be too small; burnout altitude may be set too low";
+    case FailureReason::out_of_fuel:
+      return "add propellant, raise the launch angle, or lower the orbital altitude";
+    case FailureReason::wing_angle_too_large:
+      return "consider increasing the area of the wing";
+    case FailureReason::below_burnout_altitude:
+    case FailureReason::apex_below_orbit:
+      return "burnout altitude may be set too low; launch angle may be too small";
+    case FailureReason::below_phase_min_altitude:
+      return "the vehicle did not hold altitude: increase the wing area or the transition altitude";
+    case FailureReason::ground_impact:
+      return "launch angle may be too small or the thrust too low for the liftoff mass";
+    case FailureReason::circularisation_propellant:
+      return "the final stage needs more propellant, or the ascent must end closer to circular speed";
+    case FailureReason::burner_overheated:
+      return "lower the transition Mach number or raise the burner exit temperature";
+    case FailureReason::time_limit:
+      return "raise simulation.max_time_s or check that the vehicle can reach the orbital altitude";
+    case FailureReason::model_domain:
+      return "check the inputs for physically meaningful values";
+    case FailureReason::none: break;
+  }
+  return "";
+}
+
+namespace {
+
+// State vector layout.
+constexpr int kRadius = 0, kRange = 1, kSpeed = 2, kPath = 3, kMass = 4, kWing = 5, kStageBase = 6;
+
+enum EventId {
+  kPhaseEnd = 1,
+  kBurnoutAltitude,
+  kOrbitalAltitude,
+  kThrustVectorStart,
+  kApex,
+  kFailGround,
+  kFailNinetyPercent,
+  kFailWing,
+  kFailBelowBurnout,
+  kFailPhaseMinAltitude,
+  kFailBurner,
+};
+
+struct FlightMode {
+  std::size_t phase = 0;
+  bool cut_off = false;             // burnout altitude reached
+  bool thrust_vector_active = false;
+  double phase_start_time = 0.0;
+  double phase_start_wing = 0.0;
+};
+
+struct Derived {
+  double altitude, gravity, mach, dynamic_pressure, lift, drag, thrust, thrust_angle;
+  double wing_angle, wing_rate, mass_rate, inlet_total_temperature, burner_limit;
+  bool shock_detached, air_breathing;
+};
+
+class MissionSimulator {
+ public:
+  explicit MissionSimulator(const Mission& m)
+      : mission_(m), vehicle_(m.vehicle), models_(m.models), re_(m.models.constants.earth_radius),
+        n_stages_(m.vehicle.stages.size()), integrator_(m.simulation.integrator) {
+    StateVector atol(static_cast<Eigen::Index>(kStageBase + n_stages_));
+    atol[kRadius] = 1e-3;
+    atol[kRange] = 1e-10;
+    atol[kSpeed] = 1e-5;
+    atol[kPath] = 1e-9;
+    atol[kMass] = 1e-3;
+    atol[kWing] = 1e-9;
+    for (std::size_t s = 0; s < n_stages_; ++s) atol[kStageBase + static_cast<Eigen::Index>(s)] = 1e-3;
+    integrator_.set_absolute_tolerances(atol);
+  }
+
+  SimulationResult run();
+
+ private:
+  bool powered(const FlightMode& mode) const { return !mode.cut_off && mode.phase < vehicle_.phases.size(); }
+  double remaining(std::size_t s, const StateVector& y) const {
+    return vehicle_.stages[s].total_propellant() - y[kStageBase + static_cast<Eigen::Index>(s)];
+  }
+  Derived evaluate(double t, const StateVector& y, const FlightMode& mode, StateVector* stage_flows) const;
+  double balance_wing_angle(const AtmosphereState<double>& atm, double speed, double weight,
+                            double body_factor) const;
+  double wing_command_rate(double t, const StateVector& y, const FlightMode& mode, const AtmosphereState<double>& atm,
+                           double speed, double weight, double body_factor) const;
+  std::vector<EventFunction> events(const FlightMode& mode) const;
+  TrajectoryRow row(double t, const StateVector& y, const FlightMode& mode) const;
+  void log_event(const std::string& name, double t, const StateVector& y);
+  void fail(FailureReason reason, double t, const StateVector& y);
+
+  const Mission& mission_;
+  const Vehicle& vehicle_;
+  const Models& models_;
+  double re_;
+  std::size_t n_stages_;
+  Integrator integrator_;
+  SimulationResult result_;
+  std::vector<bool> dropped_;
+  double max_altitude_ = 0.0;  // running maximum, for the thesis's 90 % check
+};
+
+Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightMode& mode,
+                                   StateVector* stage_flows) const {
+  Derived d{};
+  const double radius = y[kRadius];
+  const double speed = y[kSpeed];
+  const double mass = y[kMass];
+  if (!std::isfinite(radius) || !std::isfinite(speed) || !std::isfinite(mass) || speed <= 0.0 || mass <= 0.0) {
+    std::ostringstream os;
+    os << "r=" << radius << " V=" << speed << " m=" << mass;
+    throw ModelDomainError("non-physical state (speed and mass must stay positive)", t, os.str());
+  }
+  d.altitude = radius - re_;
+  const AtmosphereState<double> atm = models_.atmosphere.at(d.altitude);
+  d.gravity = models_.gravity.at(d.altitude);
+  const double gamma = models_.aero.gamma;
+  d.mach = speed / models_.atmosphere.speed_of_sound(atm.temperature, gamma);
+
+  if (stage_flows) stage_flows->setZero();
+  d.burner_limit = 1.0;
+  if (powered(mode)) {
+    for (std::size_t s : vehicle_.phases[mode.phase].burning) {
+      const Stage& stage = vehicle_.stages[s];
+      const Engine& engine = *stage.engine;
+      double flow = 0.0;
+      if (engine.kind == EngineKind::rocket) {
+        flow = stage.count * engine.rocket.mass_flow;
+        d.thrust += stage.count * engine.rocket.thrust();
+      } else {
+        const auto out = engine.air_breather.evaluate(atm, speed, d.mach, gamma);
+        flow = stage.count * out.fuel_flow;
+        d.thrust += stage.count * out.thrust;
+        d.air_breathing = true;
+        d.inlet_total_temperature = out.inlet_total_temperature;
+        d.burner_limit = engine.air_breather.burner_exit_temperature;
+      }
+      d.mass_rate -= flow;
+      if (stage_flows) (*stage_flows)[static_cast<Eigen::Index>(s)] = flow;
+    }
+  }
+  const double body_factor = d.air_breathing ? vehicle_.airbreather_body_factor : 1.0;
+  d.wing_angle = y[kWing];
+  const auto aero = aero_forces(atm, speed, d.wing_angle, vehicle_.geometry, body_factor, models_.aero);
+  d.lift = aero.lift;
+  d.drag = aero.drag;
+  d.dynamic_pressure = aero.dynamic_pressure;
+  d.shock_detached = aero.shock_detached;
+  d.wing_rate = mode.cut_off ? 0.0 : wing_command_rate(t, y, mode, atm, speed, mass * d.gravity, body_factor);
+
+  if (mode.thrust_vector_active && d.thrust > 0.0 && mission_.guidance.thrust_vector) {
+    const ThrustVectorControl& tvc = *mission_.guidance.thrust_vector;
+    const double climb_cmd = std::clamp((tvc.target_altitude - d.altitude) / tvc.altitude_time_constant,
+                                        -tvc.max_climb_rate, tvc.max_climb_rate);
+    const double path_cmd = std::asin(std::clamp(climb_cmd / speed, -1.0, 1.0));
+    const double turn_cmd = (path_cmd - y[kPath]) / tvc.path_time_constant;
+    const double curvature = models_.earth == EarthShape::round ? speed / radius : 0.0;
+    const double needed = mass * speed * (turn_cmd + (d.gravity / speed - curvature) * std::cos(y[kPath])) - d.lift;
+    const double limit = std::sin(tvc.max_angle);
+    d.thrust_angle = std::asin(std::clamp(needed / d.thrust, -limit, limit));
+  }
+  return d;
+}
+
+// Wing angle whose lift equals the weight (thesis, constant-altitude AB leg:
+// "the necessary wing angle to balance lift and weight was calculated at each
+// time step"). Secant iteration from the linearised estimate, bracketed.
+double MissionSimulator::balance_wing_angle(const AtmosphereState<double>& atm, double speed, double weight,
+                                            double body_factor) const {
+  const double upper = 1.5 * mission_.guidance.max_wing_angle;
+  auto lift_excess = [&](double a) {
+    return aero_forces(atm, speed, a, vehicle_.geometry, body_factor, models_.aero).lift - weight;
+  };
+  if (atm.density <= 0.0) return upper;
+  double lo = 0.0, hi = upper;
+  double f_lo = lift_excess(lo), f_hi = lift_excess(hi);
+  if (f_hi < 0.0) return upper;  // no angle balances the weight: the wing-angle limit fails the run
+  if (f_lo >= 0.0) return 0.0;
+  double a = lo, fa = f_lo, b = hi, fb = f_hi;
+  for (int it = 0; it < 60 && (b - a) > 1e-12; ++it) {
+    double m = b - fb * (b - a) / (fb - fa);
+    if (!(m > lo && m < hi)) m = 0.5 * (lo + hi);
+    const double fm = lift_excess(m);
+    if (fm < 0.0) {
+      lo = m;
+      f_lo = fm;
+    } else {
+      hi = m;
+      f_hi = fm;
+    }
+    if (std::abs(fm) <= 1e-9 * weight) return m;
+    a = lo;
+    fa = f_lo;
+    b = hi;
+    fb = f_hi;
+    if (it % 3 == 2) {  // guarantee progress when secant stalls on one side
+      const double mid = 0.5 * (lo + hi);
+      const double fmid = lift_excess(mid);
+      if (fmid < 0.0) {
+        lo = mid;
+        f_lo = fmid;
+      } else {
+        hi = mid;
+        f_hi = fmid;
+      }
+      a = lo;
+      fa = f_lo;
+      b = hi;
+      fb = f_hi;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+double MissionSimulator::wing_command_rate(double t, const StateVector& y, const FlightMode& mode,
+                                           const AtmosphereState<double>& atm, double speed, double weight,
+                                           double body_factor) const {
+  const Guidance& g = mission_.guidance;
+  const double alpha = y[kWing];
+  const double path = y[kPath];
+  // Body-angle limiter (thesis: if the body angle leaves [min, max] to the
+  // horizon, the wing angle is corrected by dac each step until it is back).
+  const double over = (path - g.max_horizon_angle) / g.limiter_band;
+  const double under = (g.min_horizon_angle - path) / g.limiter_band;
+  const WingLeg* leg = powered(mode) ? &vehicle_.phases[mode.phase].wing : nullptr;
+  const bool limiter_applies = !leg || leg->law != WingLaw::balance_weight;
+  if (limiter_applies && (over > 0.0 || under > 0.0)) {
+    // The correction saturates at the wing-angle limit: above the atmosphere
+    // the wing has no authority, and the thesis code aborts on the limit only
+    // where an angle is demanded (the weight-balancing leg).
+    const double rate = g.wing_correction_rate * (std::clamp(under, 0.0, 1.0) - std::clamp(over, 0.0, 1.0));
+    if ((rate > 0.0 && alpha >= g.max_wing_angle) || (rate < 0.0 && alpha <= -g.max_wing_angle)) return 0.0;
+    return rate;
+  }
+  if (!leg) return 0.0;
+  constexpr double kTrackTime = 0.5;  // s: first-order approach inside the rate bound
+  switch (leg->law) {
+    case WingLaw::limiter: return 0.0;
+    case WingLaw::track: return std::clamp((leg->angle - alpha) / kTrackTime, -leg->rate, leg->rate);
+    case WingLaw::balance_weight: {
+      const double target = balance_wing_angle(atm, speed, weight, body_factor);
+      return std::clamp((target - alpha) / kTrackTime, -leg->rate, leg->rate);
+    }
+    case WingLaw::transition: {
+      // Rise at the rate bound to the peak, then decay linearly to the hold
+      // angle (thesis: absmwasf * mrwalpha decaying over 100 s to mrwalpha).
+      const double rise_time = std::max(0.0, (leg->peak_angle - mode.phase_start_wing) / leg->rate);
+      const double since_peak = t - mode.phase_start_time - rise_time;
+      double target;
+      if (since_peak < 0.0) {
+        target = mode.phase_start_wing + leg->rate * (t - mode.phase_start_time);
+      } else {
+        target = std::max(leg->hold_angle, leg->peak_angle * (1.0 - since_peak / leg->decay_time));
+      }
+      return std::clamp((target - alpha) / kTrackTime, -2.0 * leg->rate - leg->peak_angle / leg->decay_time,
+                        2.0 * leg->rate + leg->peak_angle / leg->decay_time);
+    }
+  }
+  return 0.0;
+}
+
+std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) const {
+  std::vector<EventFunction> ev;
+  const Target& target = mission_.target;
+  auto altitude = [this](const StateVector& y) { return y[kRadius] - re_; };
+  ev.push_back({kOrbitalAltitude, +1, [=](double, const StateVector& y) { return altitude(y) - target.orbital_altitude; }});
+  ev.push_back({kFailGround, -1, [=](double, const StateVector& y) { return altitude(y) + 1.0; }});
+  ev.push_back({kFailNinetyPercent, -1, [this, altitude](double, const StateVector& y) {
+                  return altitude(y) - 0.9 * max_altitude_;
+                }});
+  if (powered(mode)) {
+    const Phase& phase = vehicle_.phases[mode.phase];
+    if (phase.wing.law == WingLaw::balance_weight) {
+      const double max_wing = mission_.guidance.max_wing_angle;
+      ev.push_back({kFailWing, +1, [=](double, const StateVector& y) { return std::abs(y[kWing]) - max_wing; }});
+    }
+    ev.push_back({kBurnoutAltitude, +1, [=](double, const StateVector& y) { return altitude(y) - target.burnout_altitude; }});
+    if (phase.end.on_depletion) {
+      for (std::size_t s : phase.burning) {
+        ev.push_back({kPhaseEnd, -1, [this, s](double, const StateVector& y) { return remaining(s, y); }});
+      }
+    }
+    if (phase.end.duration) {
+      const double t_end = mode.phase_start_time + *phase.end.duration;
+      ev.push_back({kPhaseEnd, +1, [=](double t, const StateVector&) { return t - t_end; }});
+    }
+    if (phase.end.altitude_above) {
+      const double h = *phase.end.altitude_above;
+      ev.push_back({kPhaseEnd, +1, [=](double, const StateVector& y) { return altitude(y) - h; }});
+    }
+    if (phase.end.mach_above) {
+      const double mach = *phase.end.mach_above;
+      ev.push_back({kPhaseEnd, +1, [this, mach, mode](double t, const StateVector& y) {
+                      return evaluate(t, y, mode, nullptr).mach - mach;
+                    }});
+    }
+    if (phase.end.horizon_angle_below) {
+      const double a = *phase.end.horizon_angle_below;
+      ev.push_back({kPhaseEnd, -1, [=](double, const StateVector& y) { return y[kPath] - a; }});
+    }
+    if (phase.end.horizon_angle_above) {
+      const double a = *phase.end.horizon_angle_above;
+      ev.push_back({kPhaseEnd, +1, [=](double, const StateVector& y) { return y[kPath] - a; }});
+    }
+    if (phase.min_altitude) {
+      const double h = *phase.min_altitude;
+      ev.push_back({kFailPhaseMinAltitude, -1, [=](double, const StateVector& y) { return altitude(y) - h; }});
+    }
+    bool air_breathing = false;
+    for (std::size_t s : phase.burning) air_breathing |= vehicle_.stages[s].engine->kind == EngineKind::air_breather;
+    if (air_breathing) {
+      ev.push_back({kFailBurner, +1, [this, mode](double t, const StateVector& y) {
+                      const Derived d = evaluate(t, y, mode, nullptr);
+                      return d.inlet_total_temperature - d.burner_limit;
+                    }});
+    }
+    if (mission_.guidance.thrust_vector && !mode.thrust_vector_active) {
+      const double h = mission_.guidance.thrust_vector->start_altitude;
+      ev.push_back({kThrustVectorStart, +1, [=](double, const StateVector& y) { return altitude(y) - h; }});
+    }
+  } else {
+    ev.push_back({kApex, -1, [](double, const StateVector& y) { return y[kPath]; }});
+    if (mode.cut_off && target.burnout_altitude < target.orbital_altitude) {
+      ev.push_back({kFailBelowBurnout, -1, [=](double, const StateVector& y) {
+                      return altitude(y) - target.burnout_altitude + 1e-6;
+                    }});
+    }
+  }
+  return ev;
+}
+
+TrajectoryRow MissionSimulator::row(double t, const StateVector& y, const FlightMode& mode) const {
+  const Derived d = evaluate(t, y, mode, nullptr);
+  TrajectoryRow r;
+  r.time = t;
+  r.downrange = re_ * y[kRange];
+  r.altitude = d.altitude;
+  r.speed = y[kSpeed];
+  r.flight_path_angle = y[kPath];
+  r.body_angle = y[kPath] + d.thrust_angle;
+  r.angle_of_attack = d.wing_angle;
+  r.thrust_angle = d.thrust_angle;
+  r.mach = d.mach;
+  r.dynamic_pressure = d.dynamic_pressure;
+  r.thrust = d.thrust;
+  r.lift = d.lift;
+  r.drag = d.drag;
+  r.mass = y[kMass];
+  r.axial_accel_g = (d.thrust * std::cos(d.thrust_angle) - d.drag) / y[kMass] / models_.constants.g0;
+  r.phase = static_cast<int>(powered(mode) ? mode.phase : vehicle_.phases.size());
+  return r;
+}
+
+void MissionSimulator::log_event(const std::string& name, double t, const StateVector& y) {
+  result_.events.push_back({name, t, y[kRadius] - re_, y[kSpeed], re_ * y[kRange], y[kMass]});
+}
+
+void MissionSimulator::fail(FailureReason reason, double t, const StateVector& y) {
+  result_.failure = reason;
+  std::ostringstream os;
+  os << to_string(reason) << " at t = " << t << " s, altitude " << (y[kRadius] - re_) << " m, speed "
+     << y[kSpeed] << " m/s";
+  result_.failure_message = os.str();
+  log_event("failure: " + to_string(reason), t, y);
+}
+
+
+SimulationResult MissionSimulator::run() {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const Guidance& guidance = mission_.guidance;
+  for (const auto& phase : vehicle_.phases) result_.phase_names.push_back(phase.name);
+  dropped_.assign(n_stages_, false);
+
+  StateVector y = StateVector::Zero(static_cast<Eigen::Index>(kStageBase + n_stages_));
+  y[kRadius] = re_ + mission_.launch.altitude;
+  y[kSpeed] = mission_.launch.speed;
+  y[kPath] = guidance.launch_angle;
+  y[kMass] = vehicle_.liftoff_mass();
+  y[kWing] = guidance.initial_wing_angle;
+  max_altitude_ = mission_.launch.altitude;
+
+  FlightMode mode;
+  double t = 0.0;
+  double next_row = 0.0;
+  const double dt_row = mission_.simulation.output_interval;
+  const double t_max = mission_.simulation.max_time;
+  bool burnout_recorded = false;
+  auto record_burnout = [&](double time, const StateVector& state) {
+    if (burnout_recorded) return;
+    burnout_recorded = true;
+    result_.burnout_time = time;
+    result_.burnout_altitude = state[kRadius] - re_;
+    result_.burnout_speed = state[kSpeed];
+  };
+  auto note_extremes = [&](const TrajectoryRow& r) {
+    result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, r.dynamic_pressure);
+    result_.max_axial_accel_g = std::max(result_.max_axial_accel_g, r.axial_accel_g);
+  };
+
+  log_event("liftoff", t, y);
+  result_.trajectory.push_back(row(t, y, mode));
+  next_row = dt_row;
+
+  try {
+    while (true) {
+      const FlightMode segment_mode = mode;
+      RightHandSide rhs = [this, segment_mode](double time, const StateVector& state, StateVector& dy) {
+        StateVector flows(static_cast<Eigen::Index>(n_stages_));
+        const Derived d = evaluate(time, state, segment_mode, &flows);
+        const PlanarState<double> s{state[kRadius], state[kRange], state[kSpeed], state[kPath], state[kMass]};
+        const PlanarForces<double> f{d.thrust, d.thrust_angle, d.lift, d.drag, d.gravity, d.mass_rate};
+        const PlanarState<double> ds = planar_rhs(s, f, models_.earth, re_);
+        dy.resize(state.size());
+        dy[kRadius] = ds.radius;
+        dy[kRange] = ds.range_angle;
+        dy[kSpeed] = ds.speed;
+        dy[kPath] = ds.flight_path_angle;
+        dy[kMass] = ds.mass;
+        dy[kWing] = d.wing_rate;
+        dy.segment(kStageBase, static_cast<Eigen::Index>(n_stages_)) = flows;
+      };
+      StepObserver observer = [&](double t0, const StateVector& y0, const StateVector& f0, double t1,
+                                  const StateVector& y1, const StateVector& f1) {
+        while (next_row <= t1 && next_row > t0) {
+          const TrajectoryRow r = row(next_row, hermite_interpolate(t0, y0, f0, t1, y1, f1, next_row), segment_mode);
+          note_extremes(r);
+          result_.trajectory.push_back(r);
+          next_row += dt_row;
+        }
+        const Derived d = evaluate(t1, y1, segment_mode, nullptr);
+        result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, d.dynamic_pressure);
+        result_.max_axial_accel_g = std::max(
+            result_.max_axial_accel_g, (d.thrust * std::cos(d.thrust_angle) - d.drag) / y1[kMass] / models_.constants.g0);
+        if (d.shock_detached) ++result_.shock_detached_steps;
+        max_altitude_ = std::max(max_altitude_, d.altitude);
+      };
+
+      const IntegrationOutcome out = integrator_.integrate(rhs, t, y, t_max, events(mode), observer, result_.stats);
+      t = out.t;
+      y = out.y;
+      if (out.event_id < 0) {
+        fail(FailureReason::time_limit, t, y);
+        break;
+      }
+      const TrajectoryRow at_event = row(t, y, mode);
+      note_extremes(at_event);
+      result_.trajectory.push_back(at_event);
+
+      bool finished = false;
+      switch (out.event_id) {
+        case kPhaseEnd: {
+          const Phase& phase = vehicle_.phases[mode.phase];
+          log_event(phase.name + " end", t, y);
+          for (std::size_t s : phase.drop_at_end) {
+            const double left = remaining(s, y);
+            y[kMass] -= vehicle_.stages[s].total_inert() + left;
+            result_.dropped_propellant += left;
+            y[kStageBase + static_cast<Eigen::Index>(s)] = vehicle_.stages[s].total_propellant();
+            dropped_[s] = true;
+            log_event(vehicle_.stages[s].name + " jettison", t, y);
+          }
+          ++mode.phase;
+          mode.phase_start_time = t;
+          mode.phase_start_wing = y[kWing];
+          if (mode.phase < vehicle_.phases.size()) {
+            log_event(vehicle_.phases[mode.phase].name + " start", t, y);
+          } else {
+            log_event("propellant exhausted", t, y);
+            record_burnout(t, y);
+          }
+          break;
+        }
+        case kBurnoutAltitude:
+          mode.cut_off = true;
+          y[kWing] = 0.0;  // thesis: wing angle zero after burnout
+          log_event("burnout altitude cut-off", t, y);
+          record_burnout(t, y);
+          break;
+        case kThrustVectorStart:
+          mode.thrust_vector_active = true;
+          log_event("thrust-vector altitude targeting on", t, y);
+          break;
+        case kOrbitalAltitude: {
+          record_burnout(t, y);
+          const std::size_t cs = vehicle_.circularisation_stage;
+          const double exhaust = vehicle_.stages[cs].engine->rocket.exhaust_speed;
+          const CircularisationBurn burn =
+              circularise(models_.constants.mu(), y[kRadius], y[kSpeed], y[kPath], y[kMass], exhaust);
+          result_.circular_speed = burn.circular_speed;
+          result_.circularisation_delta_v = burn.delta_v;
+          result_.circularisation_propellant = burn.propellant;
+          const double available = dropped_[cs] ? 0.0 : remaining(cs, y);
+          log_event("orbital altitude reached", t, y);
+          if (burn.propellant > available) {
+            fail(FailureReason::circularisation_propellant, t, y);
+            std::ostringstream os;
+            os << "; needs " << burn.propellant << " kg of " << vehicle_.stages[cs].name << " propellant, has "
+               << available << " kg";
+            result_.failure_message += os.str();
+          } else {
+            y[kMass] = burn.final_mass;
+            y[kStageBase + static_cast<Eigen::Index>(cs)] += burn.propellant;
+            y[kSpeed] = burn.circular_speed;
+            y[kPath] = 0.0;
+            result_.final_mass = burn.final_mass;
+            result_.reached_orbit = true;
+            log_event("circularisation", t, y);
+            mode.cut_off = true;
+            result_.trajectory.push_back(row(t, y, mode));
+          }
+          finished = true;
+          break;
+        }
+        case kApex:
+          fail(burnout_recorded && !mode.cut_off ? FailureReason::out_of_fuel : FailureReason::apex_below_orbit, t, y);
+          finished = true;
+          break;
+        case kFailGround: fail(FailureReason::ground_impact, t, y); finished = true; break;
+        case kFailNinetyPercent: fail(FailureReason::below_90_percent_of_max_altitude, t, y); finished = true; break;
+        case kFailWing: fail(FailureReason::wing_angle_too_large, t, y); finished = true; break;
+        case kFailBelowBurnout: fail(FailureReason::below_burnout_altitude, t, y); finished = true; break;
+        case kFailPhaseMinAltitude: fail(FailureReason::below_phase_min_altitude, t, y); finished = true; break;
+        case kFailBurner: fail(FailureReason::burner_overheated, t, y); finished = true; break;
+        default: break;
+      }
+      if (finished) break;
+    }
+  } catch (const ModelDomainError& e) {
+    result_.failure = FailureReason::model_domain;
+    std::ostringstream os;
+    os << e.what() << " at t = " << e.time_s() << " s";
+    if (!e.state().empty()) os << " (" << e.state() << ")";
+    result_.failure_message = os.str();
+  }
+
+  for (std::size_t s = 0; s < n_stages_; ++s) {
+    if (dropped_[s]) continue;
+    result_.attached_inert_mass += vehicle_.stages[s].total_inert();
+    result_.unused_propellant += remaining(s, y);
+  }
+  if (result_.reached_orbit) {
+    // Propellant carried into orbit unused could have been payload instead
+    // (to first order): the thesis's lambda_UP, in kilograms.
+    result_.payload_margin = result_.unused_propellant;
+  }
+  if (result_.shock_detached_steps > 0) {
+    result_.warnings.push_back("oblique shock detached from the wing on " + std::to_string(result_.shock_detached_steps) +
+                               " steps: consider increasing the wing area");
+  }
+  if (mission_.target.orbital_altitude < models_.atmosphere.top_altitude) {
+    result_.warnings.push_back("orbital altitude lies within the atmosphere");
+  }
+  result_.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return std::move(result_);
+}
+
+}  // namespace
+
+SimulationResult simulate(const Mission& mission) { return MissionSimulator(mission).run(); }
+
+TrajectoryRow trajectory_at(const std::vector<TrajectoryRow>& rows, double t) {
+  if (rows.empty()) return {};
+  if (t <= rows.front().time) return rows.front();
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].time >= t) {
+      const TrajectoryRow& a = rows[i - 1];
+      const TrajectoryRow& b = rows[i];
+      const double w = b.time > a.time ? (t - a.time) / (b.time - a.time) : 1.0;
+      auto mix = [w](double u, double v) { return u + w * (v - u); };
+      TrajectoryRow r = a;
+      r.time = t;
+      r.downrange = mix(a.downrange, b.downrange);
+      r.altitude = mix(a.altitude, b.altitude);
+      r.speed = mix(a.speed, b.speed);
+      r.flight_path_angle = mix(a.flight_path_angle, b.flight_path_angle);
+      r.mass = mix(a.mass, b.mass);
+      return r;
+    }
+  }
+  return rows.back();
+}
+
+}  // namespace ascentopt::core

@@ -1,0 +1,342 @@
+#include "problems/mission_config.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/scalar.hpp"
+
+namespace ascentopt::problems {
+
+using core::kDegToRad;
+
+namespace {
+
+void read_models(ConfigMap& root, core::Mission& m) {
+  auto models = root.map("models", false);
+  if (!models) return;
+  models->only_keys({"atmosphere", "smooth_atmosphere", "earth", "gravity", "wing_aerodynamics", "prandtl_meyer_inverse"});
+  m.models.atmosphere.kind = models->choice("atmosphere", {"seven_region", "exponential"}, "seven_region") == "exponential"
+                                 ? core::AtmosphereKind::exponential
+                                 : core::AtmosphereKind::seven_region;
+  m.models.atmosphere.smooth = models->boolean("smooth_atmosphere", false);
+  m.models.earth = models->choice("earth", {"round", "flat"}, "round") == "flat" ? core::EarthShape::flat
+                                                                                  : core::EarthShape::round;
+  m.models.gravity.kind = models->choice("gravity", {"inverse_square", "constant"}, "inverse_square") == "constant"
+                              ? core::GravityModel::Kind::constant
+                              : core::GravityModel::Kind::inverse_square;
+  m.models.aero.wing = models->choice("wing_aerodynamics", {"shock_expansion", "linearised"}, "shock_expansion") ==
+                               "linearised"
+                           ? core::WingModel::linearised
+                           : core::WingModel::shock_expansion;
+  m.models.aero.pm_inverse = models->choice("prandtl_meyer_inverse", {"exact", "thesis_fit"}, "exact") == "thesis_fit"
+                                 ? core::PrandtlMeyerInverse::thesis_fit
+                                 : core::PrandtlMeyerInverse::exact;
+}
+
+void read_constants(ConfigMap& root, core::Mission& m) {
+  core::PhysicalConstants& c = m.models.constants;
+  if (auto k = root.map("constants", false)) {
+    k->only_keys({"g0_m_s2", "earth_radius_m", "gas_constant_j_kg_k", "gamma", "gravitational_parameter_m3_s2"});
+    c.g0 = k->number("g0_m_s2", Range::positive("m/s^2"), c.g0);
+    c.earth_radius = k->number("earth_radius_m", Range::positive("m"), c.earth_radius);
+    c.gas_constant = k->number("gas_constant_j_kg_k", Range::positive("J/(kg K)"), c.gas_constant);
+    c.gamma = k->number("gamma", {1.0, 5.0 / 3.0, true, false, ""}, c.gamma);
+    if (auto mu = k->optional_number("gravitational_parameter_m3_s2", Range::positive("m^3/s^2"))) {
+      c.gravitational_constant = *mu / c.earth_mass;
+    }
+  }
+  m.models.atmosphere.g0 = c.g0;
+  m.models.atmosphere.gas_constant = c.gas_constant;
+  m.models.atmosphere.top_altitude = c.atmosphere_top;
+  m.models.gravity.g0 = c.g0;
+  m.models.gravity.earth_radius = c.earth_radius;
+  m.models.aero.gamma = c.gamma;
+  m.models.aero.gas_constant = c.gas_constant;
+}
+
+core::Engine read_engine(ConfigMap& e, const core::PhysicalConstants& c, double cross_section, double propellant) {
+  core::Engine engine;
+  const std::string type = e.choice("type", {"rocket", "air_breather"});
+  if (type == "rocket") {
+    e.only_keys({"type", "isp_s", "exhaust_speed_m_s", "thrust_n", "mass_flow_kg_s", "burn_time_s",
+                 "accelerator_efficiency"});
+    engine.kind = core::EngineKind::rocket;
+    const bool has_isp = e.has("isp_s"), has_c = e.has("exhaust_speed_m_s");
+    if (has_isp == has_c) e.error("", "give exactly one of isp_s or exhaust_speed_m_s");
+    double exhaust = has_c ? e.number("exhaust_speed_m_s", Range::positive("m/s"))
+                           : e.number("isp_s", Range::positive("s"), 300.0) * c.g0;
+    const int given = int(e.has("thrust_n")) + int(e.has("mass_flow_kg_s")) + int(e.has("burn_time_s"));
+    if (given != 1) e.error("", "give exactly one of thrust_n, mass_flow_kg_s or burn_time_s");
+    double flow = 1.0;
+    if (e.has("thrust_n")) flow = e.number("thrust_n", Range::positive("N")) / exhaust;
+    if (e.has("mass_flow_kg_s")) flow = e.number("mass_flow_kg_s", Range::positive("kg/s"));
+    if (e.has("burn_time_s")) {
+      const double burn = e.number("burn_time_s", Range::positive("s"));
+      if (propellant > 0.0) flow = propellant / burn;
+      else e.error("burn_time_s", "burn_time_s needs a stage with propellant");
+    }
+    engine.rocket.exhaust_speed = exhaust;
+    engine.rocket.mass_flow = flow;
+    engine.rocket.accelerator_efficiency =
+        e.number("accelerator_efficiency", {0.0, 1.0, true, false, ""}, 1.0);
+  } else {
+    e.only_keys({"type", "capture_area_m2", "capture_to_cross_section", "burner_exit_temperature_k", "cp_j_kg_k",
+                 "heating_value_j_kg"});
+    engine.kind = core::EngineKind::air_breather;
+    const bool has_area = e.has("capture_area_m2"), has_ratio = e.has("capture_to_cross_section");
+    if (has_area == has_ratio) e.error("", "give exactly one of capture_area_m2 or capture_to_cross_section");
+    engine.air_breather.capture_area = has_area ? e.number("capture_area_m2", Range::positive("m^2"))
+                                                : e.number("capture_to_cross_section", Range::positive(), 10.0) *
+                                                      cross_section;
+    engine.air_breather.burner_exit_temperature = e.number("burner_exit_temperature_k", Range::positive("K"));
+    engine.air_breather.cp = e.number("cp_j_kg_k", Range::positive("J/(kg K)"), 1005.0);
+    engine.air_breather.fuel_heating_value = e.number("heating_value_j_kg", Range::positive("J/kg"));
+  }
+  return engine;
+}
+
+core::WingLeg read_wing(std::optional<ConfigMap> w) {
+  core::WingLeg leg;
+  if (!w) return leg;
+  w->only_keys({"law", "angle_deg", "rate_deg_s", "peak_deg", "hold_deg", "decay_s"});
+  const std::string law = w->choice("law", {"limiter", "track", "balance_weight", "transition"}, "limiter");
+  if (law == "limiter") {
+    leg.law = core::WingLaw::limiter;
+  } else if (law == "track") {
+    leg.law = core::WingLaw::track;
+    leg.angle = w->number("angle_deg", Range::closed(-45, 45, "deg")) * kDegToRad;
+    leg.rate = w->number("rate_deg_s", Range::positive("deg/s")) * kDegToRad;
+  } else if (law == "balance_weight") {
+    leg.law = core::WingLaw::balance_weight;
+    leg.rate = w->number("rate_deg_s", Range::positive("deg/s"), 1.0) * kDegToRad;
+  } else {
+    leg.law = core::WingLaw::transition;
+    leg.peak_angle = w->number("peak_deg", Range::closed(0, 45, "deg")) * kDegToRad;
+    leg.hold_angle = w->number("hold_deg", Range::closed(0, 45, "deg")) * kDegToRad;
+    leg.rate = w->number("rate_deg_s", Range::positive("deg/s")) * kDegToRad;
+    leg.decay_time = w->number("decay_s", Range::positive("s"), 100.0);
+    if (leg.hold_angle > leg.peak_angle) w->error("hold_deg", "hold_deg must not exceed peak_deg");
+  }
+  return leg;
+}
+
+void read_vehicle(ConfigMap& root, core::Mission& m) {
+  auto aero = root.map("aerodynamics", true);
+  core::Vehicle& v = m.vehicle;
+  if (aero) {
+    aero->only_keys({"wing_area_m2", "cross_section_m2", "body_drag_coefficient", "airbreather_body_factor"});
+    v.geometry.wing_area = aero->number("wing_area_m2", Range::non_negative("m^2"));
+    v.geometry.cross_section = aero->number("cross_section_m2", Range::positive("m^2"));
+    v.geometry.body_drag_coefficient = aero->number("body_drag_coefficient", Range::non_negative(), 0.34);
+    v.airbreather_body_factor = aero->number("airbreather_body_factor", {0.0, 1.0, true, false, ""}, 1.0);
+  }
+  auto veh = root.map("vehicle", true);
+  if (!veh) return;
+  veh->only_keys({"payload_kg", "stages", "phases", "circularisation_stage", "liftoff_mass_kg"});
+  v.payload_mass = veh->number("payload_kg", Range::non_negative("kg"));
+
+  std::map<std::string, std::size_t> index;
+  for (ConfigMap& s : veh->list_of_maps("stages", true)) {
+    s.only_keys({"name", "count", "fueled_mass_kg", "empty_mass_kg", "engine"});
+    core::Stage stage;
+    stage.name = s.string("name");
+    if (index.count(stage.name)) s.error("name", "duplicate stage name '" + stage.name + "'");
+    stage.count = s.integer("count", 1, 1000, 1);
+    const double fueled = s.number("fueled_mass_kg", Range::positive("kg"));
+    const double empty = s.number("empty_mass_kg", Range::non_negative("kg"));
+    if (empty > fueled) s.error("empty_mass_kg", fmt::format("empty mass {:g} kg exceeds the fueled mass {:g} kg", empty, fueled));
+    stage.inert_mass = std::min(empty, fueled);
+    stage.propellant_mass = fueled - stage.inert_mass;
+    if (auto e = s.map("engine", false)) {
+      stage.engine = read_engine(*e, m.models.constants, v.geometry.cross_section, stage.propellant_mass);
+      if (stage.propellant_mass <= 0.0) s.error("fueled_mass_kg", "a stage with an engine needs propellant (fueled mass above empty mass)");
+    }
+    index[stage.name] = v.stages.size();
+    v.stages.push_back(stage);
+  }
+  if (auto given = veh->optional_number("liftoff_mass_kg", Range::positive("kg"))) {
+    if (std::abs(*given - v.liftoff_mass()) > 1e-6 * *given)
+      veh->error("liftoff_mass_kg", fmt::format("stage and payload masses add up to {:.3f} kg, not {:.3f} kg",
+                                                 v.liftoff_mass(), *given));
+  }
+
+  auto lookup = [&](ConfigMap& where, const std::string& key, const std::string& name) -> std::optional<std::size_t> {
+    auto it = index.find(name);
+    if (it == index.end()) {
+      where.error(key, "no stage named '" + name + "'");
+      return std::nullopt;
+    }
+    return it->second;
+  };
+
+  std::vector<bool> dropped(v.stages.size(), false);
+  std::optional<double> last_end_altitude;
+  for (ConfigMap& p : veh->list_of_maps("phases", true)) {
+    p.only_keys({"name", "burn", "end", "drop", "wing", "min_altitude_m"});
+    core::Phase phase;
+    phase.name = p.string("name");
+    for (const auto& n : p.string_list("burn", true)) {
+      auto s = lookup(p, "burn", n);
+      if (!s) continue;
+      if (!v.stages[*s].engine) p.error("burn", "stage '" + n + "' has no engine");
+      else if (dropped[*s]) p.error("burn", "stage '" + n + "' was dropped in an earlier phase");
+      else phase.burning.push_back(*s);
+    }
+    for (const auto& n : p.string_list("drop", false)) {
+      auto s = lookup(p, "drop", n);
+      if (!s) continue;
+      if (dropped[*s]) p.error("drop", "stage '" + n + "' is dropped twice");
+      dropped[*s] = true;
+      phase.drop_at_end.push_back(*s);
+    }
+    if (auto e = p.map("end", false)) {
+      e->only_keys({"depletion", "duration_s", "altitude_m", "mach", "horizon_angle_below_deg", "horizon_angle_above_deg"});
+      phase.end.on_depletion = e->boolean("depletion", true);
+      phase.end.duration = e->optional_number("duration_s", Range::positive("s"));
+      phase.end.altitude_above = e->optional_number("altitude_m", Range::positive("m"));
+      phase.end.mach_above = e->optional_number("mach", Range::closed(0.0, 30.0));
+      if (auto a = e->optional_number("horizon_angle_below_deg", Range::closed(-90, 90, "deg"))) phase.end.horizon_angle_below = *a * kDegToRad;
+      if (auto a = e->optional_number("horizon_angle_above_deg", Range::closed(-90, 90, "deg"))) phase.end.horizon_angle_above = *a * kDegToRad;
+      if (phase.end.altitude_above) {
+        if (last_end_altitude && *phase.end.altitude_above < *last_end_altitude)
+          e->error("altitude_m", "transition altitudes must not decrease from phase to phase");
+        last_end_altitude = phase.end.altitude_above;
+      }
+      if (!phase.end.on_depletion && !phase.end.duration && !phase.end.altitude_above && !phase.end.mach_above &&
+          !phase.end.horizon_angle_below && !phase.end.horizon_angle_above)
+        e->error("", "a phase needs at least one end condition");
+    }
+    phase.wing = read_wing(p.map("wing", false));
+    phase.min_altitude = p.optional_number("min_altitude_m", Range::non_negative("m"));
+    v.phases.push_back(phase);
+  }
+
+  const std::string circ = veh->string("circularisation_stage");
+  if (auto s = index.find(circ); s != index.end()) {
+    v.circularisation_stage = s->second;
+    const auto& stage = v.stages[s->second];
+    if (!stage.engine || stage.engine->kind != core::EngineKind::rocket)
+      veh->error("circularisation_stage", "stage '" + circ + "' needs a rocket engine for the circularisation burn");
+    if (dropped[s->second]) veh->error("circularisation_stage", "stage '" + circ + "' is dropped before orbit");
+  } else if (!circ.empty()) {
+    veh->error("circularisation_stage", "no stage named '" + circ + "'");
+  }
+}
+
+void read_guidance(ConfigMap& root, core::Mission& m, std::vector<std::string>& warnings) {
+  auto launch = root.map("launch", false);
+  if (launch) {
+    launch->only_keys({"altitude_m", "speed_m_s"});
+    m.launch.altitude = launch->number("altitude_m", Range::non_negative("m"), 0.0);
+    m.launch.speed = launch->number("speed_m_s", Range::positive("m/s"), 1.0);
+  }
+  auto target = root.map("target", true);
+  if (target) {
+    target->only_keys({"orbital_altitude_m", "burnout_altitude_m"});
+    m.target.orbital_altitude = target->number("orbital_altitude_m", Range::positive("m"));
+    m.target.burnout_altitude = target->number("burnout_altitude_m", Range::positive("m"), m.target.orbital_altitude);
+    if (m.target.burnout_altitude <= m.launch.altitude)
+      target->error("burnout_altitude_m", "burnout altitude must be above the launch altitude");
+    if (m.target.burnout_altitude > m.target.orbital_altitude)
+      target->error("burnout_altitude_m", "burnout altitude must not exceed the orbital altitude");
+    if (m.target.orbital_altitude < m.models.constants.atmosphere_top)
+      warnings.push_back(fmt::format("target.orbital_altitude_m: orbital altitude {:g} m lies within the atmosphere (top {:g} m)",
+                                     m.target.orbital_altitude, m.models.constants.atmosphere_top));
+  }
+  for (const auto& phase : m.vehicle.phases) {
+    if (phase.end.altitude_above && *phase.end.altitude_above >= m.target.burnout_altitude)
+      root.error("vehicle", fmt::format("phase '{}' ends at {:g} m, not below the burnout altitude {:g} m", phase.name,
+                                        *phase.end.altitude_above, m.target.burnout_altitude));
+    if (phase.end.altitude_above && *phase.end.altitude_above <= m.launch.altitude)
+      root.error("vehicle", fmt::format("phase '{}' transition altitude is not above the launch altitude", phase.name));
+  }
+  auto g = root.map("guidance", true);
+  if (!g) return;
+  g->only_keys({"launch_angle_deg", "initial_wing_angle_deg", "max_wing_angle_deg", "max_horizon_angle_deg",
+                "min_horizon_angle_deg", "wing_correction_rate_deg_s", "limiter_band_deg", "thrust_vector_control"});
+  core::Guidance& gd = m.guidance;
+  gd.max_horizon_angle = g->number("max_horizon_angle_deg", {0.0, 90.0, true, false, "deg"}, 90.0) * kDegToRad;
+  gd.min_horizon_angle = g->number("min_horizon_angle_deg", Range::closed(-90.0, 90.0, "deg"), 0.0) * kDegToRad;
+  if (gd.max_horizon_angle <= gd.min_horizon_angle)
+    g->error("max_horizon_angle_deg", "max_horizon_angle_deg must exceed min_horizon_angle_deg");
+  if (gd.min_horizon_angle < 0.0) warnings.push_back("guidance.min_horizon_angle_deg: negative minimum angle to the horizon");
+  gd.launch_angle = g->number("launch_angle_deg", Range::closed(0.0, 90.0, "deg")) * kDegToRad;
+  if (gd.launch_angle > gd.max_horizon_angle + 1e-12 || gd.launch_angle < gd.min_horizon_angle - 1e-12)
+    g->error("launch_angle_deg", "launch angle must lie between min_horizon_angle_deg and max_horizon_angle_deg");
+  gd.initial_wing_angle = g->number("initial_wing_angle_deg", Range::closed(0.0, 45.0, "deg"), 0.0) * kDegToRad;
+  gd.max_wing_angle = g->number("max_wing_angle_deg", {0.0, 45.0, true, false, "deg"}, 30.0) * kDegToRad;
+  if (gd.max_wing_angle <= gd.initial_wing_angle)
+    g->error("max_wing_angle_deg", "max wing angle must exceed the initial wing angle");
+  if (gd.initial_wing_angle > 0.0 && std::abs(gd.launch_angle - core::kPi / 2) < 1e-12)
+    g->error("initial_wing_angle_deg", "positive wing angle with a vertical launch");
+  gd.wing_correction_rate = g->number("wing_correction_rate_deg_s", Range::positive("deg/s"), 0.1 * core::kRadToDeg) * kDegToRad;
+  gd.limiter_band = g->number("limiter_band_deg", Range::positive("deg"), 0.05) * kDegToRad;
+  for (const auto& phase : m.vehicle.phases) {
+    for (double a : {phase.wing.angle, phase.wing.peak_angle, phase.wing.hold_angle})
+      if (std::abs(a) >= gd.max_wing_angle)
+        g->error("max_wing_angle_deg", fmt::format("phase '{}' wing angle {:g} deg is not below the max wing angle", phase.name, a * core::kRadToDeg));
+  }
+  if (auto t = g->map("thrust_vector_control", false)) {
+    t->only_keys({"start_altitude_m", "target_altitude_m", "altitude_time_constant_s", "path_time_constant_s",
+                  "max_climb_rate_m_s", "max_angle_deg"});
+    core::ThrustVectorControl tvc;
+    tvc.start_altitude = t->number("start_altitude_m", Range::positive("m"));
+    tvc.target_altitude = t->number("target_altitude_m", Range::positive("m"));
+    tvc.altitude_time_constant = t->number("altitude_time_constant_s", Range::positive("s"), 60.0);
+    tvc.path_time_constant = t->number("path_time_constant_s", Range::positive("s"), 10.0);
+    tvc.max_climb_rate = t->number("max_climb_rate_m_s", Range::positive("m/s"), 500.0);
+    tvc.max_angle = t->number("max_angle_deg", {0.0, 90.0, true, false, "deg"}, 20.0) * kDegToRad;
+    if (tvc.target_altitude < tvc.start_altitude)
+      t->error("target_altitude_m", "target altitude must not be below the start altitude");
+    gd.thrust_vector = tvc;
+  }
+}
+
+void read_simulation(ConfigMap& root, core::Mission& m) {
+  auto s = root.map("simulation", false);
+  if (!s) return;
+  s->only_keys({"method", "relative_tolerance", "fixed_step_s", "max_step_s", "max_time_s", "output_interval_s"});
+  auto& io = m.simulation.integrator;
+  io.method = s->choice("method", {"adaptive", "fixed_step"}, "adaptive") == "fixed_step"
+                  ? core::IntegrationMethod::fixed_step
+                  : core::IntegrationMethod::adaptive;
+  io.relative_tolerance = s->number("relative_tolerance", {1e-14, 1e-2, false, false, ""}, io.relative_tolerance);
+  io.fixed_step = s->number("fixed_step_s", {1e-5, 10.0, false, false, "s"}, io.fixed_step);
+  io.max_step = s->number("max_step_s", {1e-3, 1000.0, false, false, "s"}, io.max_step);
+  m.simulation.max_time = s->number("max_time_s", Range::positive("s"), m.simulation.max_time);
+  if (io.method == core::IntegrationMethod::fixed_step && io.fixed_step >= m.simulation.max_time)
+    s->error("fixed_step_s", "time step must be smaller than max_time_s");
+  m.simulation.output_interval = s->number("output_interval_s", {1e-3, 1e4, false, false, "s"}, 1.0);
+}
+
+}  // namespace
+
+LoadedMission load_mission(const std::string& path) {
+  ConfigReader reader(path);
+  ConfigMap root = reader.root();
+  root.only_keys({"name", "description", "models", "constants", "launch", "target", "guidance", "aerodynamics",
+                  "vehicle", "simulation"});
+  LoadedMission out;
+  core::Mission& m = out.mission;
+  m.name = root.string("name", "mission");
+  read_models(root, m);
+  read_constants(root, m);
+  read_vehicle(root, m);
+  read_guidance(root, m, out.warnings);
+  read_simulation(root, m);
+  reader.throw_if_errors();
+  try {
+    m.models.atmosphere.validate();
+    m.models.gravity.validate();
+    m.simulation.integrator.validate();
+  } catch (const std::invalid_argument& e) {
+    reader.add("models", 0, 0, e.what());
+    reader.throw_if_errors();
+  }
+  return out;
+}
+
+}  // namespace ascentopt::problems

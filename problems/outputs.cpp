@@ -1,0 +1,89 @@
+#include "problems/outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "core/scalar.hpp"
+
+namespace ascentopt::problems {
+
+using core::kRadToDeg;
+
+nlohmann::json summary_json(const core::Mission& mission, const core::SimulationResult& r) {
+  using nlohmann::json;
+  const core::Vehicle& v = mission.vehicle;
+  json j;
+  j["mission"] = mission.name;
+  j["status"] = r.reached_orbit ? "orbit" : "failed";
+  j["failure"] = r.reached_orbit ? json(nullptr) : json{{"reason", core::to_string(r.failure)},
+                                                         {"message", r.failure_message},
+                                                         {"advice", core::failure_advice(r.failure)}};
+  j["final_mass_kg"] = r.final_mass;
+  j["payload_mass_kg"] = v.payload_mass;
+  j["payload_margin_kg"] = r.payload_margin;
+  j["deliverable_payload_kg"] = r.reached_orbit ? v.payload_mass + r.payload_margin : 0.0;
+  j["liftoff_mass_kg"] = v.liftoff_mass();
+  j["structural_fraction"] = v.structural_mass() / v.liftoff_mass();
+  j["propellant_fraction"] = v.propellant_mass() / v.liftoff_mass();
+  j["attached_inert_mass_kg"] = r.attached_inert_mass;
+  j["unused_propellant_kg"] = r.unused_propellant;
+  j["dropped_propellant_kg"] = r.dropped_propellant;
+  j["orbit"] = {{"target_altitude_m", mission.target.orbital_altitude},
+                {"reached", r.reached_orbit},
+                {"circular_speed_m_s", r.circular_speed},
+                {"circularisation_delta_v_m_s", r.circularisation_delta_v},
+                {"circularisation_propellant_kg", r.circularisation_propellant}};
+  j["burnout"] = {{"time_s", r.burnout_time}, {"altitude_m", r.burnout_altitude}, {"speed_m_s", r.burnout_speed}};
+  j["max_dynamic_pressure_pa"] = r.max_dynamic_pressure;
+  j["max_axial_accel_g"] = r.max_axial_accel_g;
+  json events = json::array();
+  for (const auto& e : r.events) {
+    events.push_back({{"name", e.name}, {"time_s", e.time}, {"altitude_m", e.altitude}, {"speed_m_s", e.speed},
+                      {"downrange_m", e.downrange}, {"mass_kg", e.mass}});
+  }
+  j["events"] = events;
+  j["warnings"] = r.warnings;
+  j["integrator"] = {{"method", mission.simulation.integrator.method == core::IntegrationMethod::adaptive ? "adaptive" : "fixed_step"},
+                     {"rhs_evaluations", r.stats.rhs_evaluations},
+                     {"accepted_steps", r.stats.accepted_steps},
+                     {"rejected_steps", r.stats.rejected_steps},
+                     {"wall_s", r.wall_seconds}};
+  return j;
+}
+
+std::string trajectory_csv(const core::SimulationResult& r) {
+  std::string out =
+      "time_s,downrange_m,altitude_m,speed_m_s,flight_path_angle_deg,body_angle_deg,angle_of_attack_deg,"
+      "thrust_angle_deg,mach,dynamic_pressure_pa,thrust_n,lift_n,drag_n,mass_kg,axial_accel_g,phase\n";
+  for (const auto& x : r.trajectory) {
+    const std::string phase = x.phase < static_cast<int>(r.phase_names.size()) ? r.phase_names[static_cast<std::size_t>(x.phase)] : "coast";
+    out += fmt::format("{:.6f},{:.6f},{:.6f},{:.6f},{:.8f},{:.8f},{:.8f},{:.8f},{:.6f},{:.6f},{:.3f},{:.3f},{:.3f},{:.6f},{:.6f},\"{}\"\n",
+                       x.time, x.downrange, x.altitude, x.speed, x.flight_path_angle * kRadToDeg,
+                       x.body_angle * kRadToDeg, x.angle_of_attack * kRadToDeg, x.thrust_angle * kRadToDeg, x.mach,
+                       x.dynamic_pressure, x.thrust, x.lift, x.drag, x.mass, x.axial_accel_g, phase);
+  }
+  return out;
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error("failed writing " + tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
+}
+
+}  // namespace ascentopt::problems
