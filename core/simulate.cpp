@@ -181,7 +181,8 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   d.shock_detached = aero.shock_detached;
   d.wing_rate = mode.cut_off ? 0.0 : wing_command_rate(t, y, mode, atm, speed, mass * d.gravity, body_factor);
 
-  if (mode.thrust_vector_active && d.thrust > 0.0 && mission_.guidance.thrust_vector) {
+  // Only rocket nozzles gimbal: an air-breathing leg flies on its wing.
+  if (mode.thrust_vector_active && d.thrust > 0.0 && !d.air_breathing && mission_.guidance.thrust_vector) {
     const ThrustVectorControl& tvc = *mission_.guidance.thrust_vector;
     const double climb_cmd = std::clamp((tvc.target_altitude - d.altitude) / tvc.altitude_time_constant,
                                         -tvc.max_climb_rate, tvc.max_climb_rate);
@@ -522,7 +523,7 @@ SimulationResult MissionSimulator::run() {
           result_.circular_speed = burn.circular_speed;
           result_.circularisation_delta_v = burn.delta_v;
           result_.circularisation_propellant = burn.propellant;
-          const double available = dropped_[cs] ? 0.0 : remaining(cs, y);
+          const double available = dropped_[cs] ? 0.0 : std::max(0.0, remaining(cs, y));
           log_event("orbital altitude reached", t, y);
           if (burn.propellant > available) {
             fail(FailureReason::circularisation_propellant, t, y);
