@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds Release into build/, and runs the main job
+# on the default mission: simulate configs/delta2.yaml and print the summary.
+set -euo pipefail
+cd "$(dirname "$0")"
+bash scripts/install_deps.sh
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build
+./build/ascentopt simulate configs/delta2.yaml --out out/delta2

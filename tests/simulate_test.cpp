@@ -1,0 +1,241 @@
+// Whole-mission checks of the forward simulator against the thesis
+// (section 5, Tables 5.1-5.7) and against identities that must hold exactly.
+#include "core/simulate.hpp"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "problems/mission_config.hpp"
+#include "test_paths.hpp"
+
+namespace {
+using namespace ascentopt;
+using ascentopt::testing::shared_path;
+using ascentopt::testing::source_path;
+
+core::Mission load(const std::string& name) { return problems::load_mission(source_path("configs/" + name)).mission; }
+
+const core::MissionEvent* find_event(const core::SimulationResult& r, const std::string& name) {
+  for (const auto& e : r.events)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+// Mass bookkeeping: what reaches orbit is the payload, the inert mass still
+// attached and the propellant left unused; nothing else (exact identity).
+void expect_mass_closure(const core::Mission& m, const core::SimulationResult& r) {
+  EXPECT_NEAR(r.final_mass, m.vehicle.payload_mass + r.attached_inert_mass + r.unused_propellant, 1e-6 * r.final_mass);
+}
+
+TEST(DeltaII, ReachesThe189kmOrbitWithThePayload) {
+  // Thesis 5.2.3: "Both vehicle configurations were able to deliver the 2032 kg
+  // payload successfully to a circular orbit of 189000 m".
+  const core::Mission m = load("delta2.yaml");
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  EXPECT_GE(r.final_mass - r.attached_inert_mass, 2032.0);
+  EXPECT_GE(r.payload_margin, 0.0);
+  expect_mass_closure(m, r);
+  std::printf("Delta II: final mass %.1f kg, margin %.1f kg, %ld RHS evaluations\n", r.final_mass, r.payload_margin,
+              r.stats.rhs_evaluations);
+}
+
+TEST(DeltaII, MassFractionsAsReported) {
+  // Thesis 5.2.3 / Fig 5.16: structural fraction 8.2 %, propellant "nearly 91 %"
+  // (thesis_data.yaml delta_ii_reported). Tolerance: the thesis rounds to
+  // three and two digits.
+  const YAML::Node ref = YAML::LoadFile(shared_path("reference/thesis_data.yaml"))["delta_ii_reported"];
+  const core::Vehicle& v = load("delta2.yaml").vehicle;
+  EXPECT_NEAR(v.structural_mass() / v.liftoff_mass(), ref["structural_fraction"].as<double>(), 5e-4);
+  EXPECT_NEAR(v.propellant_mass() / v.liftoff_mass(), ref["propellant_fraction"].as<double>(), 5e-3);
+}
+
+TEST(DeltaII, PhaseEndsAtTheClosedFormBurnTimes) {
+  // eq 53: constant mass flow, so a GEM burns m_p / (T / (Isp g0)) seconds;
+  // the event is located to the integrator's event tolerance (1e-6 s here).
+  const core::Mission m = load("delta2.yaml");
+  const core::SimulationResult r = core::simulate(m);
+  const core::Stage& gem = m.vehicle.stages[0];
+  const double burn = gem.propellant_mass / gem.engine->rocket.mass_flow;
+  const core::MissionEvent* first = find_event(r, "ground-lit GEMs + RS-27A end");
+  const core::MissionEvent* second = find_event(r, "air-lit GEMs + RS-27A end");
+  ASSERT_NE(first, nullptr);
+  ASSERT_NE(second, nullptr);
+  EXPECT_NEAR(first->time, burn, 1e-6);
+  EXPECT_NEAR(second->time, 2 * burn, 1e-6);
+  EXPECT_NEAR(burn, 63.32, 0.01);  // Table 5.6 data; thesis: "approximately 60 seconds"
+}
+
+TEST(Rabcc, ReachesOrbitWithTheThesisStructuralFraction) {
+  // Thesis 5.2.3 / Fig 5.17: 40 % of the RABCC's mass is structural, nearly
+  // 60 % propellant (two digits reported).
+  const YAML::Node ref = YAML::LoadFile(shared_path("reference/thesis_data.yaml"))["rabcc_reported"];
+  const core::Mission m = load("rabcc.yaml");
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  EXPECT_GE(r.final_mass - r.attached_inert_mass, 2032.0);
+  expect_mass_closure(m, r);
+  EXPECT_NEAR(m.vehicle.structural_mass() / m.vehicle.liftoff_mass(), ref["structural_fraction"].as<double>(), 5e-3);
+  EXPECT_NEAR(m.vehicle.propellant_mass() / m.vehicle.liftoff_mass(), ref["propellant_fraction"].as<double>(), 1e-2);
+  std::printf("RABCC: final mass %.1f kg, max q %.0f Pa\n", r.final_mass, r.max_dynamic_pressure);
+}
+
+TEST(Apollo11, FollowsTheFlightEventsOfTable52) {
+  // Table 5.2 (press kit) altitude and range at each event time, compared with
+  // the simulated trajectory at the same times. Bounds: altitude within
+  // 31 km, the thesis's own simulation error at the stage-1/2 transition
+  // (Table 5.5 hf = 98.2 km against Table 5.4 67.6 km); range within 10 % of
+  // the event's range plus 50 km, since the planar non-rotating model cannot
+  // carry the 409 m/s of Earth rotation the real ascent had.
+  const core::Mission m = load("apollo11.yaml");
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  const YAML::Node events = YAML::LoadFile(shared_path("reference/thesis_data.yaml"))["apollo11_events"];
+  ASSERT_EQ(events.size(), 14u);
+  double worst_h = 0.0, worst_range = 0.0;
+  for (const auto& e : events) {
+    const double t = e["t"].as<double>();
+    if (t <= 0.0) continue;
+    const core::TrajectoryRow row = core::trajectory_at(r.trajectory, t);
+    const double dh = row.altitude - e["h"].as<double>();
+    const double dr = row.downrange - e["range"].as<double>();
+    std::printf("  %-30s t %6.1f s  h %8.0f m (%+7.0f)  range %9.0f m (%+8.0f)\n", e["event"].as<std::string>().c_str(), t,
+                row.altitude, dh, row.downrange, dr);
+    EXPECT_LT(std::abs(dh), 31000.0) << e["event"].as<std::string>();
+    EXPECT_LT(std::abs(dr), 0.1 * e["range"].as<double>() + 50000.0) << e["event"].as<std::string>();
+    worst_h = std::max(worst_h, std::abs(dh));
+    worst_range = std::max(worst_range, std::abs(dr));
+  }
+  std::printf("Apollo 11: worst altitude error %.0f m, worst range error %.0f m\n", worst_h, worst_range);
+  // Parking orbit insertion at 710.1 s (Table 5.2); the simulated insertion
+  // must be within the same minute.
+  EXPECT_NEAR(find_event(r, "orbital altitude reached")->time, 710.1, 60.0);
+}
+
+struct ModeComparison {
+  double adaptive_mass, fixed_mass;
+  long adaptive_rhs, fixed_rhs;
+};
+
+ModeComparison compare_modes(const std::string& config) {
+  core::Mission m = load(config);
+  m.simulation.integrator.method = core::IntegrationMethod::adaptive;
+  const core::SimulationResult a = core::simulate(m);
+  m.simulation.integrator.method = core::IntegrationMethod::fixed_step;
+  m.simulation.integrator.fixed_step = 0.01;  // the thesis's dt
+  const core::SimulationResult f = core::simulate(m);
+  EXPECT_TRUE(a.reached_orbit) << a.failure_message;
+  EXPECT_TRUE(f.reached_orbit) << f.failure_message;
+  return {a.final_mass, f.final_mass, a.stats.rhs_evaluations, f.stats.rhs_evaluations};
+}
+
+TEST(Integration, AdaptiveAndFixedStepAgree) {
+  // Issue requirement: final masses within 0.1 %. Both integrate the same
+  // equations; the bound is far above either method's truncation error, so a
+  // failure means an event or mode switch is handled differently.
+  for (const std::string cfg : {"delta2.yaml", "rabcc.yaml", "apollo11.yaml"}) {
+    const ModeComparison c = compare_modes(cfg);
+    std::printf("%s: adaptive %.3f kg (%ld RHS), fixed dt=0.01 s %.3f kg (%ld RHS)\n", cfg.c_str(), c.adaptive_mass,
+                c.adaptive_rhs, c.fixed_mass, c.fixed_rhs);
+    EXPECT_NEAR(c.adaptive_mass, c.fixed_mass, 1e-3 * c.fixed_mass) << cfg;
+    EXPECT_LT(c.adaptive_rhs, c.fixed_rhs) << cfg;
+  }
+}
+
+TEST(Integration, FinalMassConvergesWithTheTolerance) {
+  // Tightening the adaptive tolerance must not move the final mass by more
+  // than the coarser run's error scale (1e-6 relative between 1e-8 and 1e-11).
+  core::Mission m = load("delta2.yaml");
+  m.simulation.integrator.relative_tolerance = 1e-8;
+  const double coarse = core::simulate(m).final_mass;
+  m.simulation.integrator.relative_tolerance = 1e-11;
+  const double fine = core::simulate(m).final_mass;
+  EXPECT_NEAR(coarse, fine, 1e-6 * fine);
+}
+
+TEST(Failures, SteepTipOverDropsBelowNinetyPercent) {
+  // Appendix A: "DROPPED BELOW 90% OF HIGHEST ATTAINED ALTITUDE" with its advice.
+  core::Mission m = load("delta2.yaml");
+  m.guidance.thrust_vector.reset();
+  m.guidance.launch_angle = 89.0 * core::kDegToRad;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  EXPECT_EQ(r.failure, core::FailureReason::below_90_percent_of_max_altitude);
+  EXPECT_NE(core::failure_advice(r.failure).find("launch angle may be too small"), std::string::npos);
+}
+
+TEST(Failures, StagesAloneCannotCircularise) {
+  // A pure gravity turn reaching 189 km at 5.3 km/s leaves a circularisation
+  // the Star-48B cannot pay for (eq 79).
+  core::Mission m = load("delta2.yaml");
+  m.guidance.thrust_vector.reset();
+  m.guidance.launch_angle = 89.988 * core::kDegToRad;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_EQ(r.failure, core::FailureReason::circularisation_propellant);
+  EXPECT_GT(r.circularisation_propellant, m.vehicle.stages[m.vehicle.circularisation_stage].total_propellant());
+}
+
+TEST(Failures, BoostersOnlyRunOutOfFuel) {
+  // Appendix A "OUT OF FUEL!": the GEM phases alone cannot reach orbit.
+  core::Mission m = load("delta2.yaml");
+  m.vehicle.phases.resize(2);
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  EXPECT_TRUE(r.failure == core::FailureReason::out_of_fuel ||
+              r.failure == core::FailureReason::below_90_percent_of_max_altitude)
+      << core::to_string(r.failure);
+  EXPECT_NE(find_event(r, "propellant exhausted"), nullptr);
+}
+
+TEST(Failures, SmallWingCannotBalanceTheWeight) {
+  // Appendix A: "WING ANGLE TOO LARGE! CONSIDER INCREASING AREA OF WING!" in
+  // the weight-balancing air-breathing leg.
+  core::Mission m = load("rabcc.yaml");
+  m.vehicle.geometry.wing_area = 1.0;
+  m.vehicle.phases[1].wing.law = core::WingLaw::balance_weight;
+  m.vehicle.phases[1].wing.rate = 20.0 * core::kDegToRad;  // follow the demanded angle quickly
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_EQ(r.failure, core::FailureReason::wing_angle_too_large);
+  EXPECT_NE(core::failure_advice(r.failure).find("increasing the area of the wing"), std::string::npos);
+}
+
+TEST(Failures, CoolBurnerOverheatsBeforeTransitionMach) {
+  // eq 54 burner balance: with Tt4 = 2500 K the inlet total temperature
+  // reaches Tt4 near Mach 7, before the Mach-10 transition.
+  core::Mission m = load("rabcc.yaml");
+  m.vehicle.stages[1].engine->air_breather.burner_exit_temperature = 2500.0;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_EQ(r.failure, core::FailureReason::burner_overheated);
+  const core::TrajectoryRow last = r.trajectory.back();
+  EXPECT_LT(last.mach, 10.0);
+}
+
+TEST(Failures, WeakRocketHitsTheGround) {
+  core::Mission m = load("delta2.yaml");
+  m.guidance.thrust_vector.reset();
+  m.guidance.launch_angle = 5.0 * core::kDegToRad;
+  m.guidance.min_horizon_angle = -10.0 * core::kDegToRad;
+  m.vehicle.geometry.wing_area = 0.0;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  EXPECT_TRUE(r.failure == core::FailureReason::ground_impact ||
+              r.failure == core::FailureReason::below_90_percent_of_max_altitude)
+      << core::to_string(r.failure);
+}
+
+TEST(Trajectory, RowsAreTimeOrderedAndPhysical) {
+  const core::SimulationResult r = core::simulate(load("delta2.yaml"));
+  ASSERT_GT(r.trajectory.size(), 100u);
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+    EXPECT_GE(r.trajectory[i].time, r.trajectory[i - 1].time);
+    EXPECT_LE(r.trajectory[i].mass, r.trajectory[i - 1].mass + 1e-9);
+    EXPECT_GE(r.trajectory[i].altitude, -1.0);
+  }
+  EXPECT_GT(r.max_dynamic_pressure, 1e4);
+  EXPECT_GT(r.max_axial_accel_g, 1.0);
+}
+
+}  // namespace
