@@ -190,16 +190,18 @@ TEST(Failures, BoostersOnlyRunOutOfFuel) {
   EXPECT_NE(find_event(r, "propellant exhausted"), nullptr);
 }
 
-TEST(Failures, SmallWingCannotBalanceTheWeight) {
-  // Appendix A: "WING ANGLE TOO LARGE! CONSIDER INCREASING AREA OF WING!" in
-  // the weight-balancing air-breathing leg.
-  core::Mission m = load("rabcc.yaml");
-  m.vehicle.geometry.wing_area = 1.0;
-  m.vehicle.phases[1].wing.law = core::WingLaw::balance_weight;
-  m.vehicle.phases[1].wing.rate = 20.0 * core::kDegToRad;  // follow the demanded angle quickly
+TEST(Failures, NoWingAngleBalancesTheWeightAtLiftoff) {
+  // Appendix A: "WING ANGLE TOO LARGE! CONSIDER INCREASING AREA OF WING!" when
+  // the weight-balancing law demands more than the maximum wing angle: at
+  // liftoff speed the dynamic pressure is nearly zero, so no angle suffices.
+  core::Mission m = load("delta2.yaml");
+  m.vehicle.phases[0].wing.law = core::WingLaw::balance_weight;
+  m.vehicle.phases[0].wing.rate = 20.0 * core::kDegToRad;
   const core::SimulationResult r = core::simulate(m);
   EXPECT_EQ(r.failure, core::FailureReason::wing_angle_too_large);
   EXPECT_NE(core::failure_advice(r.failure).find("increasing the area of the wing"), std::string::npos);
+  // The run stops when the angle reaches the limit (30 deg at 20 deg/s).
+  EXPECT_LT(r.events.back().time, 3.0);
 }
 
 TEST(Failures, CoolBurnerOverheatsBeforeTransitionMach) {
