@@ -1,0 +1,94 @@
+// The ascentopt binary end to end: exit codes 0 (success), 1 (mission
+// failure), 2 (bad input or usage), and the files it writes.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sys/wait.h>
+
+#include "test_paths.hpp"
+
+namespace {
+using ascentopt::testing::binary_path;
+using ascentopt::testing::source_path;
+
+struct CommandResult {
+  int code;
+  std::string output;
+};
+
+CommandResult run(const std::string& args) {
+  const std::string cmd = binary_path() + " " + args + " 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
+  const int status = pclose(pipe.release());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string temp_dir(const std::string& tag) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ascentopt_cli_" + tag);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+TEST(Cli, HelpListsSubcommands) {
+  const CommandResult r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("simulate"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorExitsTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("simulate").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+TEST(Cli, SimulateWritesSummaryAndTrajectory) {
+  const std::string dir = temp_dir("ok");
+  const CommandResult r = run("simulate " + source_path("configs/delta2.yaml") + " --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("reached the 189000 m circular orbit"), std::string::npos) << r.output;
+  std::ifstream in(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["orbit"]["reached"].get<bool>());
+  EXPECT_GT(j["final_mass_kg"].get<double>(), 2032.1);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/trajectory.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, BadConfigExitsTwoWithKeyPath) {
+  const std::string dir = temp_dir("bad");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/bad.yaml") << "name: x\ntarget: {orbital_altitude_m: -5}\n";
+  const CommandResult r = run("simulate " + dir + "/bad.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("target.orbital_altitude_m"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(":2:"), std::string::npos) << r.output;  // the line
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/summary.json"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, MissionFailureExitsOneWithAdvice) {
+  const std::string dir = temp_dir("fail");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("configs/delta2.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find("launch_angle_deg: 89.983"), 24, "launch_angle_deg: 80.000");
+  std::ofstream(dir + "/fail.yaml") << text;
+  const CommandResult r = run("simulate " + dir + "/fail.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("advice"), std::string::npos) << r.output;
+  std::ifstream s(dir + "/out/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(s);
+  EXPECT_FALSE(j["orbit"]["reached"].get<bool>());
+  EXPECT_FALSE(j["failure"]["reason"].get<std::string>().empty());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
