@@ -30,6 +30,7 @@ get_filename_component(ASCENTOPT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSO
 
 add_library(ascentopt_core
   core/integrator.cpp
+  core/energy.cpp
   core/simulate.cpp)
 target_include_directories(ascentopt_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ascentopt_core PUBLIC Eigen3::Eigen)

@@ -34,6 +34,15 @@ void print_summary(const core::Mission& mission, const core::SimulationResult& r
   fmt::print("max q {:.0f} Pa, max axial acceleration {:.2f} g; {} RHS evaluations, {} steps, {:.3f} s\n",
              r.max_dynamic_pressure, r.max_axial_accel_g, r.stats.rhs_evaluations, r.stats.accepted_steps,
              r.wall_seconds);
+  const core::EnergyReport& e = r.energy;
+  fmt::print("energy: fuel {:.4e} J = kinetic {:.4e} + potential {:.4e} + lost work {:.4e} + dropped {:.4e} (closure {:.1e})\n",
+             e.fuel, e.kinetic, e.potential, e.lost_work, e.dropped, e.closure_rel);
+  fmt::print("lambda: P {:.4f} (KE {:.4f}, PE {:.4f}, LOSS {:.4f}), UP {:.4f}, D {:.4f}, PL {:.4f}; eta_mission {:.3f}\n",
+             e.lambda.P, e.lambda.P_KE, e.lambda.P_PE, e.lambda.P_LOSS, e.lambda.UP, e.lambda.D, e.lambda.PL, e.eta_mission);
+  fmt::print("losses: exhaust {:.3e} J, drag {:.3e} J, steering {:.3e} J, air-breather cycle {:.3e} J, accelerator {:.3e} J\n",
+             e.exhaust, e.drag, e.steering, e.airbreather_cycle, e.accelerator);
+  fmt::print("delta-v: ideal {:.1f} = achieved {:.1f} + gravity {:.1f} + drag {:.1f} + steering {:.1f} m/s\n", e.dv_ideal,
+             e.dv_achieved, e.dv_gravity, e.dv_drag, e.dv_steering);
   for (const auto& w : r.warnings) fmt::print("warning: {}\n", w);
 }
 

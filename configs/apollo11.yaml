@@ -35,13 +35,13 @@ guidance:
   # the Saturn V (liftoff T/W 1.32) is unstable: a deviation from vertical
   # grows like (1 + a t)^(g/a) with g/a near 3, so 1e-4 deg off vertical is
   # horizontal within 50 s. The climb-rate bound makes it the pitch program
-  # (commanded flight-path angle asin(600 m/s / V) until the target nears).
+  # (commanded flight-path angle asin(550 m/s / V) until the target nears).
   thrust_vector_control:
     start_altitude_m: 10
-    target_altitude_m: 191000        # just above the orbit, so the orbital altitude is crossed
-    altitude_time_constant_s: 150
+    target_altitude_m: 189500        # just above the orbit, so the orbital altitude is crossed
+    altitude_time_constant_s: 140
     path_time_constant_s: 10
-    max_climb_rate_m_s: 600
+    max_climb_rate_m_s: 550
     max_angle_deg: 30
 
 aerodynamics:
@@ -85,6 +85,7 @@ vehicle:
       drop: [s_ii, interstage_2]
     - name: S-IVB
       burn: [s_ivb]
+      end: {depletion: true, speed_m_s: 7790}   # first-burn cut-off at orbital speed; the rest is for TLI
 
 simulation:
   method: adaptive

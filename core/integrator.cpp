@@ -97,9 +97,16 @@ IntegrationOutcome Integrator::integrate(const RightHandSide& f, double t0, cons
 
   double h = adaptive ? (stats.last_step > 0.0 ? stats.last_step : options_.initial_step) : options_.fixed_step;
   StateVector y1(y.size()), f1(y.size());
+  long fixed_steps = 0;  // fixed mode: t = t0 + n h, so no round-off sliver accumulates
   while (t < t_end) {
     double h_try = std::min(h, t_end - t);
-    if (adaptive) h_try = std::min(h_try, options_.max_step);
+    if (adaptive) {
+      h_try = std::min(h_try, options_.max_step);
+    } else {
+      double t_next = t0 + static_cast<double>(fixed_steps + 1) * h;
+      if (t_next >= t_end - 1e-9 * h) t_next = t_end;
+      h_try = t_next - t;
+    }
     double err = step(f, t, y, f0, h_try, y1, &f1, stats);
     if (adaptive) {
       int rejections = 0;
@@ -180,6 +187,7 @@ IntegrationOutcome Integrator::integrate(const RightHandSide& f, double t0, cons
     y = y1;
     f0 = f1;
     g_prev = g_new;
+    ++fixed_steps;
   }
   return {t, y, -1};
 }

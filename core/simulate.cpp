@@ -1,10 +1,12 @@
 #include "core/simulate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
+#include "core/energy.hpp"
 #include "core/errors.hpp"
 #include "core/orbit.hpp"
 
@@ -60,6 +62,12 @@ namespace {
 
 // State vector layout.
 constexpr int kRadius = 0, kRange = 1, kSpeed = 2, kPath = 3, kMass = 4, kWing = 5, kStageBase = 6;
+// The energy ledger follows the per-stage propellant states.
+enum Ledger {
+  kFuel, kPotential, kLostWork, kExhaust, kDragLoss, kSteering, kCycle, kAccelerator,
+  kDmKinetic, kDmPotential, kDvIdeal, kDvDrag, kDvGravity, kDvSteering, kLedgerSize
+};
+constexpr std::size_t kMaxBurning = 16;  // stages burning together in one phase
 
 enum EventId {
   kPhaseEnd = 1,
@@ -87,6 +95,21 @@ struct Derived {
   double altitude, gravity, mach, dynamic_pressure, lift, drag, thrust, thrust_angle;
   double wing_angle, wing_rate, mass_rate, inlet_total_temperature, burner_limit;
   bool shock_detached, air_breathing;
+  std::array<EngineFlow<double>, kMaxBurning> flows;
+  std::array<std::size_t, kMaxBurning> flow_stage;
+  std::size_t n_flows;
+};
+
+// A view of the first n engine flows, iterable by energy_rates().
+struct FlowSpan {
+  const EngineFlow<double>* first;
+  std::size_t n;
+  const EngineFlow<double>* begin() const { return first; }
+  const EngineFlow<double>* end() const { return first + n; }
+};
+
+struct PhaseSnapshot {
+  double time, speed, altitude, mass, fuel, lost_work, propellant_used;
 };
 
 class MissionSimulator {
@@ -94,7 +117,7 @@ class MissionSimulator {
   explicit MissionSimulator(const Mission& m)
       : mission_(m), vehicle_(m.vehicle), models_(m.models), re_(m.models.constants.earth_radius),
         n_stages_(m.vehicle.stages.size()), integrator_(m.simulation.integrator) {
-    StateVector atol(static_cast<Eigen::Index>(kStageBase + n_stages_));
+    StateVector atol(static_cast<Eigen::Index>(kStageBase + n_stages_ + kLedgerSize));
     atol[kRadius] = 1e-3;
     atol[kRange] = 1e-10;
     atol[kSpeed] = 1e-5;
@@ -102,17 +125,30 @@ class MissionSimulator {
     atol[kMass] = 1e-3;
     atol[kWing] = 1e-9;
     for (std::size_t s = 0; s < n_stages_; ++s) atol[kStageBase + static_cast<Eigen::Index>(s)] = 1e-3;
+    for (int k = kFuel; k <= kAccelerator; ++k) atol[ledger(k)] = 1e2;  // J
+    atol[ledger(kDmKinetic)] = atol[ledger(kDmPotential)] = 1e-3;     // kg
+    for (int k = kDvIdeal; k <= kDvSteering; ++k) atol[ledger(k)] = 1e-5;  // m/s
     integrator_.set_absolute_tolerances(atol);
   }
 
   SimulationResult run();
 
  private:
+  Eigen::Index ledger(int k) const { return static_cast<Eigen::Index>(kStageBase + n_stages_) + k; }
+  double propellant_used(const StateVector& y) const {
+    return y.segment(kStageBase, static_cast<Eigen::Index>(n_stages_)).sum();
+  }
+  PhaseSnapshot snapshot(double t, const StateVector& y) const {
+    return {t, y[kSpeed], y[kRadius] - re_, y[kMass], y[ledger(kFuel)], y[ledger(kLostWork)], propellant_used(y)};
+  }
+  void fill_energy_report(const StateVector& y);
+  void close_stage_entry(const std::string& name, const PhaseSnapshot& a, const PhaseSnapshot& b);
+  void derivatives(const StateVector& y, const Derived& d, StateVector& dy, EnergyRates<double>* rates) const;
   bool powered(const FlightMode& mode) const { return !mode.cut_off && mode.phase < vehicle_.phases.size(); }
   double remaining(std::size_t s, const StateVector& y) const {
     return vehicle_.stages[s].total_propellant() - y[kStageBase + static_cast<Eigen::Index>(s)];
   }
-  Derived evaluate(double t, const StateVector& y, const FlightMode& mode, StateVector* stage_flows) const;
+  Derived evaluate(double t, const StateVector& y, const FlightMode& mode) const;
   double balance_wing_angle(const AtmosphereState<double>& atm, double speed, double weight,
                             double body_factor) const;
   double wing_command_rate(double t, const StateVector& y, const FlightMode& mode, const AtmosphereState<double>& atm,
@@ -131,10 +167,11 @@ class MissionSimulator {
   SimulationResult result_;
   std::vector<bool> dropped_;
   double max_altitude_ = 0.0;  // running maximum, for the thesis's 90 % check
+  double dropped_energy_ = 0.0; // kinetic and potential energy carried off by jettisoned masses
+  double initial_kinetic_ = 0.0;
 };
 
-Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightMode& mode,
-                                   StateVector* stage_flows) const {
+Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightMode& mode) const {
   Derived d{};
   const double radius = y[kRadius];
   const double speed = y[kSpeed];
@@ -150,26 +187,33 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   const double gamma = models_.aero.gamma;
   d.mach = speed / models_.atmosphere.speed_of_sound(atm.temperature, gamma);
 
-  if (stage_flows) stage_flows->setZero();
   d.burner_limit = 1.0;
   if (powered(mode)) {
     for (std::size_t s : vehicle_.phases[mode.phase].burning) {
       const Stage& stage = vehicle_.stages[s];
       const Engine& engine = *stage.engine;
-      double flow = 0.0;
+      EngineFlow<double> flow;
       if (engine.kind == EngineKind::rocket) {
-        flow = stage.count * engine.rocket.mass_flow;
-        d.thrust += stage.count * engine.rocket.thrust();
+        flow.mass_flow = stage.count * engine.rocket.mass_flow;
+        flow.thrust = stage.count * engine.rocket.thrust();
+        flow.heating_value = engine.rocket.heating_value();
+        flow.exhaust_speed = engine.rocket.exhaust_speed;
+        flow.accelerator_efficiency = engine.rocket.accelerator_efficiency;
       } else {
         const auto out = engine.air_breather.evaluate(atm, speed, d.mach, gamma);
-        flow = stage.count * out.fuel_flow;
-        d.thrust += stage.count * out.thrust;
+        flow.rocket = false;
+        flow.mass_flow = stage.count * out.fuel_flow;
+        flow.thrust = stage.count * out.thrust;
+        flow.heating_value = engine.air_breather.fuel_heating_value;
         d.air_breathing = true;
         d.inlet_total_temperature = out.inlet_total_temperature;
         d.burner_limit = engine.air_breather.burner_exit_temperature;
       }
-      d.mass_rate -= flow;
-      if (stage_flows) (*stage_flows)[static_cast<Eigen::Index>(s)] = flow;
+      d.thrust += flow.thrust;
+      d.mass_rate -= flow.mass_flow;
+      d.flows[d.n_flows] = flow;
+      d.flow_stage[d.n_flows] = s;
+      ++d.n_flows;
     }
   }
   const double body_factor = d.air_breathing ? vehicle_.airbreather_body_factor : 1.0;
@@ -293,6 +337,91 @@ double MissionSimulator::wing_command_rate(double t, const StateVector& y, const
   return 0.0;
 }
 
+void MissionSimulator::derivatives(const StateVector& y, const Derived& d, StateVector& dy,
+                                   EnergyRates<double>* rates_out) const {
+  const PlanarState<double> s{y[kRadius], y[kRange], y[kSpeed], y[kPath], y[kMass]};
+  const PlanarForces<double> f{d.thrust, d.thrust_angle, d.lift, d.drag, d.gravity, d.mass_rate};
+  const PlanarState<double> ds = planar_rhs(s, f, models_.earth, re_);
+  dy.setZero(y.size());
+  dy[kRadius] = ds.radius;
+  dy[kRange] = ds.range_angle;
+  dy[kSpeed] = ds.speed;
+  dy[kPath] = ds.flight_path_angle;
+  dy[kMass] = ds.mass;
+  dy[kWing] = d.wing_rate;
+  for (std::size_t i = 0; i < d.n_flows; ++i)
+    dy[kStageBase + static_cast<Eigen::Index>(d.flow_stage[i])] = d.flows[i].mass_flow;
+  const EnergyRates<double> e =
+      energy_rates(s.mass, s.speed, ds.radius, ds.speed, d.gravity, d.thrust_angle, d.drag, FlowSpan{d.flows.data(), d.n_flows});
+  dy[ledger(kFuel)] = e.fuel_power;
+  dy[ledger(kPotential)] = e.potential_power;
+  dy[ledger(kLostWork)] = e.lost_work_rate;
+  dy[ledger(kExhaust)] = e.exhaust;
+  dy[ledger(kDragLoss)] = e.drag;
+  dy[ledger(kSteering)] = e.steering;
+  dy[ledger(kCycle)] = e.airbreather_cycle;
+  dy[ledger(kAccelerator)] = e.accelerator;
+  dy[ledger(kDmKinetic)] = e.propellant_to_kinetic;
+  dy[ledger(kDmPotential)] = e.propellant_to_potential;
+  dy[ledger(kDvIdeal)] = e.ideal_accel;
+  dy[ledger(kDvDrag)] = e.drag_accel;
+  dy[ledger(kDvGravity)] = e.gravity_accel;
+  dy[ledger(kDvSteering)] = e.steering_accel;
+  if (rates_out) *rates_out = e;
+}
+
+void MissionSimulator::close_stage_entry(const std::string& name, const PhaseSnapshot& a, const PhaseSnapshot& b) {
+  StageEnergy st;
+  st.name = name;
+  st.propellant_used = b.propellant_used - a.propellant_used;
+  st.heating_value = st.propellant_used > 0.0 ? (b.fuel - a.fuel) / st.propellant_used : 0.0;
+  st.initial_speed = a.speed;
+  st.final_speed = b.speed;
+  st.initial_mass = a.mass;
+  st.initial_altitude = a.altitude;
+  st.final_altitude = b.altitude;
+  st.lost_work_integrated = b.lost_work - a.lost_work;
+  st.lost_work_eq81 = lost_work_eq81(st.heating_value, a.speed, b.speed, st.propellant_used, a.mass, a.altitude,
+                                     b.altitude, models_.constants.g0);
+  result_.energy.stages.push_back(st);
+}
+
+void MissionSimulator::fill_energy_report(const StateVector& y) {
+  EnergyReport& e = result_.energy;
+  const double m0 = vehicle_.liftoff_mass();
+  e.fuel = y[ledger(kFuel)];
+  e.kinetic = 0.5 * y[kMass] * y[kSpeed] * y[kSpeed] - initial_kinetic_;
+  e.potential = y[ledger(kPotential)];
+  e.lost_work = y[ledger(kLostWork)];
+  e.dropped = dropped_energy_;
+  e.closure_rel = e.fuel > 0.0 ? std::abs(e.fuel - e.kinetic - e.potential - e.lost_work - e.dropped) / e.fuel : 0.0;
+  e.exhaust = y[ledger(kExhaust)];
+  e.drag = y[ledger(kDragLoss)];
+  e.steering = y[ledger(kSteering)];
+  e.airbreather_cycle = y[ledger(kCycle)];
+  e.accelerator = y[ledger(kAccelerator)];
+  e.eta_mission = e.fuel > 0.0 ? 1.0 - e.lost_work / e.fuel : 0.0;
+  e.vehicle_exergy = e.fuel - e.lost_work;
+  const double used = propellant_used(y) - result_.dropped_propellant;
+  // Propellant states of dropped stages were set to "all used" at the drop;
+  // the leftover they carried is counted as dropped, not used.
+  e.lambda.P = used / m0;
+  e.lambda.P_KE = y[ledger(kDmKinetic)] / m0;
+  e.lambda.P_PE = y[ledger(kDmPotential)] / m0;
+  e.lambda.P_LOSS = e.lambda.P - e.lambda.P_KE - e.lambda.P_PE;
+  e.lambda.UP = (result_.unused_propellant + result_.dropped_propellant) / m0;
+  e.lambda.D = vehicle_.structural_mass() / m0;
+  e.lambda.PL = vehicle_.payload_mass / m0;
+  e.mean_heating_value = used > 0.0 ? e.fuel / used : 0.0;
+  e.lambda_velocity_change = velocity_change_breakdown(e.lambda, e.mean_heating_value, mission_.launch.speed, y[kSpeed],
+                                                       mission_.launch.altitude, y[kRadius] - re_, models_.constants.g0);
+  e.dv_ideal = y[ledger(kDvIdeal)];
+  e.dv_drag = y[ledger(kDvDrag)];
+  e.dv_gravity = y[ledger(kDvGravity)];
+  e.dv_steering = y[ledger(kDvSteering)];
+  e.dv_achieved = y[kSpeed] - mission_.launch.speed;
+}
+
 std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) const {
   std::vector<EventFunction> ev;
   const Target& target = mission_.target;
@@ -325,7 +454,7 @@ std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) cons
     if (phase.end.mach_above) {
       const double mach = *phase.end.mach_above;
       ev.push_back({kPhaseEnd, +1, [this, mach, mode](double t, const StateVector& y) {
-                      return evaluate(t, y, mode, nullptr).mach - mach;
+                      return evaluate(t, y, mode).mach - mach;
                     }});
     }
     if (phase.end.horizon_angle_below) {
@@ -336,6 +465,10 @@ std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) cons
       const double a = *phase.end.horizon_angle_above;
       ev.push_back({kPhaseEnd, +1, [=](double, const StateVector& y) { return y[kPath] - a; }});
     }
+    if (phase.end.speed_above) {
+      const double v = *phase.end.speed_above;
+      ev.push_back({kPhaseEnd, +1, [=](double, const StateVector& y) { return y[kSpeed] - v; }});
+    }
     if (phase.min_altitude) {
       const double h = *phase.min_altitude;
       ev.push_back({kFailPhaseMinAltitude, -1, [=](double, const StateVector& y) { return altitude(y) - h; }});
@@ -344,7 +477,7 @@ std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) cons
     for (std::size_t s : phase.burning) air_breathing |= vehicle_.stages[s].engine->kind == EngineKind::air_breather;
     if (air_breathing) {
       ev.push_back({kFailBurner, +1, [this, mode](double t, const StateVector& y) {
-                      const Derived d = evaluate(t, y, mode, nullptr);
+                      const Derived d = evaluate(t, y, mode);
                       return d.inlet_total_temperature - d.burner_limit;
                     }});
     }
@@ -364,7 +497,7 @@ std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) cons
 }
 
 TrajectoryRow MissionSimulator::row(double t, const StateVector& y, const FlightMode& mode) const {
-  const Derived d = evaluate(t, y, mode, nullptr);
+  const Derived d = evaluate(t, y, mode);
   TrajectoryRow r;
   r.time = t;
   r.downrange = re_ * y[kRange];
@@ -382,6 +515,22 @@ TrajectoryRow MissionSimulator::row(double t, const StateVector& y, const Flight
   r.mass = y[kMass];
   r.axial_accel_g = (d.thrust * std::cos(d.thrust_angle) - d.drag) / y[kMass] / models_.constants.g0;
   r.phase = static_cast<int>(powered(mode) ? mode.phase : vehicle_.phases.size());
+  StateVector dy;
+  EnergyRates<double> e;
+  derivatives(y, d, dy, &e);
+  r.fuel_energy = y[ledger(kFuel)];
+  r.kinetic_energy = 0.5 * y[kMass] * y[kSpeed] * y[kSpeed] - initial_kinetic_;
+  r.potential_energy = y[ledger(kPotential)];
+  r.lost_work = y[ledger(kLostWork)];
+  r.dropped_energy = dropped_energy_;
+  r.fuel_power = e.fuel_power;
+  r.lost_work_rate = e.lost_work_rate;
+  r.exhaust_loss_rate = e.exhaust;
+  r.drag_loss_rate = e.drag;
+  r.steering_loss_rate = e.steering;
+  r.cycle_loss_rate = e.airbreather_cycle;
+  r.accelerator_loss_rate = e.accelerator;
+  r.effectiveness = e.fuel_power > 0.0 ? 1.0 - e.lost_work_rate / e.fuel_power : std::nan("");
   return r;
 }
 
@@ -405,13 +554,15 @@ SimulationResult MissionSimulator::run() {
   for (const auto& phase : vehicle_.phases) result_.phase_names.push_back(phase.name);
   dropped_.assign(n_stages_, false);
 
-  StateVector y = StateVector::Zero(static_cast<Eigen::Index>(kStageBase + n_stages_));
+  StateVector y = StateVector::Zero(static_cast<Eigen::Index>(kStageBase + n_stages_ + kLedgerSize));
   y[kRadius] = re_ + mission_.launch.altitude;
   y[kSpeed] = mission_.launch.speed;
   y[kPath] = guidance.launch_angle;
   y[kMass] = vehicle_.liftoff_mass();
   y[kWing] = guidance.initial_wing_angle;
   max_altitude_ = mission_.launch.altitude;
+  initial_kinetic_ = 0.5 * y[kMass] * y[kSpeed] * y[kSpeed];
+  PhaseSnapshot phase_start = snapshot(0.0, y);
 
   FlightMode mode;
   double t = 0.0;
@@ -439,19 +590,7 @@ SimulationResult MissionSimulator::run() {
     while (true) {
       const FlightMode segment_mode = mode;
       RightHandSide rhs = [this, segment_mode](double time, const StateVector& state, StateVector& dy) {
-        StateVector flows(static_cast<Eigen::Index>(n_stages_));
-        const Derived d = evaluate(time, state, segment_mode, &flows);
-        const PlanarState<double> s{state[kRadius], state[kRange], state[kSpeed], state[kPath], state[kMass]};
-        const PlanarForces<double> f{d.thrust, d.thrust_angle, d.lift, d.drag, d.gravity, d.mass_rate};
-        const PlanarState<double> ds = planar_rhs(s, f, models_.earth, re_);
-        dy.resize(state.size());
-        dy[kRadius] = ds.radius;
-        dy[kRange] = ds.range_angle;
-        dy[kSpeed] = ds.speed;
-        dy[kPath] = ds.flight_path_angle;
-        dy[kMass] = ds.mass;
-        dy[kWing] = d.wing_rate;
-        dy.segment(kStageBase, static_cast<Eigen::Index>(n_stages_)) = flows;
+        derivatives(state, evaluate(time, state, segment_mode), dy, nullptr);
       };
       StepObserver observer = [&](double t0, const StateVector& y0, const StateVector& f0, double t1,
                                   const StateVector& y1, const StateVector& f1) {
@@ -461,7 +600,7 @@ SimulationResult MissionSimulator::run() {
           result_.trajectory.push_back(r);
           next_row += dt_row;
         }
-        const Derived d = evaluate(t1, y1, segment_mode, nullptr);
+        const Derived d = evaluate(t1, y1, segment_mode);
         result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, d.dynamic_pressure);
         result_.max_axial_accel_g = std::max(
             result_.max_axial_accel_g, (d.thrust * std::cos(d.thrust_angle) - d.drag) / y1[kMass] / models_.constants.g0);
@@ -485,26 +624,43 @@ SimulationResult MissionSimulator::run() {
         case kPhaseEnd: {
           const Phase& phase = vehicle_.phases[mode.phase];
           log_event(phase.name + " end", t, y);
+          close_stage_entry(phase.name, phase_start, snapshot(t, y));
+          const double specific_energy = 0.5 * y[kSpeed] * y[kSpeed] +
+                                         specific_potential(models_.gravity, y[kRadius] - re_, mission_.launch.altitude);
           for (std::size_t s : phase.drop_at_end) {
             const double left = remaining(s, y);
-            y[kMass] -= vehicle_.stages[s].total_inert() + left;
+            const double dropped_mass = vehicle_.stages[s].total_inert() + left;
+            // The jettisoned mass takes its kinetic energy and its share of the
+            // potential integral with it: its own ledger line.
+            dropped_energy_ += dropped_mass * specific_energy;
+            y[ledger(kPotential)] -= dropped_mass * specific_potential(models_.gravity, y[kRadius] - re_,
+                                                                       mission_.launch.altitude);
+            y[kMass] -= dropped_mass;
             result_.dropped_propellant += left;
             y[kStageBase + static_cast<Eigen::Index>(s)] = vehicle_.stages[s].total_propellant();
             dropped_[s] = true;
             log_event(vehicle_.stages[s].name + " jettison", t, y);
           }
           ++mode.phase;
+          phase_start = snapshot(t, y);
           mode.phase_start_time = t;
           mode.phase_start_wing = y[kWing];
           if (mode.phase < vehicle_.phases.size()) {
             log_event(vehicle_.phases[mode.phase].name + " start", t, y);
           } else {
-            log_event("propellant exhausted", t, y);
+            bool depleted = false;
+            for (std::size_t s : phase.burning) depleted |= remaining(s, y) <= 1e-6 * vehicle_.stages[s].total_propellant();
+            // A last phase ended by a cut-off condition is an engine cut-off,
+            // not an empty tank: a later coast failure is not "out of fuel".
+            mode.cut_off = !depleted;
+            log_event(depleted ? "propellant exhausted" : "engine cut-off", t, y);
             record_burnout(t, y);
           }
           break;
         }
         case kBurnoutAltitude:
+          if (mode.phase < vehicle_.phases.size())
+            close_stage_entry(vehicle_.phases[mode.phase].name + " (to burnout altitude)", phase_start, snapshot(t, y));
           mode.cut_off = true;
           y[kWing] = 0.0;  // thesis: wing angle zero after burnout
           log_event("burnout altitude cut-off", t, y);
@@ -515,6 +671,8 @@ SimulationResult MissionSimulator::run() {
           log_event("thrust-vector altitude targeting on", t, y);
           break;
         case kOrbitalAltitude: {
+          if (powered(mode))
+            close_stage_entry(vehicle_.phases[mode.phase].name + " (to orbital altitude)", phase_start, snapshot(t, y));
           record_burnout(t, y);
           const std::size_t cs = vehicle_.circularisation_stage;
           const double exhaust = vehicle_.stages[cs].engine->rocket.exhaust_speed;
@@ -532,6 +690,18 @@ SimulationResult MissionSimulator::run() {
                << available << " kg";
             result_.failure_message += os.str();
           } else {
+            const RocketEngine& rocket = vehicle_.stages[cs].engine->rocket;
+            const ImpulseLedger imp = impulse_ledger(y[kMass], y[kSpeed], y[kPath], burn.circular_speed,
+                                                     rocket.exhaust_speed, rocket.accelerator_efficiency);
+            const PhaseSnapshot before = snapshot(t, y);
+            y[ledger(kFuel)] += imp.fuel;
+            y[ledger(kLostWork)] += imp.lost_work;
+            y[ledger(kExhaust)] += imp.exhaust;
+            y[ledger(kSteering)] += imp.steering;
+            y[ledger(kAccelerator)] += imp.accelerator;
+            y[ledger(kDmKinetic)] += imp.propellant_to_kinetic;
+            y[ledger(kDvIdeal)] += imp.ideal_delta_v;
+            y[ledger(kDvSteering)] += imp.steering_delta_v;
             y[kMass] = burn.final_mass;
             y[kStageBase + static_cast<Eigen::Index>(cs)] += burn.propellant;
             y[kSpeed] = burn.circular_speed;
@@ -539,6 +709,7 @@ SimulationResult MissionSimulator::run() {
             result_.final_mass = burn.final_mass;
             result_.reached_orbit = true;
             log_event("circularisation", t, y);
+            close_stage_entry("circularisation", before, snapshot(t, y));
             mode.cut_off = true;
             result_.trajectory.push_back(row(t, y, mode));
           }
@@ -577,6 +748,7 @@ SimulationResult MissionSimulator::run() {
     // (to first order): the thesis's lambda_UP, in kilograms.
     result_.payload_margin = result_.unused_propellant;
   }
+  fill_energy_report(y);
   if (result_.shock_detached_steps > 0) {
     result_.warnings.push_back("oblique shock detached from the wing on " + std::to_string(result_.shock_detached_steps) +
                                " steps: consider increasing the wing area");

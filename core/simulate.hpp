@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "core/energy.hpp"
 #include "core/mission.hpp"
 
 namespace ascentopt::core {
@@ -32,6 +33,36 @@ struct TrajectoryRow {
   double body_angle = 0, angle_of_attack = 0, thrust_angle = 0, mach = 0, dynamic_pressure = 0;
   double thrust = 0, lift = 0, drag = 0, mass = 0, axial_accel_g = 0;
   int phase = 0;  // phase index; phases.size() means unpowered (coast)
+  // Energy ledger, cumulative from liftoff (J), and its rates (W).
+  double fuel_energy = 0, kinetic_energy = 0, potential_energy = 0, lost_work = 0, dropped_energy = 0;
+  double fuel_power = 0, lost_work_rate = 0, exhaust_loss_rate = 0, drag_loss_rate = 0, steering_loss_rate = 0;
+  double cycle_loss_rate = 0, accelerator_loss_rate = 0;
+  double effectiveness = 0;  // eq 19, instantaneous; NaN while no propellant flows
+};
+
+// One burn segment (phase) of the ledger, with eq 81 beside the integral
+// (thesis Table 5.5 against Tables 5.3/5.4).
+struct StageEnergy {
+  std::string name;
+  double heating_value = 0, initial_speed = 0, final_speed = 0, propellant_used = 0, initial_mass = 0;
+  double initial_altitude = 0, final_altitude = 0, lost_work_integrated = 0, lost_work_eq81 = 0;
+};
+
+struct EnergyReport {
+  // Eq 14 terms over the mission (J). kinetic is the change of m V^2/2;
+  // potential is the integral of m g dh less the share jettisoned masses
+  // carried off, which is in dropped together with their kinetic energy.
+  double fuel = 0, kinetic = 0, potential = 0, lost_work = 0, dropped = 0;
+  double closure_rel = 0;  // |fuel - kinetic - potential - lost_work - dropped| / fuel
+  // The lost work by mechanism (J); they sum to lost_work.
+  double exhaust = 0, drag = 0, steering = 0, airbreather_cycle = 0, accelerator = 0;
+  LambdaBreakdown lambda, lambda_velocity_change;
+  double eta_mission = 0;      // eq 18
+  double vehicle_exergy = 0;   // eq 20, J
+  double mean_heating_value = 0;
+  // Delta-v budget (m/s): ideal = achieved + gravity + drag + steering.
+  double dv_ideal = 0, dv_achieved = 0, dv_gravity = 0, dv_drag = 0, dv_steering = 0;
+  std::vector<StageEnergy> stages;
 };
 
 struct MissionEvent {
@@ -55,6 +86,7 @@ struct SimulationResult {
   double burnout_time = 0, burnout_altitude = 0, burnout_speed = 0;
   double max_dynamic_pressure = 0, max_axial_accel_g = 0;
   long shock_detached_steps = 0;
+  EnergyReport energy;
 
   std::vector<MissionEvent> events;
   std::vector<TrajectoryRow> trajectory;

@@ -54,6 +54,7 @@ struct PhaseEnd {
   std::optional<double> mach_above;
   std::optional<double> horizon_angle_below;   // rad: nose-over complete
   std::optional<double> horizon_angle_above;   // rad
+  std::optional<double> speed_above;           // m/s: a velocity cut-off
 };
 
 struct Phase {

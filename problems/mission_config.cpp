@@ -193,20 +193,22 @@ void read_vehicle(ConfigMap& root, core::Mission& m) {
       phase.drop_at_end.push_back(*s);
     }
     if (auto e = p.map("end", false)) {
-      e->only_keys({"depletion", "duration_s", "altitude_m", "mach", "horizon_angle_below_deg", "horizon_angle_above_deg"});
+      e->only_keys({"depletion", "duration_s", "altitude_m", "mach", "horizon_angle_below_deg", "horizon_angle_above_deg",
+                    "speed_m_s"});
       phase.end.on_depletion = e->boolean("depletion", true);
       phase.end.duration = e->optional_number("duration_s", Range::positive("s"));
       phase.end.altitude_above = e->optional_number("altitude_m", Range::positive("m"));
       phase.end.mach_above = e->optional_number("mach", Range::closed(0.0, 30.0));
       if (auto a = e->optional_number("horizon_angle_below_deg", Range::closed(-90, 90, "deg"))) phase.end.horizon_angle_below = *a * kDegToRad;
       if (auto a = e->optional_number("horizon_angle_above_deg", Range::closed(-90, 90, "deg"))) phase.end.horizon_angle_above = *a * kDegToRad;
+      phase.end.speed_above = e->optional_number("speed_m_s", Range::positive("m/s"));
       if (phase.end.altitude_above) {
         if (last_end_altitude && *phase.end.altitude_above < *last_end_altitude)
           e->error("altitude_m", "transition altitudes must not decrease from phase to phase");
         last_end_altitude = phase.end.altitude_above;
       }
       if (!phase.end.on_depletion && !phase.end.duration && !phase.end.altitude_above && !phase.end.mach_above &&
-          !phase.end.horizon_angle_below && !phase.end.horizon_angle_above)
+          !phase.end.horizon_angle_below && !phase.end.horizon_angle_above && !phase.end.speed_above)
         e->error("", "a phase needs at least one end condition");
     }
     phase.wing = read_wing(p.map("wing", false));

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -46,6 +47,46 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
                       {"downrange_m", e.downrange}, {"mass_kg", e.mass}});
   }
   j["events"] = events;
+  const core::EnergyReport& e = r.energy;
+  j["energy"] = {{"fuel_J", e.fuel},
+                 {"kinetic_J", e.kinetic},
+                 {"potential_J", e.potential},
+                 {"lost_work_J", e.lost_work},
+                 {"dropped_mass_J", e.dropped},
+                 {"closure_rel", e.closure_rel},
+                 {"mean_heating_value_J_kg", e.mean_heating_value}};
+  auto lambda_json = [](const core::LambdaBreakdown& l) {
+    return json{{"P", l.P}, {"P_KE", l.P_KE}, {"P_PE", l.P_PE}, {"P_LOSS", l.P_LOSS},
+                {"UP", l.UP}, {"D", l.D}, {"PL", l.PL}};
+  };
+  j["lambda"] = lambda_json(e.lambda);
+  j["lambda_velocity_change"] = lambda_json(e.lambda_velocity_change);
+  j["eta_mission"] = e.eta_mission;
+  j["vehicle_exergy_J"] = e.vehicle_exergy;
+  j["losses_J"] = {{"exhaust", e.exhaust},
+                   {"drag", e.drag},
+                   {"steering", e.steering},
+                   {"airbreather_cycle", e.airbreather_cycle},
+                   {"other", e.accelerator}};
+  j["delta_v_m_s"] = {{"ideal", e.dv_ideal},
+                      {"achieved", e.dv_achieved},
+                      {"gravity", e.dv_gravity},
+                      {"drag", e.dv_drag},
+                      {"steering", e.dv_steering}};
+  json stages = json::array();
+  for (const auto& st : e.stages) {
+    stages.push_back({{"name", st.name},
+                      {"H_J_kg", st.heating_value},
+                      {"Vi_m_s", st.initial_speed},
+                      {"Vf_m_s", st.final_speed},
+                      {"dm_kg", st.propellant_used},
+                      {"m_i_kg", st.initial_mass},
+                      {"hi_m", st.initial_altitude},
+                      {"hf_m", st.final_altitude},
+                      {"lost_work_integrated_J", st.lost_work_integrated},
+                      {"lost_work_eq81_J", st.lost_work_eq81}});
+  }
+  j["stages"] = stages;
   j["warnings"] = r.warnings;
   j["integrator"] = {{"method", mission.simulation.integrator.method == core::IntegrationMethod::adaptive ? "adaptive" : "fixed_step"},
                      {"rhs_evaluations", r.stats.rhs_evaluations},
@@ -58,13 +99,27 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
 std::string trajectory_csv(const core::SimulationResult& r) {
   std::string out =
       "time_s,downrange_m,altitude_m,speed_m_s,flight_path_angle_deg,body_angle_deg,angle_of_attack_deg,"
-      "thrust_angle_deg,mach,dynamic_pressure_pa,thrust_n,lift_n,drag_n,mass_kg,axial_accel_g,phase\n";
+      "thrust_angle_deg,mach,dynamic_pressure_pa,thrust_n,lift_n,drag_n,mass_kg,axial_accel_g,phase,"
+      "fuel_energy_j,kinetic_energy_j,potential_energy_j,lost_work_j,dropped_energy_j,"
+      "d_fuel_energy_j,d_kinetic_energy_j,d_potential_energy_j,d_lost_work_j,"
+      "fuel_power_w,lost_work_rate_w,exhaust_loss_w,drag_loss_w,steering_loss_w,airbreather_cycle_loss_w,"
+      "accelerator_loss_w,effectiveness\n";
+  const core::TrajectoryRow* previous = nullptr;
   for (const auto& x : r.trajectory) {
     const std::string phase = x.phase < static_cast<int>(r.phase_names.size()) ? r.phase_names[static_cast<std::size_t>(x.phase)] : "coast";
     out += fmt::format("{:.6f},{:.6f},{:.6f},{:.6f},{:.8f},{:.8f},{:.8f},{:.8f},{:.6f},{:.6f},{:.3f},{:.3f},{:.3f},{:.6f},{:.6f},\"{}\"\n",
                        x.time, x.downrange, x.altitude, x.speed, x.flight_path_angle * kRadToDeg,
                        x.body_angle * kRadToDeg, x.angle_of_attack * kRadToDeg, x.thrust_angle * kRadToDeg, x.mach,
                        x.dynamic_pressure, x.thrust, x.lift, x.drag, x.mass, x.axial_accel_g, phase);
+    out.pop_back();  // the energy columns follow on the same line
+    const core::TrajectoryRow& p = previous ? *previous : x;
+    out += fmt::format(",{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{}\n",
+                       x.fuel_energy, x.kinetic_energy, x.potential_energy, x.lost_work, x.dropped_energy,
+                       x.fuel_energy - p.fuel_energy, x.kinetic_energy - p.kinetic_energy,
+                       x.potential_energy - p.potential_energy, x.lost_work - p.lost_work, x.fuel_power,
+                       x.lost_work_rate, x.exhaust_loss_rate, x.drag_loss_rate, x.steering_loss_rate, x.cycle_loss_rate,
+                       x.accelerator_loss_rate, std::isnan(x.effectiveness) ? std::string() : fmt::format("{:.6f}", x.effectiveness));
+    previous = &x;
   }
   return out;
 }

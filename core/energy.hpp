@@ -1,0 +1,122 @@
+#pragma once
+// The second-law energy ledger of thesis section 3 (eqs 5-34) and 4.2.7,
+// integrated with the trajectory, and its closed-form tools (eqs 28-30, 81).
+//
+// Lost-work rate (eq 5 rearranged, thrust at eps to the velocity):
+//   T_i dS/dt = sum_i mdot_i (H_i + V^2/2) - (T cos eps - D) V
+// and, term by term, the mechanisms (no residual bucket):
+//   rocket exhaust wake   mdot (C - V)^2 / 2
+//   rocket accelerator    -(1 - rae) mdot C^2 / 2   (H = rae C^2/2 books less than the jet's energy)
+//   steering              T V (1 - cos eps)
+//   drag                  D V
+//   air-breather cycle    mdot_f (H + V^2/2) - T_ab V
+#include <string>
+#include <vector>
+
+#include "core/gravity.hpp"
+#include "core/scalar.hpp"
+
+namespace ascentopt::core {
+
+// What one engine group contributes at an instant.
+template <typename T>
+struct EngineFlow {
+  bool rocket = true;
+  T mass_flow{0.0};     // kg/s
+  T thrust{0.0};        // N (along the thrust line)
+  T heating_value{0.0}; // J/kg
+  T exhaust_speed{0.0}; // m/s (rockets)
+  double accelerator_efficiency = 1.0;
+};
+
+template <typename T>
+struct EnergyRates {
+  T fuel_power{0.0};      // sum mdot H, W
+  T potential_power{0.0}; // m g dh/dt, W
+  T lost_work_rate{0.0};  // W
+  T exhaust{0.0}, drag{0.0}, steering{0.0}, airbreather_cycle{0.0}, accelerator{0.0};  // W
+  T propellant_rate{0.0};     // kg/s
+  T propellant_to_kinetic{0.0};   // kg/s: m d(V^2/2)/dt / (H + V^2/2), thesis Lost_Work dmke
+  T propellant_to_potential{0.0}; // kg/s: m g dh/dt / (H + V^2/2), thesis dmpe
+  T ideal_accel{0.0}, drag_accel{0.0}, gravity_accel{0.0}, steering_accel{0.0};  // m/s^2, delta-v budget
+};
+
+// Rates of the ledger states. speed_rate is dV/dt from the equations of
+// motion (so the kinetic allocation uses the same acceleration as the state).
+template <typename T, typename Flows>
+EnergyRates<T> energy_rates(const T& mass, const T& speed, const T& climb_rate, const T& speed_rate,
+                            const T& gravity, const T& thrust_angle, const T& drag, const Flows& flows) {
+  using std::cos;
+  EnergyRates<T> r;
+  const T v2 = 0.5 * speed * speed;
+  T thrust{0.0};
+  for (const auto& f : flows) {
+    r.fuel_power += f.mass_flow * f.heating_value;
+    r.propellant_rate += f.mass_flow;
+    thrust += f.thrust;
+    if (f.rocket) {
+      const T slip = f.exhaust_speed - speed;
+      r.exhaust += 0.5 * f.mass_flow * slip * slip;
+      r.accelerator -= (1.0 - f.accelerator_efficiency) * 0.5 * f.mass_flow * f.exhaust_speed * f.exhaust_speed;
+    } else {
+      r.airbreather_cycle += f.mass_flow * (f.heating_value + v2) - f.thrust * speed;
+    }
+  }
+  const T one_minus_cos = 1.0 - cos(thrust_angle);
+  r.steering = thrust * speed * one_minus_cos;
+  r.drag = drag * speed;
+  r.potential_power = mass * gravity * climb_rate;
+  r.lost_work_rate = r.fuel_power + r.propellant_rate * v2 - (thrust * cos(thrust_angle) - drag) * speed;
+  if (value_of(r.propellant_rate) > 0.0) {
+    const T effective_h = r.fuel_power / r.propellant_rate;
+    r.propellant_to_kinetic = mass * speed * speed_rate / (effective_h + v2);
+    r.propellant_to_potential = mass * gravity * climb_rate / (effective_h + v2);
+  }
+  r.ideal_accel = thrust / mass;
+  r.steering_accel = thrust * one_minus_cos / mass;
+  r.drag_accel = drag / mass;
+  r.gravity_accel = climb_rate / speed * gravity;  // g sin(gamma)
+  return r;
+}
+
+// Potential energy per kilogram gained from h0 to h: integral of g dh, which
+// is path independent because g depends on altitude alone.
+double specific_potential(const GravityModel& gravity, double altitude, double reference_altitude);
+
+// The ledger of an impulsive burn (the circularisation of eqs 77-79), booked
+// as a short constant-direction burn along dV: the same mechanism terms,
+// integrated by Gauss-Legendre quadrature along the velocity change.
+struct ImpulseLedger {
+  double propellant = 0, fuel = 0, lost_work = 0, exhaust = 0, steering = 0, accelerator = 0;
+  double propellant_to_kinetic = 0;
+  double ideal_delta_v = 0, steering_delta_v = 0;
+  double final_mass = 0;
+};
+ImpulseLedger impulse_ledger(double initial_mass, double speed, double flight_path_angle, double target_speed,
+                             double exhaust_speed, double accelerator_efficiency);
+
+// The six mass fractions (thesis Fig 5.7); they sum to one.
+struct LambdaBreakdown {
+  double P = 0, P_KE = 0, P_PE = 0, P_LOSS = 0, UP = 0, D = 0, PL = 0;
+};
+
+// Eq 34, the velocity-change breakdown of lambda_P: the kinetic and potential
+// terms scaled by 1 + g dh / (2 (H + Vf^2/2)); the loss is the remainder.
+LambdaBreakdown velocity_change_breakdown(const LambdaBreakdown& energy_breakdown, double heating_value, double vi,
+                                          double vf, double hi, double hf, double g0);
+
+// Eq 81: the lost work of a stage from its end states, with the potential
+// integral approximated at constant mass flow and constant g.
+double lost_work_eq81(double heating_value, double vi, double vf, double propellant_used, double initial_mass,
+                      double hi, double hf, double g0);
+
+// Eqs 28-30: the SSTO breakdown for a propellant fraction lambda_P, from rest
+// at the ground to speed vf at altitude hf.
+struct SstoBreakdown {
+  double P = 0, P_KE = 0, P_PE = 0, P_LOSS = 0;
+};
+SstoBreakdown ssto_breakdown(double lambda_p, double heating_value, double hf, double vf, double g0);
+// The smallest thermodynamically possible propellant fraction (lambda_P,LOSS = 0).
+double ssto_minimum_propellant_fraction(double heating_value, double hf, double vf, double g0);
+
+}  // namespace ascentopt::core
