@@ -38,7 +38,8 @@ target_link_libraries(ascentopt_core PUBLIC Eigen3::Eigen)
 add_library(ascentopt_problems
   problems/config_reader.cpp
   problems/mission_config.cpp
-  problems/outputs.cpp)
+  problems/outputs.cpp
+  problems/report.cpp)
 target_link_libraries(ascentopt_problems PUBLIC ascentopt_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 
 add_executable(ascentopt app/main.cpp)

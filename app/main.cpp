@@ -11,6 +11,7 @@
 #include "core/simulate.hpp"
 #include "problems/mission_config.hpp"
 #include "problems/outputs.hpp"
+#include "problems/report.hpp"
 
 namespace {
 
@@ -57,8 +58,24 @@ int run_simulate(const std::string& config, const std::string& out_dir) {
     problems::write_file_atomically(out_dir + "/summary.json",
                                     problems::summary_json(loaded.mission, result).dump(2) + "\n");
     fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+    for (const auto& png : problems::plot_mission_report(out_dir, result)) fmt::print("plot: {}\n", png);
   }
   return result.reached_orbit ? 0 : 1;
+}
+
+int run_limits(double h_prop, double altitude, double speed, double g0, const std::string& out_dir) {
+  const problems::LimitsTable t = problems::ssto_limits_table(h_prop, altitude, speed, g0, 200);
+  fmt::print("smallest thermodynamically possible propellant fraction (eqs 28-30, lambda_P,LOSS = 0): {:.4f}\n",
+             t.minimum_propellant_fraction);
+  fmt::print("  H_prop {:.4g} J/kg, altitude {:.0f} m, speed {:.1f} m/s, g {:.4g} m/s^2\n", h_prop, altitude, speed, g0);
+  if (t.minimum_propellant_fraction >= 1.0) fmt::print("  no propellant fraction below 1 can reach this state\n");
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    problems::write_file_atomically(out_dir + "/lambda_breakdown.csv", t.csv);
+    fmt::print("wrote {}/lambda_breakdown.csv\n", out_dir);
+    for (const auto& png : problems::plot_limits(out_dir, t.minimum_propellant_fraction)) fmt::print("plot: {}\n", png);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -72,6 +89,15 @@ int main(int argc, char** argv) {
   simulate->add_option("config", config, "Mission YAML file")->required();
   simulate->add_option("--out", out_dir, "Directory for summary.json and trajectory.csv");
 
+  double h_prop = 0, limit_altitude = 0, limit_speed = 0, limit_g0 = 9.81;
+  std::string limits_out = "out/limits";
+  auto* limits = app.add_subcommand("limits", "Second-law SSTO limit: smallest propellant fraction (eqs 28-30)");
+  limits->add_option("--h-prop", h_prop, "Propellant heating value, J/kg")->required()->check(CLI::PositiveNumber);
+  limits->add_option("--altitude", limit_altitude, "Final altitude, m")->required()->check(CLI::NonNegativeNumber);
+  limits->add_option("--speed", limit_speed, "Final speed, m/s")->required()->check(CLI::NonNegativeNumber);
+  limits->add_option("--g0", limit_g0, "Gravity, m/s^2 (thesis 9.81)")->check(CLI::PositiveNumber);
+  limits->add_option("--out", limits_out, "Directory for lambda_breakdown.csv and limits.png");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,6 +107,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*simulate) return run_simulate(config, out_dir);
+    if (*limits) return run_limits(h_prop, limit_altitude, limit_speed, limit_g0, limits_out);
   } catch (const problems::ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

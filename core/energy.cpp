@@ -61,13 +61,14 @@ ImpulseLedger impulse_ledger(double initial_mass, double speed, double flight_pa
 }
 
 LambdaBreakdown velocity_change_breakdown(const LambdaBreakdown& e, double heating_value, double vi, double vf,
-                                          double hi, double hf, double g0) {
+                                          double hi, double hf, double g0, double lost_work, double initial_mass) {
   const double denom_energy = heating_value + 0.5 * vf * vf;
   const double scale = 1.0 + g0 * (hf - hi) / (2.0 * denom_energy);
   LambdaBreakdown out = e;
   out.P_KE = (0.5 * vf * vf - 0.5 * vi * vi) / denom_energy / scale;
   out.P_PE = g0 * (hf - hi) / denom_energy / scale;
-  out.P_LOSS = e.P - out.P_KE - out.P_PE;
+  out.P_LOSS = lost_work / (initial_mass * denom_energy) / scale;
+  out.P = out.P_KE + out.P_PE + out.P_LOSS;
   return out;
 }
 

@@ -100,10 +100,14 @@ struct LambdaBreakdown {
   double P = 0, P_KE = 0, P_PE = 0, P_LOSS = 0, UP = 0, D = 0, PL = 0;
 };
 
-// Eq 34, the velocity-change breakdown of lambda_P: the kinetic and potential
-// terms scaled by 1 + g dh / (2 (H + Vf^2/2)); the loss is the remainder.
+// Eq 34, the velocity-change breakdown: its three terms (velocity change,
+// altitude change, lost work), each over (H + Vf^2/2) and scaled by
+// 1 + g dh / (2 (H + Vf^2/2)). P is their sum, eq 34's lambda_P: it treats
+// the mission as one stage with one heating value, so it differs from the
+// flown lambda_P (the thesis's "rebalancing"); UP, D and PL are copied.
 LambdaBreakdown velocity_change_breakdown(const LambdaBreakdown& energy_breakdown, double heating_value, double vi,
-                                          double vf, double hi, double hf, double g0);
+                                          double vf, double hi, double hf, double g0, double lost_work,
+                                          double initial_mass);
 
 // Eq 81: the lost work of a stage from its end states, with the potential
 // integral approximated at constant mass flow and constant g.

@@ -169,6 +169,7 @@ class MissionSimulator {
   double max_altitude_ = 0.0;  // running maximum, for the thesis's 90 % check
   double dropped_energy_ = 0.0; // kinetic and potential energy carried off by jettisoned masses
   double initial_kinetic_ = 0.0;
+  long negative_cycle_steps_ = 0;  // steps where eq 54 returns more jet power than the fuel supplies
 };
 
 Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightMode& mode) const {
@@ -414,7 +415,8 @@ void MissionSimulator::fill_energy_report(const StateVector& y) {
   e.lambda.PL = vehicle_.payload_mass / m0;
   e.mean_heating_value = used > 0.0 ? e.fuel / used : 0.0;
   e.lambda_velocity_change = velocity_change_breakdown(e.lambda, e.mean_heating_value, mission_.launch.speed, y[kSpeed],
-                                                       mission_.launch.altitude, y[kRadius] - re_, models_.constants.g0);
+                                                       mission_.launch.altitude, y[kRadius] - re_, models_.constants.g0,
+                                                       e.lost_work, m0);
   e.dv_ideal = y[ledger(kDvIdeal)];
   e.dv_drag = y[ledger(kDvDrag)];
   e.dv_gravity = y[ledger(kDvGravity)];
@@ -605,6 +607,12 @@ SimulationResult MissionSimulator::run() {
         result_.max_axial_accel_g = std::max(
             result_.max_axial_accel_g, (d.thrust * std::cos(d.thrust_angle) - d.drag) / y1[kMass] / models_.constants.g0);
         if (d.shock_detached) ++result_.shock_detached_steps;
+        if (d.air_breathing) {
+          StateVector dy;
+          EnergyRates<double> e;
+          derivatives(y1, d, dy, &e);
+          if (e.airbreather_cycle < 0.0) ++negative_cycle_steps_;
+        }
         max_altitude_ = std::max(max_altitude_, d.altitude);
       };
 
@@ -752,6 +760,14 @@ SimulationResult MissionSimulator::run() {
   if (result_.shock_detached_steps > 0) {
     result_.warnings.push_back("oblique shock detached from the wing on " + std::to_string(result_.shock_detached_steps) +
                                " steps: consider increasing the wing area");
+  }
+  if (negative_cycle_steps_ > 0) {
+    // Eq 54's exit speed sqrt(2 cp Tt4) expands the captured air to 0 K, so
+    // near its limit speed the jet power exceeds mdot_f (H + V^2/2): the
+    // cycle "loss" turns negative. A limit of the thesis model, not of the ledger.
+    result_.warnings.push_back("air-breather (eq 54) returned more jet power than its fuel supplies on " +
+                               std::to_string(negative_cycle_steps_) +
+                               " steps: its ideal expansion to 0 K spends the captured air's enthalpy (negative cycle loss)");
   }
   if (mission_.target.orbital_altitude < models_.atmosphere.top_altitude) {
     result_.warnings.push_back("orbital altitude lies within the atmosphere");

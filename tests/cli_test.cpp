@@ -74,6 +74,24 @@ TEST(Cli, BadConfigExitsTwoWithKeyPath) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, LimitsPrintsTheSstoMinimumAndWritesTheBreakdown) {
+  // Thesis 3.4: H2-O2 rocket (H = 1.34e7 J/kg) to 300 km at 7900 m/s needs at
+  // least lambda_P = 0.7411 (thesis_data.yaml ssto_limit).
+  const std::string dir = temp_dir("limits");
+  const CommandResult r = run("limits --h-prop 1.34e7 --altitude 300000 --speed 7900 --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("0.7411"), std::string::npos) << r.output;
+  std::ifstream in(dir + "/lambda_breakdown.csv");
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header, "lambda_P,lambda_P_KE,lambda_P_PE,lambda_P_LOSS");
+  EXPECT_EQ(first.substr(0, 6), "0.7411");  // the first row is the minimum, where LOSS = 0
+  EXPECT_NE(first.find(",0.000000"), std::string::npos) << first;
+  EXPECT_EQ(run("limits --h-prop -1 --altitude 300000 --speed 7900").code, 2);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, MissionFailureExitsOneWithAdvice) {
   const std::string dir = temp_dir("fail");
   std::filesystem::create_directories(dir);

@@ -228,6 +228,74 @@ TEST(Failures, WeakRocketHitsTheGround) {
       << core::to_string(r.failure);
 }
 
+class EnergyLedger : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EnergyLedger, Eq14ClosesAndTheBreakdownsAreConsistent) {
+  // Eq 14 is a check, not a definition: fuel energy = kinetic + potential +
+  // lost work + energy carried off by dropped masses, each integrated on its
+  // own. With the default tolerance (rtol 1e-10) closure must be below 1e-8.
+  const core::Mission m = load(GetParam());
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  const core::EnergyReport& e = r.energy;
+  EXPECT_LT(e.closure_rel, 1e-8);
+  // The mechanisms are named physical terms that add up to the lost work.
+  EXPECT_NEAR(e.exhaust + e.drag + e.steering + e.airbreather_cycle + e.accelerator, e.lost_work, 1e-9 * e.fuel);
+  // The six mass fractions of Fig 5.7 sum to one (exact bookkeeping).
+  const core::LambdaBreakdown& l = e.lambda;
+  EXPECT_NEAR(l.P + l.UP + l.D + l.PL, 1.0, 1e-12);
+  EXPECT_NEAR(l.P_KE + l.P_PE + l.P_LOSS, l.P, 1e-12);
+  EXPECT_GT(l.P_KE, 0.0);
+  EXPECT_GT(l.P_PE, 0.0);
+  EXPECT_GT(l.P_LOSS, 0.0);
+  // lambda_P from the ledger equals the propellant actually burned (mass balance).
+  const double dropped_inert = m.vehicle.structural_mass() - r.attached_inert_mass;
+  const double burned = m.vehicle.liftoff_mass() - r.final_mass - dropped_inert - r.dropped_propellant;
+  EXPECT_NEAR(l.P * m.vehicle.liftoff_mass(), burned, 1e-6 * burned);
+  // Delta-v budget identity: ideal = achieved + gravity + drag + steering.
+  EXPECT_NEAR(e.dv_ideal, e.dv_achieved + e.dv_gravity + e.dv_drag + e.dv_steering, 1e-6);
+  EXPECT_GT(e.dv_gravity, 0.0);
+  EXPECT_GT(e.dv_drag, 0.0);
+  // Eq 20 and eq 18.
+  EXPECT_NEAR(e.vehicle_exergy, e.fuel - e.lost_work, 1e-6 * e.fuel);
+  EXPECT_NEAR(e.eta_mission, 1.0 - e.lost_work / e.fuel, 1e-15);
+  // Eq 81 from each stage's end states against the integrated lost work: the
+  // thesis found them close (Table 5.5 vs 5.3); eq 81's potential term
+  // assumes constant mass flow and g, so 10 % on stages that lose > 1 % of the total.
+  for (const auto& st : e.stages) {
+    std::printf("  %-42s H %.4e dm %10.1f kg  LW integrated %.4e J  eq 81 %.4e J\n", st.name.c_str(), st.heating_value,
+                st.propellant_used, st.lost_work_integrated, st.lost_work_eq81);
+    if (st.lost_work_integrated > 0.01 * e.lost_work) {
+      EXPECT_NEAR(st.lost_work_eq81, st.lost_work_integrated, 0.1 * st.lost_work_integrated) << st.name;
+    }
+  }
+  std::printf("%s: closure %.2e, lambda P %.4f = KE %.4f + PE %.4f + LOSS %.4f; eta %.3f\n", GetParam().c_str(),
+              e.closure_rel, l.P, l.P_KE, l.P_PE, l.P_LOSS, e.eta_mission);
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedMissions, EnergyLedger,
+                         ::testing::Values("delta2.yaml", "apollo11.yaml", "rabcc.yaml", "rabcc_constant_altitude.yaml"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string n = info.param.substr(0, info.param.find('.'));
+                           return n;
+                         });
+
+TEST(EnergyLedger, ClosureFallsWithTheTolerance) {
+  // The closure error is integration error of m V^2/2 (a quadratic function
+  // of the states), so it must shrink as the tolerance tightens.
+  core::Mission m = load("delta2.yaml");
+  double previous = 1.0;
+  for (double rtol : {1e-6, 1e-8, 1e-10}) {
+    m.simulation.integrator.relative_tolerance = rtol;
+    const core::SimulationResult r = core::simulate(m);
+    ASSERT_TRUE(r.reached_orbit);
+    std::printf("rtol %.0e: closure %.2e, %ld RHS\n", rtol, r.energy.closure_rel, r.stats.rhs_evaluations);
+    EXPECT_LT(r.energy.closure_rel, previous);
+    previous = r.energy.closure_rel;
+  }
+  EXPECT_LT(previous, 1e-8);
+}
+
 TEST(Trajectory, RowsAreTimeOrderedAndPhysical) {
   const core::SimulationResult r = core::simulate(load("delta2.yaml"));
   ASSERT_GT(r.trajectory.size(), 100u);
