@@ -24,6 +24,10 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_path(NLOPT_INCLUDE_DIR nlopt.hpp REQUIRED)
+find_library(NLOPT_CXX_LIBRARY NAMES nlopt_cxx nlopt REQUIRED)
 
 # The read-only project material (thesis data) sits beside the repository.
 get_filename_component(ASCENTOPT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
@@ -39,10 +43,13 @@ add_library(ascentopt_problems
   problems/config_reader.cpp
   problems/mission_config.cpp
   problems/outputs.cpp
-  problems/report.cpp)
-target_link_libraries(ascentopt_problems PUBLIC ascentopt_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
+  problems/report.cpp
+  problems/power_limited.cpp)
+target_include_directories(ascentopt_problems PUBLIC ${NLOPT_INCLUDE_DIR})
+target_link_libraries(ascentopt_problems PUBLIC ascentopt_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
+  ${NLOPT_CXX_LIBRARY})
 
-add_executable(ascentopt app/main.cpp)
+add_executable(ascentopt app/main.cpp app/powerlimited_command.cpp)
 target_link_libraries(ascentopt PRIVATE ascentopt_problems CLI11::CLI11 fmt::fmt)
 set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/powerlimited_command.hpp"
 #include "core/errors.hpp"
 #include "core/simulate.hpp"
 #include "problems/mission_config.hpp"
@@ -98,6 +99,9 @@ int main(int argc, char** argv) {
   limits->add_option("--g0", limit_g0, "Gravity, m/s^2 (thesis 9.81)")->check(CLI::PositiveNumber);
   limits->add_option("--out", limits_out, "Directory for lambda_breakdown.csv and limits.png");
 
+  app::PowerLimitedCommand powerlimited;
+  app::register_powerlimited(app, powerlimited);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -108,6 +112,7 @@ int main(int argc, char** argv) {
   try {
     if (*simulate) return run_simulate(config, out_dir);
     if (*limits) return run_limits(h_prop, limit_altitude, limit_speed, limit_g0, limits_out);
+    if (*powerlimited.subcommand) return powerlimited.run();
   } catch (const problems::ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

@@ -320,7 +320,7 @@ LoadedMission load_mission(const std::string& path) {
   ConfigReader reader(path);
   ConfigMap root = reader.root();
   root.only_keys({"name", "description", "models", "constants", "launch", "target", "guidance", "aerodynamics",
-                  "vehicle", "simulation"});
+                  "vehicle", "simulation", "optimize", "tune"});
   LoadedMission out;
   core::Mission& m = out.mission;
   m.name = root.string("name", "mission");

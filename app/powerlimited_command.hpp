@@ -1,0 +1,20 @@
+#pragma once
+// `ascentopt powerlimited CONFIG [--out DIR]`: the power-limited
+// (electric-propulsion) mission models of seeds/001 (issue 8).
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace ascentopt::app {
+
+struct PowerLimitedCommand {
+  CLI::App* subcommand = nullptr;
+  std::string config;
+  std::string out_dir;
+  // Runs the command; returns the exit code. Bad input throws
+  // problems::ConfigError (exit 2, mapped by main).
+  int run() const;
+};
+
+void register_powerlimited(CLI::App& app, PowerLimitedCommand& command);
+
+}  // namespace ascentopt::app

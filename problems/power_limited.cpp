@@ -1,0 +1,1 @@
+// Power-limited mission models (issue 8): being written.
