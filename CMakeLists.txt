@@ -78,3 +78,8 @@ if(ASCENTOPT_BUILD_BENCH)
     target_link_libraries(ascentopt_microbench PRIVATE ascentopt_core benchmark::benchmark)
   endif()
 endif()
+
+option(ASCENTOPT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(ASCENTOPT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
