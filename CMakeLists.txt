@@ -39,14 +39,19 @@ add_library(ascentopt_core
 target_include_directories(ascentopt_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ascentopt_core PUBLIC Eigen3::Eigen)
 
+add_library(ascentopt_optim optim/ipopt_solver.cpp)
+target_include_directories(ascentopt_optim PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(ascentopt_optim PUBLIC ascentopt_core PkgConfig::IPOPT)
+
 add_library(ascentopt_problems
   problems/config_reader.cpp
   problems/mission_config.cpp
   problems/outputs.cpp
   problems/report.cpp
-  problems/power_limited.cpp)
+  problems/power_limited.cpp
+  problems/benchmark_ocp.cpp)
 target_include_directories(ascentopt_problems PUBLIC ${NLOPT_INCLUDE_DIR})
-target_link_libraries(ascentopt_problems PUBLIC ascentopt_core yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
+target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
   ${NLOPT_CXX_LIBRARY})
 
 add_executable(ascentopt app/main.cpp app/powerlimited_command.cpp)

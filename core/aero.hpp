@@ -28,6 +28,9 @@ struct AeroOptions {
   PrandtlMeyerInverse pm_inverse = PrandtlMeyerInverse::exact;
   double gamma = 1.4;
   double gas_constant = 287.0;  // J/(kg K)
+  // Half-width (in Mach) of a C1 blend across the body-drag switch at Mach 4
+  // (eq 63 to eq 64); 0 is the thesis's switch. The optimiser uses a blend.
+  double regime_blend = 0.0;
 };
 
 // Mach bands of the thesis. Every Mach threshold of this module is here and
@@ -459,15 +462,20 @@ WingCoefficients<T> wing_coefficients(const T& mach, const T& alpha_rad, const A
 // Body drag coefficient: cd_low_mach below Mach 4 (eq 63) and the wedge
 // oblique-shock fit at and above it (eq 64). Multiply by F_ab (eq 65) outside.
 template <class T>
-T body_drag_coefficient(const T& mach, double cd_low_mach, double gamma) {
+T body_drag_coefficient(const T& mach, double cd_low_mach, double gamma, double blend = 0.0) {
   using std::sin;
   detail::require_gamma(gamma);
-  if (classify_mach_regime(value_of(mach)) != MachRegime::hypersonic) return T(cd_low_mach);
-  detail::require_finite(value_of(mach), "Mach number");
+  const double m = value_of(mach);
+  const bool blending = blend > 0.0 && std::abs(m - MachBands::body_wedge_start) < blend;
+  if (!blending && classify_mach_regime(m) != MachRegime::hypersonic) return T(cd_low_mach);
+  detail::require_finite(m, "Mach number");
   const T m2 = mach * mach;
   const T beta = (10.5 + 274.0 / m2) * kDegToRad;  // curve fit of the wedge shock angle
   const T s = sin(beta);
-  return 2.0 / (gamma * m2) * (1.0 + 2.0 * gamma / (gamma + 1.0) * (m2 * s * s - 1.0));
+  const T wedge = 2.0 / (gamma * m2) * (1.0 + 2.0 * gamma / (gamma + 1.0) * (m2 * s * s - 1.0));
+  if (!blending) return wedge;
+  const T w = smoothstep01((mach - (MachBands::body_wedge_start - blend)) / (2.0 * blend));
+  return (1.0 - w) * cd_low_mach + w * wedge;
 }
 
 struct AeroGeometry {
@@ -510,7 +518,8 @@ AeroForces<T> aero_forces(const AtmosphereState<T>& atm, const T& speed, const T
 
   const T q = 0.5 * atm.density * speed * speed;
   const WingCoefficients<T> wing = wing_coefficients(mach, alpha_rad, opt);
-  const T cd_body = body_factor * body_drag_coefficient(mach, geometry.body_drag_coefficient, opt.gamma);
+  const T cd_body =
+      body_factor * body_drag_coefficient(mach, geometry.body_drag_coefficient, opt.gamma, opt.regime_blend);
   return {q * wing.lift * geometry.wing_area,
           q * (wing.drag * geometry.wing_area + cd_body * geometry.cross_section), mach, q,
           wing.shock_detached};

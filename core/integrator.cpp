@@ -168,6 +168,16 @@ IntegrationOutcome Integrator::integrate(const RightHandSide& f, double t0, cons
     if (hit >= 0) {
       IntegrationStats scratch;
       step(f, t, y, f0, hit_time - t, y1, nullptr, scratch);
+      // Rounding of t + b can land a hair before the crossing; the returned
+      // state must be past it, or a restart with the same event re-fires.
+      const EventFunction& ev = events[static_cast<std::size_t>(hit)];
+      const bool rising_side = g_prev[static_cast<std::size_t>(hit)] < 0.0;
+      for (int nudge = 0; nudge < 8; ++nudge) {
+        const double gv = ev.value(hit_time, y1);
+        if (rising_side ? gv >= 0.0 : gv <= 0.0) break;
+        hit_time = std::nextafter(hit_time, t1 + 1.0);
+        step(f, t, y, f0, hit_time - t, y1, nullptr, scratch);
+      }
       stats.rhs_evaluations += scratch.rhs_evaluations;
       f(hit_time, y1, f1);
       ++stats.rhs_evaluations;

@@ -1,5 +1,6 @@
 #pragma once
 // Circular orbit speed and the impulsive circularisation of eqs 77-79.
+#include <algorithm>
 #include <cmath>
 
 namespace ascentopt::core {

@@ -3,13 +3,39 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <system_error>
 
 namespace ascentopt::problems {
 
 namespace {
+
+// Length of the UTF-8 sequence starting at s[i], or 0 when it is not valid
+// UTF-8 (overlong forms, surrogates and code points above U+10FFFF included).
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned cp = 0, min = 0;
+  if ((c & 0xE0) == 0xC0) n = 2, cp = c & 0x1F, min = 0x80;
+  else if ((c & 0xF0) == 0xE0) n = 3, cp = c & 0x0F, min = 0x800;
+  else if ((c & 0xF8) == 0xF0) n = 4, cp = c & 0x07, min = 0x10000;
+  else return 0;
+  if (i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((b(i + k) & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (b(i + k) & 0x3F);
+  }
+  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  return n;
+}
+
 std::string format_issues(const std::string& file, const std::vector<ConfigIssue>& issues) {
   std::ostringstream os;
   os << issues.size() << (issues.size() == 1 ? " error" : " errors") << " in " << file << ":";
@@ -22,19 +48,251 @@ std::string format_issues(const std::string& file, const std::vector<ConfigIssue
 }
 
 std::string node_text(const YAML::Node& n) {
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsScalar()) return quoted_value(n.Scalar());
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a map";
   return "nothing";
 }
 
 std::string format_number(double x) { return fmt::format("{:g}", x); }
+
+enum class Parsed { ok, not_a_number, not_finite, overflow };
+
+// A YAML 1.2 core-schema float (or integer), parsed here rather than by
+// yaml-cpp's stream conversion so that an overflow ("1e999") and a NaN or
+// infinity are told apart from text that is not a number at all.
+Parsed parse_number(std::string_view s, double& out) {
+  static constexpr std::string_view kInf[] = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf", "-.INF"};
+  static constexpr std::string_view kNaN[] = {".nan", ".NaN", ".NAN"};
+  for (auto v : kInf) if (s == v) return Parsed::not_finite;
+  for (auto v : kNaN) if (s == v) return Parsed::not_finite;
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);  // from_chars takes no '+'
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return Parsed::not_a_number;
+  }
+  if (s.empty()) return Parsed::not_a_number;
+  const char* end = s.data() + s.size();
+  auto [p, ec] = std::from_chars(s.data(), end, out, std::chars_format::general);
+  if (p != end) return Parsed::not_a_number;
+  if (ec == std::errc::result_out_of_range) return Parsed::overflow;
+  if (ec != std::errc()) return Parsed::not_a_number;
+  if (!std::isfinite(out)) return Parsed::not_finite;  // "inf", "nan" without the YAML dot
+  return Parsed::ok;
+}
+
+bool parse_integer(std::string_view s, long long& out) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (s.empty() || s.front() == '+') return false;
+  const char* end = s.data() + s.size();
+  auto [p, ec] = std::from_chars(s.data(), end, out);
+  return ec == std::errc() && p == end;
+}
+
+// Screens the raw text: problems that make a parse meaningless (or, for
+// yaml-cpp, unsafe) are reported before it runs. Columns count bytes, like
+// yaml-cpp's marks.
+std::vector<ConfigIssue> screen_text(std::string_view text) {
+  std::vector<ConfigIssue> out;
+  if (text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') || (text[0] == '\xFE' && text[1] == '\xFF')))
+    return {{"", 1, 1, "the file is UTF-16 text: save it as UTF-8"}};
+  if (text.find('\0') != std::string_view::npos) return {{"", 0, 0, "the file is binary, not YAML text"}};
+  std::size_t start = 0;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") start = 3;  // a UTF-8 byte-order mark is allowed
+
+  int line = 1;
+  std::size_t line_start = 0;
+  std::size_t bad_bytes = 0, controls = 0;
+  // Block scalars (| and >) may hold tabs after their indentation; their
+  // content is the lines indented deeper than the line that opened them.
+  int block_parent_indent = -1;
+  for (std::size_t i = start; i < text.size();) {
+    // One line at a time: first its indentation, then its bytes.
+    const std::size_t eol = std::min(text.find('\n', i), text.size());
+    const std::string_view l = text.substr(i, eol - i);
+    std::size_t spaces = 0;
+    while (spaces < l.size() && l[spaces] == ' ') ++spaces;
+    std::size_t ws = spaces;
+    bool tab_in_indent = false;
+    while (ws < l.size() && (l[ws] == ' ' || l[ws] == '\t')) tab_in_indent |= l[ws++] == '\t';
+    const bool blank = ws == l.size() || l[ws] == '\r';
+    const bool comment = !blank && l[ws] == '#';
+    bool in_block = block_parent_indent >= 0 && (blank || static_cast<int>(spaces) > block_parent_indent);
+    if (!in_block) block_parent_indent = -1;
+    if (tab_in_indent && !blank && !comment && !in_block) {
+      out.push_back({"", line, static_cast<int>(l.find('\t') + 1),
+                     "tab in the indentation: YAML indents with spaces only"});
+    }
+    if (!in_block && !blank && !comment) {
+      // Does this line open a block scalar? "key: |", "- >-", "key: |2 # note".
+      std::string_view body = l;
+      if (auto hash = body.find(" #"); hash != std::string_view::npos) body = body.substr(0, hash);
+      while (!body.empty() && (body.back() == ' ' || body.back() == '\t' || body.back() == '\r')) body.remove_suffix(1);
+      std::size_t k = body.size();
+      while (k > 0 && (body[k - 1] == '-' || body[k - 1] == '+' || (body[k - 1] >= '0' && body[k - 1] <= '9'))) --k;
+      if (k > 0 && (body[k - 1] == '|' || body[k - 1] == '>') &&
+          (k == 1 || body[k - 2] == ' ' || body[k - 2] == '\t'))
+        block_parent_indent = static_cast<int>(spaces);
+    }
+    for (std::size_t j = 0; j < l.size();) {
+      const unsigned char c = static_cast<unsigned char>(l[j]);
+      const int column = static_cast<int>(i + j - line_start + 1);
+      if (c < 0x80) {
+        if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7F) {
+          if (controls++ == 0)
+            out.push_back({"", line, column, fmt::format("control character 0x{:02X}: not YAML text", c)});
+        }
+        ++j;
+        continue;
+      }
+      const std::size_t n = utf8_length(l, j);
+      if (n == 0) {
+        if (bad_bytes++ == 0)
+          out.push_back({"", line, column, fmt::format("byte 0x{:02X} is not UTF-8: save the file as UTF-8", c)});
+        ++j;
+      } else {
+        j += n;
+      }
+    }
+    i = eol + 1;
+    line_start = i;
+    ++line;
+  }
+  if (bad_bytes > 1 && !out.empty())
+    out.push_back({"", 0, 0, fmt::format("{} bytes in all are not UTF-8", bad_bytes)});
+  if (controls > 1) out.push_back({"", 0, 0, fmt::format("{} control characters in all", controls)});
+  return out;
+}
+
+// Thrown from inside the yaml-cpp parser to stop it descending further.
+struct TooDeep {
+  YAML::Mark mark;
+  std::string path;
+};
+
+// Walks the parser's event stream with a stack of open maps and lists, so
+// each node has its key path. Aliases are events here, not expanded trees,
+// so a document built to explode under expansion costs nothing.
+class StructureCheck : public YAML::EventHandler {
+ public:
+  struct Found {
+    std::string path;
+    YAML::Mark mark;
+    std::string message;
+  };
+  std::vector<Found> found;
+  int documents = 0;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2)
+      found.push_back({"", mark, "a second YAML document ('---'): a mission file holds exactly one"});
+  }
+  void OnDocumentEnd() override { stack_.clear(); }
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark, "~", false, false); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark, std::nullopt, false, false); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& value) override {
+    node(mark, value, false, false);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(mark, std::nullopt, true, false);
+  }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(mark, std::nullopt, true, true);
+  }
+  void OnSequenceEnd() override { pop(); }
+  void OnMapEnd() override { pop(); }
+
+ private:
+  struct Frame {
+    bool is_map = false;
+    bool expect_key = true;
+    std::size_t index = 0;
+    std::string path, key;
+    std::map<std::string, int> keys;  // key -> 1-based line of its first use
+  };
+
+  static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+  // `scalar` is the text of a scalar key; nullopt for a key that is an alias
+  // or a collection, which takes no part in the duplicate check.
+  void node(const YAML::Mark& mark, const std::optional<std::string>& scalar, bool collection, bool is_map) {
+    std::string path;
+    if (!stack_.empty()) {
+      Frame& top = stack_.back();
+      if (!top.is_map) {
+        path = top.path + "[" + std::to_string(top.index++) + "]";
+      } else if (top.expect_key) {
+        top.expect_key = false;
+        top.key = scalar && !collection ? quoted_key(*scalar) : "?";
+        path = join(top.path, top.key);
+        if (scalar && !collection) {
+          auto [it, fresh] = top.keys.emplace(*scalar, mark.line + 1);
+          if (!fresh)
+            found.push_back({path, mark, fmt::format("duplicate key {} (first given at line {}): each key may appear "
+                                                     "once in a map",
+                                                     quoted_value(*scalar), it->second)});
+        }
+      } else {
+        top.expect_key = true;
+        path = join(top.path, top.key);
+      }
+    }
+    if (!collection) return;
+    if (static_cast<int>(stack_.size()) >= kMaxConfigNesting) throw TooDeep{mark, path};
+    Frame f;
+    f.is_map = is_map;
+    f.path = std::move(path);
+    stack_.push_back(std::move(f));
+  }
+
+  void pop() {
+    if (!stack_.empty()) stack_.pop_back();
+  }
+
+  // Keys in paths are shown as written when they are plain names.
+  static std::string quoted_key(const std::string& key) {
+    const bool plain = !key.empty() && key.size() <= 60 && std::all_of(key.begin(), key.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    });
+    return plain ? key : quoted_value(key, 40);
+  }
+
+  std::vector<Frame> stack_;
+};
+
 }  // namespace
+
+std::string quoted_value(std::string_view text, std::size_t max_bytes) {
+  std::string out = "'";
+  std::size_t i = 0;
+  for (; i < text.size() && out.size() < max_bytes + 1;) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7F) {
+      out += static_cast<char>(c);
+      ++i;
+    } else if (c == '\n') {
+      out += "\\n";
+      ++i;
+    } else if (c == '\t') {
+      out += "\\t";
+      ++i;
+    } else if (const std::size_t n = c >= 0x80 ? utf8_length(text, i) : 0; n > 0) {
+      out.append(text.substr(i, n));
+      i += n;
+    } else {
+      out += fmt::format("\\x{:02X}", c);
+      ++i;
+    }
+  }
+  if (i < text.size()) out += fmt::format("...' ({} bytes)", text.size());
+  else out += "'";
+  return out;
+}
 
 ConfigError::ConfigError(std::string file, std::vector<ConfigIssue> issues)
     : std::runtime_error(format_issues(file, issues)), file_(std::move(file)), issues_(std::move(issues)) {}
 
 bool Range::contains(double x) const {
+  if (!std::isfinite(x)) return false;
   if (min && (min_exclusive ? !(x > *min) : !(x >= *min))) return false;
   if (max && (max_exclusive ? !(x < *max) : !(x <= *max))) return false;
   return true;
@@ -42,59 +300,144 @@ bool Range::contains(double x) const {
 
 std::string Range::describe() const {
   const std::string u = unit.empty() ? "" : " " + unit;
-  if (min && max) return fmt::format("between {} and {}{}", format_number(*min), format_number(*max), u);
+  if (min && max && !min_exclusive && !max_exclusive)
+    return fmt::format("between {} and {}{}", format_number(*min), format_number(*max), u);
+  if (min && max)
+    return fmt::format("{} {} and {} {}{}", min_exclusive ? ">" : ">=", format_number(*min), max_exclusive ? "<" : "<=",
+                       format_number(*max), u);
   if (min) return fmt::format("{} {}{}", min_exclusive ? ">" : ">=", format_number(*min), u);
   if (max) return fmt::format("{} {}{}", max_exclusive ? "<" : "<=", format_number(*max), u);
   return "a finite number" + u;
 }
 
 ConfigReader::ConfigReader(const std::string& file) : file_(file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw ConfigError(file, {{"", 0, 0, "is a directory, not a mission file"}});
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file, {{"", 0, 0, "cannot open the file"}});
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  if (text.find('\0') != std::string::npos)
-    throw ConfigError(file, {{"", 0, 0, "the file is binary, not YAML text"}});
+  // Read one byte past the limit, so a larger file (or an endless device)
+  // is refused without reading it all.
+  std::string text(kMaxConfigBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw ConfigError(file, {{"", 0, 0, "cannot read the file"}});
+  parse(text);
+}
+
+ConfigReader::ConfigReader(FromText, const std::string& text, const std::string& name) : file_(name) { parse(text); }
+
+void ConfigReader::parse(const std::string& text) {
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(file_, {{"", 0, 0, fmt::format("the file is larger than {} bytes: not a mission file", kMaxConfigBytes)}});
+  if (auto screened = screen_text(text); !screened.empty()) throw ConfigError(file_, std::move(screened));
+
+  StructureCheck check;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (parser.HandleNextDocument(check)) {
+    }
+  } catch (const TooDeep& deep) {
+    throw ConfigError(file_, {{deep.path, deep.mark.line + 1, deep.mark.column + 1,
+                               fmt::format("maps and lists nested more than {} deep", kMaxConfigNesting)}});
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file_, {{"", e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg}});
+  }
+  for (const auto& f : check.found) add(f.path, f.mark.line + 1, f.mark.column + 1, f.message);
+
   try {
     document_ = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file, {{"", e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg}});
+    throw ConfigError(file_, {{"", e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg}});
   }
   if (!document_.IsMap()) {
-    throw ConfigError(file, {{"", 1, 1, document_.IsNull() ? "the file is empty: expected a mission map"
-                                                           : "expected a map of mission sections at the top level"}});
+    add("", 1, 1, document_.IsNull() ? "the file is empty: expected a mission map"
+                                     : "expected a map of mission sections at the top level, got " + node_text(document_));
+    fail_now();
   }
+}
+
+void ConfigReader::fail_now() const {
+  throw_if_errors();
+  throw ConfigError(file_, {{"", 0, 0, "cannot read the file"}});
 }
 
 ConfigMap ConfigReader::root() { return ConfigMap(*this, document_, ""); }
 
 void ConfigReader::add(const std::string& key_path, const YAML::Node& where, const std::string& message) {
-  const YAML::Mark mark = where.Mark();
+  const YAML::Mark mark = where.IsDefined() ? where.Mark() : YAML::Mark::null_mark();
   add(key_path, mark.line >= 0 ? mark.line + 1 : 0, mark.column >= 0 ? mark.column + 1 : 0, message);
 }
 
 void ConfigReader::add(const std::string& key_path, int line, int column, const std::string& message) {
-  issues_.push_back({key_path, line, column, message});
+  paths_with_issues_.insert(key_path);
+  ConfigIssue issue{key_path, line, column, message};
+  for (const auto& i : issues_)
+    if (i.key_path == issue.key_path && i.line == line && i.column == column && i.message == message) return;
+  if (issues_.size() >= kMaxConfigIssues) {
+    ++dropped_;
+    return;
+  }
+  issues_.push_back(std::move(issue));
+}
+
+void ConfigReader::warn(const std::string& key_path, const YAML::Node& where, const std::string& message) {
+  std::string at = file_;
+  if (where.IsDefined() && where.Mark().line >= 0) at += fmt::format(":{}:{}", where.Mark().line + 1, where.Mark().column + 1);
+  warnings.push_back(fmt::format("{}: {}: {}", at, key_path.empty() ? "(document)" : key_path, message));
+}
+
+bool ConfigReader::has_issue_at(const std::string& key_path) const {
+  // An issue at the path itself or anywhere below it (a.b, a[0]).
+  for (auto it = paths_with_issues_.lower_bound(key_path); it != paths_with_issues_.end(); ++it) {
+    if (it->compare(0, key_path.size(), key_path) != 0) break;
+    if (it->size() == key_path.size() || (*it)[key_path.size()] == '.' || (*it)[key_path.size()] == '[') return true;
+  }
+  return false;
 }
 
 void ConfigReader::throw_if_errors() const {
-  if (!issues_.empty()) throw ConfigError(file_, issues_);
+  if (issues_.empty() && dropped_ == 0) return;
+  // In file order, so the list reads top to bottom; issues without a line
+  // (whole-model checks) come last.
+  std::vector<ConfigIssue> sorted = issues_;
+  std::stable_sort(sorted.begin(), sorted.end(), [](const ConfigIssue& a, const ConfigIssue& b) {
+    const auto key = [](const ConfigIssue& i) { return std::pair(i.line > 0 ? i.line : 1 << 30, i.column); };
+    return key(a) < key(b);
+  });
+  if (dropped_ > 0) sorted.push_back({"", 0, 0, fmt::format("... and {} more errors", dropped_)});
+  throw ConfigError(file_, std::move(sorted));
 }
 
 ConfigMap::ConfigMap(ConfigReader& reader, YAML::Node node, std::string path)
     : reader_(reader), node_(std::move(node)), path_(std::move(path)) {}
 
-bool ConfigMap::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull(); }
+YAML::Node ConfigMap::child(const std::string& key) const {
+  const YAML::Node& n = node_;
+  return n[key];
+}
+
+bool ConfigMap::has(const std::string& key) const {
+  if (!node_.IsMap()) return false;
+  const YAML::Node n = child(key);
+  return n.IsDefined() && !n.IsNull();
+}
+
+bool ConfigMap::valid(const std::string& key) const { return !reader_.has_issue_at(key.empty() ? path_ : child_path(key)); }
 
 std::string ConfigMap::child_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 void ConfigMap::error(const std::string& key, const std::string& message) {
-  if (!key.empty() && node_.IsMap() && node_[key].IsDefined()) {
-    reader_.add(child_path(key), node_[key], message);
+  if (!key.empty() && node_.IsMap() && child(key).IsDefined()) {
+    reader_.add(child_path(key), child(key), message);
   } else {
     reader_.add(key.empty() ? path_ : child_path(key), node_, message);
   }
+}
+
+void ConfigMap::warning(const std::string& key, const std::string& message) {
+  if (!key.empty() && node_.IsMap() && child(key).IsDefined()) reader_.warn(child_path(key), child(key), message);
+  else reader_.warn(key.empty() ? path_ : child_path(key), node_, message);
 }
 
 double ConfigMap::number(const std::string& key, const Range& range, std::optional<double> fallback) {
@@ -109,23 +452,20 @@ double ConfigMap::number(const std::string& key, const Range& range, std::option
 
 std::optional<double> ConfigMap::optional_number(const std::string& key, const Range& range) {
   if (!has(key)) return std::nullopt;
-  const YAML::Node n = node_[key];
+  const YAML::Node n = child(key);
   double x = 0.0;
-  bool ok = n.IsScalar();
-  if (ok) {
-    try {
-      x = n.as<double>();
-    } catch (const YAML::Exception&) {
-      ok = false;
-    }
-  }
-  if (!ok) {
-    error(key, "expected a number (" + range.describe() + "), got " + node_text(n));
-    return std::nullopt;
-  }
-  if (!std::isfinite(x)) {
-    error(key, "expected a finite number, got " + node_text(n));
-    return std::nullopt;
+  const Parsed p = n.IsScalar() ? parse_number(n.Scalar(), x) : Parsed::not_a_number;
+  switch (p) {
+    case Parsed::not_a_number:
+      error(key, "expected a number (" + range.describe() + "), got " + node_text(n));
+      return std::nullopt;
+    case Parsed::not_finite:
+      error(key, "expected a finite number (" + range.describe() + "), got " + node_text(n));
+      return std::nullopt;
+    case Parsed::overflow:
+      error(key, "value " + node_text(n) + " is beyond the range of a double: must be " + range.describe());
+      return std::nullopt;
+    case Parsed::ok: break;
   }
   if (!range.contains(x)) {
     error(key, "value " + format_number(x) + " is out of range: must be " + range.describe());
@@ -140,17 +480,9 @@ int ConfigMap::integer(const std::string& key, int min, int max, std::optional<i
     error(key, fmt::format("missing required key (an integer between {} and {})", min, max));
     return min;
   }
-  const YAML::Node n = node_[key];
+  const YAML::Node n = child(key);
   long long v = 0;
-  bool ok = n.IsScalar();
-  if (ok) {
-    try {
-      v = n.as<long long>();
-    } catch (const YAML::Exception&) {
-      ok = false;
-    }
-  }
-  if (!ok || v < min || v > max) {
+  if (!n.IsScalar() || !parse_integer(n.Scalar(), v) || v < min || v > max) {
     error(key, fmt::format("expected an integer between {} and {}, got {}", min, max, node_text(n)));
     return fallback.value_or(min);
   }
@@ -163,7 +495,7 @@ bool ConfigMap::boolean(const std::string& key, std::optional<bool> fallback) {
     error(key, "missing required key (true or false)");
     return false;
   }
-  const YAML::Node n = node_[key];
+  const YAML::Node n = child(key);
   try {
     if (n.IsScalar()) return n.as<bool>();
   } catch (const YAML::Exception&) {
@@ -172,17 +504,39 @@ bool ConfigMap::boolean(const std::string& key, std::optional<bool> fallback) {
   return fallback.value_or(false);
 }
 
+bool ConfigMap::text_ok(const std::string& path, const YAML::Node& n, const std::string& what) {
+  // Quoted YAML scalars may spell any byte with escapes ("\x00", "\uD800"),
+  // so the screened file text does not make a value printable by itself.
+  const std::string& s = n.Scalar();
+  std::string problem;
+  if (s.size() > kMaxTextLength) {
+    problem = fmt::format("is {} bytes long; at most {} are allowed", s.size(), kMaxTextLength);
+  } else {
+    for (std::size_t i = 0; i < s.size() && problem.empty();) {
+      const unsigned char c = static_cast<unsigned char>(s[i]);
+      if (c < 0x20 || c == 0x7F) problem = "holds a control character or line break";
+      const std::size_t len = c >= 0x80 ? utf8_length(s, i) : 1;
+      if (len == 0) problem = "is not valid UTF-8";
+      i += std::max<std::size_t>(len, 1);
+    }
+  }
+  if (problem.empty()) return true;
+  reader_.add(path, n, fmt::format("{} {} {}: expected one line of text", what, quoted_value(s), problem));
+  return false;
+}
+
 std::string ConfigMap::string(const std::string& key, std::optional<std::string> fallback) {
   if (!has(key)) {
     if (fallback) return *fallback;
     error(key, "missing required key (a string)");
     return {};
   }
-  const YAML::Node n = node_[key];
+  const YAML::Node n = child(key);
   if (!n.IsScalar()) {
     error(key, "expected a string, got " + node_text(n));
     return fallback.value_or("");
   }
+  if (!text_ok(child_path(key), n, "the value")) return fallback.value_or("");
   return n.Scalar();
 }
 
@@ -195,7 +549,7 @@ std::string ConfigMap::choice(const std::string& key, const std::vector<std::str
     error(key, "missing required key (one of: " + list + ")");
     return allowed.front();
   }
-  const YAML::Node n = node_[key];
+  const YAML::Node n = child(key);
   if (n.IsScalar() && std::find(allowed.begin(), allowed.end(), n.Scalar()) != allowed.end()) return n.Scalar();
   error(key, "expected one of: " + list + "; got " + node_text(n));
   return fallback.value_or(allowed.front());
@@ -207,18 +561,22 @@ std::vector<std::string> ConfigMap::string_list(const std::string& key, bool req
     if (required) error(key, "missing required key (a list of names)");
     return out;
   }
-  const YAML::Node n = node_[key];
-  if (n.IsScalar()) return {n.Scalar()};
+  const YAML::Node n = child(key);
+  if (n.IsScalar()) {
+    if (!text_ok(child_path(key), n, "the name")) return out;
+    return {n.Scalar()};
+  }
   if (!n.IsSequence()) {
     error(key, "expected a list of names, got " + node_text(n));
     return out;
   }
   for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string p = child_path(key) + "[" + std::to_string(i) + "]";
     if (!n[i].IsScalar()) {
-      reader_.add(child_path(key) + "[" + std::to_string(i) + "]", n[i], "expected a name, got " + node_text(n[i]));
+      reader_.add(p, n[i], "expected a name, got " + node_text(n[i]));
       continue;
     }
-    out.push_back(n[i].Scalar());
+    if (text_ok(p, n[i], "the name")) out.push_back(n[i].Scalar());
   }
   return out;
 }
@@ -228,7 +586,7 @@ std::optional<ConfigMap> ConfigMap::map(const std::string& key, bool required) {
     if (required) error(key, "missing required section");
     return std::nullopt;
   }
-  const YAML::Node n = node_[key];
+  const YAML::Node n = child(key);
   if (!n.IsMap()) {
     error(key, "expected a map, got " + node_text(n));
     return std::nullopt;
@@ -242,7 +600,7 @@ std::vector<ConfigMap> ConfigMap::list_of_maps(const std::string& key, bool requ
     if (required) error(key, "missing required list");
     return out;
   }
-  const YAML::Node n = node_[key];
+  const YAML::Node n = child(key);
   if (!n.IsSequence() || n.size() == 0) {
     error(key, "expected a non-empty list, got " + node_text(n));
     return out;
@@ -260,12 +618,17 @@ std::vector<ConfigMap> ConfigMap::list_of_maps(const std::string& key, bool requ
 
 void ConfigMap::only_keys(const std::vector<std::string>& allowed) {
   if (!node_.IsMap()) return;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+    if (!it->first.IsScalar()) {
+      reader_.add(child_path("?"), it->first, "a key must be a name, got " + node_text(it->first));
+      continue;
+    }
+    const std::string& key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      reader_.add(child_path(key), it->first, "unknown key (allowed here: " + list + ")");
+      const bool plain = key.size() <= 60 && quoted_value(key) == "'" + key + "'";
+      reader_.add(child_path(plain ? key : quoted_value(key, 40)), it->first, "unknown key (allowed here: " + list + ")");
     }
   }
 }

@@ -2,11 +2,20 @@
 // Typed, located access to a YAML document: every value read names its key
 // path, every problem is collected with its line and column, and all of a
 // file's problems are reported together as one ConfigError.
+//
+// The text is screened before yaml-cpp sees it (size, encoding, control
+// characters, tabs in the indentation), then walked once as a stream of
+// parser events to find what yaml-cpp 0.7 accepts silently or handles badly:
+// duplicate keys (it keeps both and lookups see only one), extra documents
+// (YAML::Load drops them) and deep nesting (its parser recurses per level).
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ascentopt::problems {
@@ -14,7 +23,7 @@ namespace ascentopt::problems {
 struct ConfigIssue {
   std::string key_path;
   int line = 0;    // 1-based; 0 when unknown
-  int column = 0;  // 1-based
+  int column = 0;  // 1-based, in bytes
   std::string message;
 };
 
@@ -29,6 +38,17 @@ class ConfigError : public std::runtime_error {
   std::vector<ConfigIssue> issues_;
 };
 
+// Limits on what a hand-written mission file may be; anything beyond them is
+// rejected with a message before it can cost memory or stack.
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;  // 1 MiB
+inline constexpr int kMaxConfigNesting = 64;    // maps and lists inside each other
+inline constexpr std::size_t kMaxConfigIssues = 100;  // reported; the rest are counted
+inline constexpr std::size_t kMaxTextLength = 200;    // a name or other text value, bytes
+
+// A value quoted for a message: control characters and bytes that are not
+// UTF-8 escaped, long values cut, so a message is always one clean line.
+std::string quoted_value(std::string_view text, std::size_t max_bytes = 60);
+
 // Allowed range of a number, with the unit for the message.
 struct Range {
   std::optional<double> min, max;
@@ -37,6 +57,8 @@ struct Range {
 
   static Range positive(std::string unit = {}) { return {0.0, std::nullopt, true, false, std::move(unit)}; }
   static Range non_negative(std::string unit = {}) { return {0.0, std::nullopt, false, false, std::move(unit)}; }
+  // (0, hi]: a physical quantity with a generous upper sanity bound.
+  static Range positive_up_to(double hi, std::string unit = {}) { return {0.0, hi, true, false, std::move(unit)}; }
   static Range closed(double lo, double hi, std::string unit = {}) { return {lo, hi, false, false, std::move(unit)}; }
   static Range any(std::string unit = {}) { return {std::nullopt, std::nullopt, false, false, std::move(unit)}; }
   bool contains(double x) const;
@@ -53,12 +75,17 @@ class ConfigMap {
   std::string child_path(const std::string& key) const;
   YAML::Node node() const { return node_; }
   const std::string& path() const { return path_; }
+  // False once an error was recorded for the key (or anything below it):
+  // cross-field checks skip values that are already wrong, so one mistake
+  // gives one message instead of a cascade.
+  bool valid(const std::string& key) const;
 
   // Reads a number; a missing key uses the default, or is an error without one.
   double number(const std::string& key, const Range& range, std::optional<double> fallback = std::nullopt);
   std::optional<double> optional_number(const std::string& key, const Range& range);
   int integer(const std::string& key, int min, int max, std::optional<int> fallback = std::nullopt);
   bool boolean(const std::string& key, std::optional<bool> fallback = std::nullopt);
+  // One line of text: no control characters, valid UTF-8, at most kMaxTextLength bytes.
   std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt);
   std::string choice(const std::string& key, const std::vector<std::string>& allowed,
                      std::optional<std::string> fallback = std::nullopt);
@@ -70,8 +97,14 @@ class ConfigMap {
   void only_keys(const std::vector<std::string>& allowed);
   // An error attached to one key of this map (or to the map itself when key is empty).
   void error(const std::string& key, const std::string& message);
+  // A warning with the key path and line, for things the thesis only warns about.
+  void warning(const std::string& key, const std::string& message);
 
  private:
+  // Read-only lookup: a non-const YAML::Node::operator[] would insert the key.
+  YAML::Node child(const std::string& key) const;
+  bool text_ok(const std::string& path, const YAML::Node& n, const std::string& what);
+
   ConfigReader& reader_;
   YAML::Node node_;
   std::string path_;
@@ -79,19 +112,33 @@ class ConfigMap {
 
 class ConfigReader {
  public:
-  // Parses the file; syntax errors are reported as ConfigError at once.
+  // Reads and parses the file; problems that leave no document to read
+  // (unreadable, not text, syntax errors, too deep) throw ConfigError at once,
+  // others (duplicate keys, extra documents) are collected with the rest.
   explicit ConfigReader(const std::string& file);
+  struct FromText {};
+  // The same for text already in memory; `name` stands for the file in messages.
+  ConfigReader(FromText, const std::string& text, const std::string& name);
+
   ConfigMap root();
   void add(const std::string& key_path, const YAML::Node& where, const std::string& message);
   void add(const std::string& key_path, int line, int column, const std::string& message);
-  bool has_errors() const { return !issues_.empty(); }
+  void warn(const std::string& key_path, const YAML::Node& where, const std::string& message);
+  bool has_errors() const { return !issues_.empty() || dropped_ > 0; }
+  bool has_issue_at(const std::string& key_path) const;
   void throw_if_errors() const;
+  const std::string& file() const { return file_; }
   std::vector<std::string> warnings;
 
  private:
+  void parse(const std::string& text);
+  [[noreturn]] void fail_now() const;
+
   std::string file_;
   YAML::Node document_;
   std::vector<ConfigIssue> issues_;
+  std::size_t dropped_ = 0;               // issues beyond kMaxConfigIssues
+  std::set<std::string> paths_with_issues_;
 };
 
 }  // namespace ascentopt::problems

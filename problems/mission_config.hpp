@@ -1,7 +1,8 @@
 #pragma once
 // Mission YAML -> validated core::Mission. Every key carries its unit in its
 // name when the unit is not SI base (launch_angle_deg, isp_s); docs/config.md
-// lists them all. Problems are reported together as a ConfigError.
+// lists them all. Problems are reported together as a ConfigError; nothing
+// else escapes for any input (fuzz/config_fuzzer.cpp checks that).
 #include <string>
 #include <vector>
 
@@ -12,9 +13,14 @@ namespace ascentopt::problems {
 
 struct LoadedMission {
   core::Mission mission;
-  std::vector<std::string> warnings;  // e.g. the thesis's "orbital altitude lies within the atmosphere"
+  // "file:line:column: key.path: message", e.g. the thesis's "orbital
+  // altitude lies within the atmosphere".
+  std::vector<std::string> warnings;
 };
 
 LoadedMission load_mission(const std::string& path);
+// The same for text in memory (tests, the fuzzer); `name` stands for the
+// file in messages.
+LoadedMission load_mission_from_string(const std::string& text, const std::string& name = "<string>");
 
 }  // namespace ascentopt::problems

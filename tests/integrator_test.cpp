@@ -8,10 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/dynamics.hpp"
@@ -314,6 +317,45 @@ TEST(IntegratorEvents, EarliestOfSeveralEventsInOneStepWins) {
   }
 }
 
+// The state returned at an event must lie on the far side of the crossing
+// (g >= 0 for a rising event): the bracket's right end b satisfies this by
+// construction, and a caller that restarts from the returned state with the
+// same event active (a new phase keeping e.g. an altitude event) must not
+// see it fire again at once. Missions run for hundreds of seconds, so the
+// crossings here are at t ~ 1000 s (y' = 0.5, level in (0.1, 0.9)); the sign
+// check is exact, and the restart must run to its t_end.
+TEST(IntegratorEvents, ReturnedStateLiesPastTheCrossingSoARestartDoesNotRefire) {
+  const RightHandSide ramp = [](double, const StateVector& y, StateVector& dy) {
+    dy = StateVector::Constant(y.size(), 0.5);
+  };
+  for (const auto& c : both_modes()) {
+    SCOPED_TRACE(c.name);
+    Integrator integ(c.options);
+    int before_crossing = 0, refired = 0;
+    double worst = 0.0;
+    for (int i = 0; i < 200; ++i) {
+      const double t0 = 1000.0 + 0.37 * i;
+      const double level = 0.1 + 0.8 * ((i * 7919) % 1000) / 1000.0;
+      const std::vector<EventFunction> events{{1, +1, [level](double, const StateVector& y) { return y[0] - level; }}};
+      IntegrationStats stats;
+      const auto out = integ.integrate(ramp, t0, vec({0.0}), t0 + 5.0, events, nullptr, stats);
+      ASSERT_EQ(out.event_id, 1);
+      ASSERT_NEAR(out.t, t0 + 2.0 * level, 1e-8);
+      const double g = out.y[0] - level;
+      if (g < 0.0) {
+        ++before_crossing;
+        worst = std::min(worst, g);
+      }
+      const auto again = integ.integrate(ramp, out.t, out.y, out.t + 1.0, events, nullptr, stats);
+      if (again.event_id != -1) ++refired;
+    }
+    std::printf("  [event side] %s: %d/200 returned states before the crossing (worst g %.2e), %d re-fired\n",
+                c.name, before_crossing, worst, refired);
+    EXPECT_EQ(before_crossing, 0);
+    EXPECT_EQ(refired, 0);
+  }
+}
+
 // ------------------------------------------------- observer and stats --
 
 // The observer sees every accepted step once, in order, contiguous
@@ -455,7 +497,7 @@ TEST(HermiteInterpolate, ExactForCubics) {
 // adaptive integrator: the specific energy V^2/2 - mu/r and angular momentum
 // r V cos(gamma) of the Kepler orbit are invariants of the exact flow; at
 // rtol 1e-12 with atol scaled per component they must hold to 1e-9 relative
-// over a full orbit (~5500 s). The apoapsis (gamma falling through 0) must be
+// over a full orbit (~5800 s). The apoapsis (gamma falling through 0) must be
 // reached at the Kepler radius a (1 + e) (rel 1e-9) and at the Kepler time
 // from the mean anomaly (within 1e-5 s: at the allowed 1e-9 energy error
 // the period shifts by 1.5e-9 of ~5800 s, i.e. ~9e-6 s).
@@ -525,8 +567,12 @@ TEST(AdaptiveIntegrator, BallisticCoastConservesKeplerInvariants) {
 // (ModelDomainError: step underflow or non-finite rhs) rather than step past
 // the singularity. A fixed-step run that produces a non-finite state (y' = y^2
 // from y = 1, blow-up at t = 1) must also throw.
+// The rhs counts its calls and gives up after 1e6 with a different exception
+// type, so an integrator that loops instead of refusing fails, not hangs.
 TEST(IntegratorErrors, SingularRightHandSideThrowsModelDomainError) {
-  const RightHandSide singular = [](double t, const StateVector&, StateVector& dy) {
+  long calls = 0;
+  const RightHandSide singular = [&calls](double t, const StateVector&, StateVector& dy) {
+    if (++calls > 1000000) throw std::runtime_error("integrator did not give up");
     dy.resize(1);
     dy[0] = 1.0 / (1.0 - t);
   };

@@ -1,0 +1,42 @@
+#pragma once
+// Ipopt behind an adapter: the Nlp in, a result out (status in words,
+// iterations, objective, maximum constraint violation, and the wall time
+// split into solver and function-evaluation time).
+#include <Eigen/Core>
+#include <map>
+#include <string>
+
+#include "optim/nlp.hpp"
+
+namespace ascentopt::optim {
+
+struct IpoptOptions {
+  double tolerance = 1e-8;
+  double constraint_tolerance = 1e-8;
+  int max_iterations = 3000;
+  bool exact_hessian = true;       // false: L-BFGS
+  int print_level = 0;
+  std::map<std::string, std::string> string_options;
+  std::map<std::string, double> numeric_options;
+  std::map<std::string, int> integer_options;
+};
+
+struct SolveResult {
+  bool success = false;          // Ipopt converged (to the tolerance or acceptably)
+  std::string status;            // "success" or Ipopt's status in words
+  int iterations = 0;
+  double objective = 0.0;        // of the Nlp (minimised form)
+  double max_violation = 0.0;    // largest bound or constraint violation, unscaled
+  double wall_seconds = 0.0;
+  double eval_seconds = 0.0;
+  Eigen::VectorXd x;             // the last iterate (the solution on success)
+  Eigen::VectorXd multipliers;   // constraint multipliers
+};
+
+SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options);
+
+// Set to request that a running solve stops at its next iteration (SIGINT).
+void request_solver_stop();
+void clear_solver_stop();
+
+}  // namespace ascentopt::optim

@@ -1,0 +1,149 @@
+#pragma once
+// Second-order forward-mode automatic differentiation: a Jet carries a value,
+// its gradient and its Hessian with respect to N independent inputs. One
+// evaluation of a templated model with Jet<N> inputs gives exact first and
+// second derivatives of every output (the node blocks of the collocation NLP
+// are small, N <= ~10, so the O(N^2) cost per operation is cheap).
+#include <Eigen/Core>
+#include <cmath>
+
+#include "core/scalar.hpp"
+
+namespace ascentopt::optim {
+
+template <int N>
+struct Jet {
+  using Vec = Eigen::Matrix<double, N, 1>;
+  using Mat = Eigen::Matrix<double, N, N>;
+  double v = 0.0;
+  Vec g = Vec::Zero();
+  Mat h = Mat::Zero();
+
+  Jet() = default;
+  Jet(double value) : v(value) {}  // NOLINT: constants promote implicitly, as doubles do
+  static Jet variable(double value, int index) {
+    Jet j(value);
+    j.g[index] = 1.0;
+    return j;
+  }
+
+  Jet& operator+=(const Jet& o) { v += o.v; g += o.g; h += o.h; return *this; }
+  Jet& operator-=(const Jet& o) { v -= o.v; g -= o.g; h -= o.h; return *this; }
+  Jet& operator*=(const Jet& o) { *this = *this * o; return *this; }
+  Jet& operator/=(const Jet& o) { *this = *this / o; return *this; }
+  Jet operator-() const {
+    Jet r;
+    r.v = -v;
+    r.g = -g;
+    r.h = -h;
+    return r;
+  }
+
+  friend Jet operator+(Jet a, const Jet& b) { return a += b; }
+  friend Jet operator-(Jet a, const Jet& b) { return a -= b; }
+  friend Jet operator+(Jet a, double b) { a.v += b; return a; }
+  friend Jet operator+(double b, Jet a) { a.v += b; return a; }
+  friend Jet operator-(Jet a, double b) { a.v -= b; return a; }
+  friend Jet operator-(double b, const Jet& a) { Jet r = -a; r.v += b; return r; }
+  friend Jet operator*(const Jet& a, const Jet& b) {
+    Jet r;
+    r.v = a.v * b.v;
+    r.g = a.g * b.v + b.g * a.v;
+    r.h = a.h * b.v + b.h * a.v + a.g * b.g.transpose() + b.g * a.g.transpose();
+    return r;
+  }
+  friend Jet operator*(Jet a, double b) { a.v *= b; a.g *= b; a.h *= b; return a; }
+  friend Jet operator*(double b, Jet a) { return a * b; }
+  friend Jet operator/(const Jet& a, const Jet& b) { return a * reciprocal(b); }
+  friend Jet operator/(Jet a, double b) { return a * (1.0 / b); }
+  friend Jet operator/(double a, const Jet& b) { return reciprocal(b) * a; }
+
+  // f(x) with f' and f'' at x: the chain rule to second order.
+  static Jet chain(const Jet& x, double f, double df, double d2f) {
+    Jet r;
+    r.v = f;
+    r.g = df * x.g;
+    r.h = df * x.h + d2f * (x.g * x.g.transpose());
+    return r;
+  }
+  friend Jet reciprocal(const Jet& x) {
+    const double inv = 1.0 / x.v;
+    return chain(x, inv, -inv * inv, 2.0 * inv * inv * inv);
+  }
+
+  friend bool operator<(const Jet& a, const Jet& b) { return a.v < b.v; }
+  friend bool operator>(const Jet& a, const Jet& b) { return a.v > b.v; }
+};
+
+template <int N>
+Jet<N> sqrt(const Jet<N>& x) {
+  const double s = std::sqrt(x.v);
+  return Jet<N>::chain(x, s, 0.5 / s, -0.25 / (s * x.v));
+}
+template <int N>
+Jet<N> exp(const Jet<N>& x) {
+  const double e = std::exp(x.v);
+  return Jet<N>::chain(x, e, e, e);
+}
+template <int N>
+Jet<N> log(const Jet<N>& x) {
+  return Jet<N>::chain(x, std::log(x.v), 1.0 / x.v, -1.0 / (x.v * x.v));
+}
+template <int N>
+Jet<N> pow(const Jet<N>& x, double p) {
+  const double f = std::pow(x.v, p);
+  return Jet<N>::chain(x, f, p * std::pow(x.v, p - 1.0), p * (p - 1.0) * std::pow(x.v, p - 2.0));
+}
+template <int N>
+Jet<N> pow(const Jet<N>& x, const Jet<N>& p) {
+  return exp(p * log(x));
+}
+template <int N>
+Jet<N> sin(const Jet<N>& x) {
+  const double s = std::sin(x.v), c = std::cos(x.v);
+  return Jet<N>::chain(x, s, c, -s);
+}
+template <int N>
+Jet<N> cos(const Jet<N>& x) {
+  const double s = std::sin(x.v), c = std::cos(x.v);
+  return Jet<N>::chain(x, c, -s, -c);
+}
+template <int N>
+Jet<N> tan(const Jet<N>& x) {
+  const double t = std::tan(x.v), sec2 = 1.0 + t * t;
+  return Jet<N>::chain(x, t, sec2, 2.0 * t * sec2);
+}
+template <int N>
+Jet<N> atan(const Jet<N>& x) {
+  const double d = 1.0 / (1.0 + x.v * x.v);
+  return Jet<N>::chain(x, std::atan(x.v), d, -2.0 * x.v * d * d);
+}
+template <int N>
+Jet<N> asin(const Jet<N>& x) {
+  const double d = 1.0 / std::sqrt(1.0 - x.v * x.v);
+  return Jet<N>::chain(x, std::asin(x.v), d, x.v * d * d * d);
+}
+template <int N>
+Jet<N> acos(const Jet<N>& x) {
+  const double d = 1.0 / std::sqrt(1.0 - x.v * x.v);
+  return Jet<N>::chain(x, std::acos(x.v), -d, -x.v * d * d * d);
+}
+template <int N>
+Jet<N> abs(const Jet<N>& x) {
+  return x.v < 0.0 ? -x : x;
+}
+template <int N>
+Jet<N> atan2(const Jet<N>& y, const Jet<N>& x) {
+  // atan(y/x) with the quadrant of the values.
+  Jet<N> r = atan(y / x);
+  if (x.v < 0.0) r.v += (y.v >= 0.0 ? core::kPi : -core::kPi);
+  return r;
+}
+
+// Found by argument-dependent lookup from the templated models' branches.
+template <int N>
+inline double value_of(const Jet<N>& x) {
+  return x.v;
+}
+
+}  // namespace ascentopt::optim
