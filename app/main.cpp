@@ -10,6 +10,7 @@
 #include "app/powerlimited_command.hpp"
 #include "core/errors.hpp"
 #include "core/simulate.hpp"
+#include "problems/ascent_ocp.hpp"
 #include "problems/mission_config.hpp"
 #include "problems/outputs.hpp"
 #include "problems/report.hpp"
@@ -64,6 +65,50 @@ int run_simulate(const std::string& config, const std::string& out_dir) {
   return result.reached_orbit ? 0 : 1;
 }
 
+int run_optimize(const std::string& config, const std::string& out_dir) {
+  const problems::LoadedMission loaded = problems::load_mission(config);
+  const problems::OptimizeSettings settings = problems::load_optimize_settings(config);
+  const problems::OptimizeResult r = problems::optimize_ascent(loaded.mission, settings);
+  fmt::print("mission: {}\n", loaded.mission.name);
+  fmt::print("solver: {} after {} iterations, {} mesh iterations (intervals per phase:", r.solver.status, r.solver.iterations,
+             r.mesh_iterations);
+  for (int k : r.intervals) fmt::print(" {}", k);
+  fmt::print("), max violation {:.2e}, wall {:.3f} s (evaluations {:.3f} s), max defect error {:.2e}\n",
+             r.solver.max_violation, r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
+  fmt::print("final mass in orbit: optimal {:.2f} kg, hand-tuned {:.2f} kg ({:+.2f} kg)\n", r.final_mass,
+             r.hand_tuned_final_mass, r.final_mass - r.hand_tuned_final_mass);
+  double t = 0.0;
+  for (std::size_t p = 0; p < r.trajectory.size(); ++p) {
+    t += r.trajectory[p].duration;
+    fmt::print("  phase {:<34} duration {:8.2f} s, ends at {:8.2f} s\n", r.phase_names[p], r.trajectory[p].duration, t);
+  }
+  fmt::print("lambda at the optimum: P {:.4f} (KE {:.4f}, PE {:.4f}, LOSS {:.4f}), UP {:.4f}, D {:.4f}, PL {:.4f}\n",
+             r.lambda.P, r.lambda.P_KE, r.lambda.P_PE, r.lambda.P_LOSS, r.lambda.UP, r.lambda.D, r.lambda.PL);
+  fmt::print("re-simulation with the exact models: altitude error {:.1f} m, speed error {:.3f} m/s, final mass {:+.2f} kg\n",
+             r.resim_altitude_error, r.resim_speed_error, r.resim_mass_difference);
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    nlohmann::json j = problems::summary_json(loaded.mission, r.resimulation);
+    j["final_mass_kg"] = r.final_mass;
+    j["objective"] = r.final_mass;
+    j["hand_tuned_final_mass_kg"] = r.hand_tuned_final_mass;
+    j["lambda_optimal_nlp"] = {{"P", r.lambda.P}, {"P_KE", r.lambda.P_KE}, {"P_PE", r.lambda.P_PE},
+                               {"P_LOSS", r.lambda.P_LOSS}, {"UP", r.lambda.UP}, {"D", r.lambda.D}, {"PL", r.lambda.PL}};
+    int nodes = 0;
+    for (int k : r.intervals) nodes += k;
+    j["solver"] = {{"status", r.solver.status}, {"iterations", r.solver.iterations}, {"wall_s", r.solver.wall_seconds},
+                   {"eval_s", r.solver.eval_seconds}, {"max_violation", r.solver.max_violation},
+                   {"mesh_iterations", r.mesh_iterations}, {"nodes", nodes}, {"max_defect_error", r.max_defect_error}};
+    j["resimulation"] = {{"altitude_error_m", r.resim_altitude_error}, {"speed_error_m_s", r.resim_speed_error},
+                         {"final_mass_difference_kg", r.resim_mass_difference}};
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(r.resimulation));
+    problems::write_file_atomically(out_dir + "/summary.json", j.dump(2) + "\n");
+    fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+    for (const auto& png : problems::plot_mission_report(out_dir, r.resimulation)) fmt::print("plot: {}\n", png);
+  }
+  return r.solver.success ? 0 : 1;
+}
+
 int run_limits(double h_prop, double altitude, double speed, double g0, const std::string& out_dir) {
   const problems::LimitsTable t = problems::ssto_limits_table(h_prop, altitude, speed, g0, 200);
   fmt::print("smallest thermodynamically possible propellant fraction (eqs 28-30, lambda_P,LOSS = 0): {:.4f}\n",
@@ -99,6 +144,11 @@ int main(int argc, char** argv) {
   limits->add_option("--g0", limit_g0, "Gravity, m/s^2 (thesis 9.81)")->check(CLI::PositiveNumber);
   limits->add_option("--out", limits_out, "Directory for lambda_breakdown.csv and limits.png");
 
+  std::string opt_config, opt_out;
+  auto* optimize = app.add_subcommand("optimize", "Optimal ascent with Ipopt (multi-phase direct collocation)");
+  optimize->add_option("config", opt_config, "Mission YAML file (its optimize: section)")->required();
+  optimize->add_option("--out", opt_out, "Directory for summary.json and trajectory.csv");
+
   app::PowerLimitedCommand powerlimited;
   app::register_powerlimited(app, powerlimited);
 
@@ -111,6 +161,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*simulate) return run_simulate(config, out_dir);
+    if (*optimize) return run_optimize(opt_config, opt_out);
     if (*limits) return run_limits(h_prop, limit_altitude, limit_speed, limit_g0, limits_out);
     if (*powerlimited.subcommand) return powerlimited.run();
   } catch (const problems::ConfigError& e) {

@@ -94,3 +94,9 @@ simulation:
   relative_tolerance: 1.0e-10
   max_time_s: 10000.0             # deck: total time
   output_interval_s: 1.0
+
+optimize:
+  transcription: hermite_simpson
+  intervals_per_phase: 20
+  max_thrust_angle_deg: 30
+  mesh_iterations: 1

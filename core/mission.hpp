@@ -1,7 +1,9 @@
 #pragma once
 // Everything a forward simulation needs: the vehicle, the models, the launch
 // and target, and the hand-tuned guidance constants of the thesis.
+#include <algorithm>
 #include <optional>
+#include <vector>
 #include <string>
 
 #include "core/aero.hpp"
@@ -61,6 +63,31 @@ struct SimulationSettings {
   double output_interval = 1.0;   // s between trajectory rows
 };
 
+// Open-loop controls replacing the hand-tuned guidance (an optimiser's
+// solution flown through the exact models): thrust and wing angles
+// interpolated linearly in time, each vehicle phase ending at its scheduled
+// duration, and the circularisation impulse at end_time.
+struct ControlSchedule {
+  std::vector<double> time, thrust_angle, wing_angle;  // rad
+  std::vector<double> phase_durations;                 // one per vehicle phase
+  double end_time = 0.0;
+  double launch_angle = 0.0;                           // rad, replaces the guidance's
+
+  double thrust_angle_at(double t) const { return interpolate(thrust_angle, t); }
+  double wing_angle_at(double t) const { return interpolate(wing_angle, t); }
+
+ private:
+  double interpolate(const std::vector<double>& v, double t) const {
+    if (time.empty()) return 0.0;
+    if (t <= time.front()) return v.front();
+    if (t >= time.back()) return v.back();
+    const auto it = std::upper_bound(time.begin(), time.end(), t);
+    const std::size_t i = static_cast<std::size_t>(it - time.begin());
+    const double w = (t - time[i - 1]) / (time[i] - time[i - 1]);
+    return v[i - 1] + w * (v[i] - v[i - 1]);
+  }
+};
+
 struct Mission {
   std::string name;
   Vehicle vehicle;
@@ -69,6 +96,7 @@ struct Mission {
   Target target;
   Guidance guidance;
   SimulationSettings simulation;
+  std::optional<ControlSchedule> schedule;
 };
 
 }  // namespace ascentopt::core

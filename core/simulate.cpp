@@ -218,13 +218,18 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
     }
   }
   const double body_factor = d.air_breathing ? vehicle_.airbreather_body_factor : 1.0;
-  d.wing_angle = y[kWing];
+  const ControlSchedule* schedule = mission_.schedule ? &*mission_.schedule : nullptr;
+  d.wing_angle = schedule ? schedule->wing_angle_at(t) : y[kWing];
   const auto aero = aero_forces(atm, speed, d.wing_angle, vehicle_.geometry, body_factor, models_.aero);
   d.lift = aero.lift;
   d.drag = aero.drag;
   d.dynamic_pressure = aero.dynamic_pressure;
   d.shock_detached = aero.shock_detached;
-  d.wing_rate = mode.cut_off ? 0.0 : wing_command_rate(t, y, mode, atm, speed, mass * d.gravity, body_factor);
+  d.wing_rate = (mode.cut_off || schedule) ? 0.0 : wing_command_rate(t, y, mode, atm, speed, mass * d.gravity, body_factor);
+  if (schedule) {
+    if (d.thrust > 0.0) d.thrust_angle = schedule->thrust_angle_at(t);
+    return d;
+  }
 
   // Only rocket nozzles gimbal: an air-breathing leg flies on its wing.
   if (mode.thrust_vector_active && d.thrust > 0.0 && !d.air_breathing && mission_.guidance.thrust_vector) {
@@ -428,6 +433,17 @@ std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) cons
   std::vector<EventFunction> ev;
   const Target& target = mission_.target;
   auto altitude = [this](const StateVector& y) { return y[kRadius] - re_; };
+  if (mission_.schedule) {
+    // The schedule decides the phase ends and the moment of the impulse.
+    const ControlSchedule& sc = *mission_.schedule;
+    ev.push_back({kOrbitalAltitude, +1, [=](double t, const StateVector&) { return t - sc.end_time; }});
+    ev.push_back({kFailGround, -1, [=](double, const StateVector& y) { return altitude(y) + 1.0; }});
+    if (powered(mode)) {
+      const double t_end = mode.phase_start_time + std::max(sc.phase_durations[mode.phase], 1e-9);
+      ev.push_back({kPhaseEnd, +1, [=](double t, const StateVector&) { return t - t_end; }});
+    }
+    return ev;
+  }
   ev.push_back({kOrbitalAltitude, +1, [=](double, const StateVector& y) { return altitude(y) - target.orbital_altitude; }});
   ev.push_back({kFailGround, -1, [=](double, const StateVector& y) { return altitude(y) + 1.0; }});
   ev.push_back({kFailNinetyPercent, -1, [this, altitude](double, const StateVector& y) {
@@ -559,7 +575,7 @@ SimulationResult MissionSimulator::run() {
   StateVector y = StateVector::Zero(static_cast<Eigen::Index>(kStageBase + n_stages_ + kLedgerSize));
   y[kRadius] = re_ + mission_.launch.altitude;
   y[kSpeed] = mission_.launch.speed;
-  y[kPath] = guidance.launch_angle;
+  y[kPath] = mission_.schedule ? mission_.schedule->launch_angle : guidance.launch_angle;
   y[kMass] = vehicle_.liftoff_mass();
   y[kWing] = guidance.initial_wing_angle;
   max_altitude_ = mission_.launch.altitude;

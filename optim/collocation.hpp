@@ -37,6 +37,9 @@ struct PhaseSpec {
   Eigen::VectorXd u_lo, u_hi, u_scale;  // NU
   Eigen::VectorXd c_lo, c_hi, c_scale;  // NC
   Eigen::VectorXd jump;                 // z at this phase's start minus z at the previous phase's end
+  // ... plus this times the previous phase's duration (a stage dropped with
+  // the propellant a free-length burn left in it); empty means zero.
+  Eigen::VectorXd jump_per_previous_duration;
 };
 
 struct OcpSpec {
@@ -261,6 +264,10 @@ class Collocation final : public Nlp {
 
  private:
   bool hs() const { return spec_.transcription == Transcription::hermite_simpson; }
+  double jump_rate(std::size_t p, int i) const {
+    const Eigen::VectorXd& r = spec_.phases[p].jump_per_previous_duration;
+    return r.size() == NZ ? r[i] : 0.0;
+  }
   double sign() const { return spec_.maximize ? -1.0 : 1.0; }
   int end_var(int a) const {
     const std::size_t p = spec_.phases.size() - 1;
@@ -383,7 +390,9 @@ class Collocation final : public Nlp {
       for (int j = 0; j < points_[p]; ++j)
         for (int l = 0; l < NC; ++l) g[path_row_[p] + j * NC + l] = path_jets_[p][static_cast<std::size_t>(j)][l].v;
       if (p > 0) {
-        for (int i = 0; i < NZ; ++i) g[link_row_[p] + i] = x[var(p, 0, i)] - x[var(p - 1, points_[p - 1] - 1, i)];
+        for (int i = 0; i < NZ; ++i)
+          g[link_row_[p] + i] =
+              x[var(p, 0, i)] - x[var(p - 1, points_[p - 1] - 1, i)] - jump_rate(p, i) * x[duration_var(p - 1)];
       }
     }
     for (int l = 0; l < NT; ++l) g[terminal_row_ + l] = terminal_jets_[l].v;
@@ -437,6 +446,7 @@ class Collocation final : public Nlp {
         for (int i = 0; i < NZ; ++i) {
           emit(link_row_[p] + i, var(p, 0, i), 1.0);
           emit(link_row_[p] + i, var(p - 1, points_[p - 1] - 1, i), -1.0);
+          if (jump_rate(p, i) != 0.0) emit(link_row_[p] + i, duration_var(p - 1), -jump_rate(p, i));
         }
       }
     }

@@ -12,7 +12,7 @@ namespace ascentopt::optim {
 
 struct IpoptOptions {
   double tolerance = 1e-8;
-  double constraint_tolerance = 1e-8;
+  double constraint_tolerance = 1e-6;  // unscaled: Ipopt tests it on the model's own units
   int max_iterations = 3000;
   bool exact_hessian = true;       // false: L-BFGS
   int print_level = 0;

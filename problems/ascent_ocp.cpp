@@ -1,0 +1,426 @@
+#include "problems/ascent_ocp.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "problems/config_reader.hpp"
+
+namespace ascentopt::problems {
+
+namespace {
+
+constexpr double kInf = 1e20;  // Ipopt's "no bound"
+using Model = AscentModel;
+using Nlp = optim::Collocation<Model>;
+constexpr int NZ = Model::NX + Model::NQ;
+
+struct Built {
+  Model model;
+  optim::OcpSpec spec;
+  std::vector<double> hand_start, hand_end;  // hand-tuned phase windows for the guess
+  bool rise_phase = false;                   // NLP phase 0 is the vertical rise of vehicle phase 0
+};
+
+// Phase windows of the hand-tuned run, from its "<phase> start/end" events.
+void hand_tuned_windows(const core::Mission& m, const core::SimulationResult& sim, Built& b) {
+  const std::size_t np = m.vehicle.phases.size();
+  double t = 0.0;
+  for (std::size_t p = 0; p < np; ++p) {
+    const std::string& name = m.vehicle.phases[p].name;
+    double start = t, end = -1.0;
+    for (const auto& e : sim.events) {
+      if (e.name == name + " start") start = e.time;
+      if (e.name == name + " end") end = e.time;
+    }
+    if (end < 0.0) {  // reached orbit (or failed) during this phase
+      end = sim.events.empty() ? start + b.spec.phases[p].duration_guess : sim.events.back().time;
+    }
+    b.hand_start.push_back(start);
+    b.hand_end.push_back(std::max(end, start));
+    t = b.hand_end.back();
+  }
+  const double orbit_time = sim.events.empty() ? t : sim.events.back().time;
+  b.hand_start.push_back(t);
+  b.hand_end.push_back(std::max(orbit_time, t + 1.0));
+  if (b.rise_phase) {
+    const double rise = b.spec.phases.front().duration_lo;
+    b.hand_start.insert(b.hand_start.begin() + 1, rise);
+    b.hand_end.insert(b.hand_end.begin(), rise);
+  }
+}
+
+Built build(const core::Mission& mission, const OptimizeSettings& st, const core::SimulationResult& hand) {
+  Built b;
+  Model& model = b.model;
+  model.models = mission.models;
+  model.models.atmosphere.smooth = true;  // C1 inside the NLP
+  model.models.aero.regime_blend = 0.1;
+  model.vehicle = mission.vehicle;
+  model.earth_radius = mission.models.constants.earth_radius;
+  model.mu = mission.models.constants.mu();
+  model.orbit_radius = model.earth_radius + mission.target.orbital_altitude;
+  model.terminal_condition = st.terminal;
+  const core::Vehicle& v = mission.vehicle;
+  const core::Stage& circ = v.stages[v.circularisation_stage];
+  model.circularisation_exhaust_speed = circ.engine->rocket.exhaust_speed;
+  model.propellant_tiebreak = 1e-4 / circ.engine->rocket.heating_value() * 1e9;
+
+  const std::size_t np = v.phases.size();
+  std::vector<double> used_fixed(v.stages.size(), 0.0);
+  std::vector<int> free_phase(v.stages.size(), -1);
+  std::vector<bool> dropped(v.stages.size(), false), burned(v.stages.size(), false);
+  const double m0 = v.liftoff_mass();
+
+  auto base_phase = [&]() {
+    optim::PhaseSpec p;
+    p.intervals = st.intervals_per_phase;
+    p.z_lo = Eigen::VectorXd::Constant(NZ, -kInf);
+    p.z_hi = Eigen::VectorXd::Constant(NZ, kInf);
+    p.z_lo.head(4) << std::min(0.0, mission.launch.altitude), 0.5, -core::kPi / 2, 1.0;
+    p.z_hi.head(4) << 2.0e6, 2.0e4, core::kPi / 2, m0;
+    p.z_scale = Eigen::VectorXd(NZ);
+    const double energy_ref = std::max(1e-3, m0 * 4.0e6 * 1e-9);  // GJ
+    p.z_scale << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
+    p.u_lo = Eigen::Vector2d(-st.max_thrust_angle, st.min_wing_angle);
+    p.u_hi = Eigen::Vector2d(st.max_thrust_angle, st.max_wing_angle);
+    p.u_scale = Eigen::Vector2d(1.0, 1.0);
+    p.c_lo = Eigen::Vector2d(-kInf, -kInf);
+    p.c_hi = Eigen::Vector2d(st.max_dynamic_pressure, st.max_axial_accel_g);
+    p.c_scale = Eigen::Vector2d(1e-4, 0.1);
+    p.jump = Eigen::VectorXd::Zero(NZ);
+    p.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
+    p.duration_scale = 1e-2;
+    return p;
+  };
+
+  double pending_drop = 0.0, pending_rate = 0.0;  // mass jump into the next phase
+  for (std::size_t p = 0; p < np; ++p) {
+    const core::Phase& ph = v.phases[p];
+    AscentPhase ap;
+    ap.name = ph.name;
+    double depletion = kInf;
+    for (std::size_t s : ph.burning) {
+      const core::Stage& stage = v.stages[s];
+      if (stage.engine->kind != core::EngineKind::rocket)
+        throw std::invalid_argument("optimize: air-breathing phases are not supported by the optimiser yet (phase '" +
+                                    ph.name + "')");
+      if (free_phase[s] >= 0)
+        throw std::invalid_argument("optimize: stage '" + stage.name + "' burns after a free-length phase");
+      const double mdot = stage.count * stage.engine->rocket.mass_flow;
+      ap.rockets.push_back({mdot, stage.engine->rocket.exhaust_speed, stage.engine->rocket.accelerator_efficiency});
+      depletion = std::min(depletion, (stage.total_propellant() - used_fixed[s]) / mdot);
+      burned[s] = true;
+    }
+    // Solid boosters and timed legs keep the hand-tuned length; the last burn
+    // (the upper stage) may shut down early; other legs ended by a state
+    // condition (altitude, Mach, angle, speed) are free within the propellant.
+    const bool last = p + 1 == np;
+    const bool state_ended = ph.end.altitude_above || ph.end.mach_above || ph.end.horizon_angle_below ||
+                             ph.end.horizon_angle_above || ph.end.speed_above;
+    const bool free_length = last || (state_ended && !ph.end.duration);
+    double fixed = ph.end.duration ? std::min(*ph.end.duration, depletion) : depletion;
+    optim::PhaseSpec spec = base_phase();
+    if (free_length) {
+      spec.duration_lo = 0.0;
+      spec.duration_hi = depletion;
+      for (std::size_t s : ph.burning) free_phase[s] = static_cast<int>(p);
+    } else {
+      if (!(fixed < kInf)) throw std::invalid_argument("optimize: phase '" + ph.name + "' has no fixed length");
+      spec.duration_lo = spec.duration_hi = fixed;
+      for (std::size_t s : ph.burning)
+        used_fixed[s] += fixed * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
+    }
+    spec.jump[3] = -pending_drop;
+    spec.jump_per_previous_duration[3] = pending_rate;
+    ap.mass_drop_at_start = pending_drop;
+    ap.mass_drop_per_previous_second = pending_rate;
+    pending_drop = 0.0;
+    pending_rate = 0.0;
+    for (std::size_t s : ph.drop_at_end) {
+      const core::Stage& stage = v.stages[s];
+      pending_drop += stage.total_inert() + stage.total_propellant() - used_fixed[s];
+      if (free_phase[s] == static_cast<int>(p)) {
+        pending_rate += stage.count * stage.engine->rocket.mass_flow;  // less left to drop the longer it burned
+      } else if (free_phase[s] >= 0) {
+        throw std::invalid_argument("optimize: stage '" + stage.name + "' is dropped after a free-length phase");
+      }
+      dropped[s] = true;
+    }
+    spec.duration_guess = std::clamp(spec.duration_hi < kInf ? spec.duration_hi : 100.0, spec.duration_lo, spec.duration_hi);
+    if (p == 0 && st.vertical_rise > 0.0) {
+      if (!(spec.duration_lo > st.vertical_rise))
+        throw std::invalid_argument("optimize: vertical_rise_s must be shorter than the first phase");
+      optim::PhaseSpec rise = spec;
+      rise.duration_lo = rise.duration_hi = rise.duration_guess = st.vertical_rise;
+      rise.z_lo[2] = rise.z_hi[2] = core::kPi / 2;
+      rise.u_lo[0] = rise.u_hi[0] = 0.0;
+      rise.u_lo[1] = rise.u_hi[1] = 0.0;
+      rise.intervals = std::max(2, st.intervals_per_phase / 4);
+      spec.duration_lo -= st.vertical_rise;
+      spec.duration_hi -= st.vertical_rise;
+      spec.duration_guess = spec.duration_lo;
+      AscentPhase rise_phase = ap;
+      rise_phase.name = ph.name + " (vertical rise)";
+      b.spec.phases.push_back(rise);
+      model.phases.push_back(rise_phase);
+      b.rise_phase = true;
+    }
+    b.spec.phases.push_back(spec);
+    model.phases.push_back(ap);
+  }
+  // Coast to the orbit after the last burn.
+  {
+    optim::PhaseSpec spec = base_phase();
+    spec.duration_lo = 0.0;
+    spec.duration_hi = st.max_coast;
+    spec.u_lo[0] = spec.u_hi[0] = 0.0;
+    spec.jump[3] = -pending_drop;
+    spec.jump_per_previous_duration[3] = pending_rate;
+    AscentPhase coast;
+    coast.name = "coast";
+    coast.coast = true;
+    coast.mass_drop_at_start = pending_drop;
+    coast.mass_drop_per_previous_second = pending_rate;
+    b.spec.phases.push_back(spec);
+    model.phases.push_back(coast);
+  }
+  // What must remain after the circularisation burn: the payload, the inert
+  // mass still attached, and propellant no phase can burn.
+  model.mass_floor = v.payload_mass;
+  for (std::size_t s = 0; s < v.stages.size(); ++s) {
+    if (dropped[s]) continue;
+    model.mass_floor += v.stages[s].total_inert();
+    if (s != v.circularisation_stage && !burned[s]) model.mass_floor += v.stages[s].total_propellant();
+  }
+
+  optim::OcpSpec& spec = b.spec;
+  spec.transcription = st.transcription;
+  spec.initial_lo = Eigen::VectorXd::Zero(NZ);
+  spec.initial_hi = Eigen::VectorXd::Zero(NZ);
+  spec.initial_lo.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
+  spec.initial_hi.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
+  if (!b.rise_phase) spec.initial_lo[2] = 0.0;  // without a vertical rise the launch angle is free
+  const bool circular = st.terminal == TerminalCondition::circular;
+  spec.terminal_lo = Eigen::Vector4d(0.0, circular ? 0.0 : -kInf, circular ? 0.0 : -kInf, 0.0);
+  spec.terminal_hi = Eigen::Vector4d(0.0, circular ? 0.0 : kInf, circular ? 0.0 : kInf, kInf);
+  spec.terminal_scale = Eigen::Vector4d(1e-5, 1e-3, 1.0, 1.0 / m0);
+  spec.maximize = true;
+  spec.objective_scale = 1.0 / std::max(1.0, hand.reached_orbit ? hand.final_mass : 0.02 * m0);
+  hand_tuned_windows(mission, hand, b);
+  // Guess durations: the hand-tuned windows, within the bounds.
+  for (std::size_t p = 0; p < spec.phases.size(); ++p) {
+    auto& ph = spec.phases[p];
+    ph.duration_guess = std::clamp(b.hand_end[p] - b.hand_start[p], ph.duration_lo, ph.duration_hi);
+  }
+  return b;
+}
+
+optim::GuessFunction guess_from_simulation(const Built& b, const core::SimulationResult& sim, double re) {
+  return [&b, &sim, re](int p, double tau, double* z, double* u) {
+    const std::size_t pi = static_cast<std::size_t>(p);
+    const double t = b.hand_start[pi] + tau * (b.hand_end[pi] - b.hand_start[pi]);
+    const core::TrajectoryRow r = core::trajectory_at(sim.trajectory, t);
+    z[0] = std::max(r.altitude, 0.0);
+    z[1] = std::max(r.speed, 1.0);
+    z[2] = r.flight_path_angle;
+    z[3] = r.mass;
+    z[4] = r.downrange / re;
+    z[5] = r.fuel_energy * 1e-9;
+    z[6] = r.lost_work * 1e-9;
+    z[7] = 0.0;
+    z[8] = 0.0;
+    const auto& spec = b.spec.phases[pi];
+    u[0] = std::clamp(r.thrust_angle, spec.u_lo[0], spec.u_hi[0]);
+    u[1] = std::clamp(r.angle_of_attack, spec.u_lo[1], spec.u_hi[1]);
+  };
+}
+
+optim::GuessFunction guess_from_solution(const std::vector<optim::PhaseTrajectory>& tr) {
+  return [&tr](int p, double tau, double* z, double* u) {
+    const optim::PhaseTrajectory& ph = tr[static_cast<std::size_t>(p)];
+    std::size_t j = 1;
+    while (j + 1 < ph.tau.size() && ph.tau[j] < tau) ++j;
+    const double w = ph.tau[j] > ph.tau[j - 1] ? std::clamp((tau - ph.tau[j - 1]) / (ph.tau[j] - ph.tau[j - 1]), 0.0, 1.0) : 0.0;
+    for (int i = 0; i < NZ; ++i) z[i] = ph.z[j - 1][i] + w * (ph.z[j][i] - ph.z[j - 1][i]);
+    for (int i = 0; i < Model::NU; ++i) u[i] = ph.u[j - 1][i] + w * (ph.u[j][i] - ph.u[j - 1][i]);
+  };
+}
+
+}  // namespace
+
+OptimizeSettings load_optimize_settings(const std::string& path) {
+  ConfigReader reader(path);
+  ConfigMap root = reader.root();
+  OptimizeSettings st;
+  auto o = root.map("optimize", false);
+  if (!o) return st;
+  o->only_keys({"transcription", "intervals_per_phase", "max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg",
+                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_coast_s", "vertical_rise_s", "terminal", "mesh_tolerance", "mesh_iterations", "ipopt"});
+  st.transcription = o->choice("transcription", {"hermite_simpson", "trapezoidal"}, "hermite_simpson") == "trapezoidal"
+                         ? optim::Transcription::trapezoidal
+                         : optim::Transcription::hermite_simpson;
+  st.intervals_per_phase = o->integer("intervals_per_phase", 2, 2000, st.intervals_per_phase);
+  st.max_thrust_angle = o->number("max_thrust_angle_deg", Range::closed(0.0, 90.0, "deg"), 30.0) * core::kDegToRad;
+  st.min_wing_angle = o->number("min_wing_angle_deg", Range::closed(-45.0, 45.0, "deg"), 0.0) * core::kDegToRad;
+  st.max_wing_angle = o->number("max_wing_angle_deg", Range::closed(-45.0, 45.0, "deg"), 0.0) * core::kDegToRad;
+  if (st.max_wing_angle < st.min_wing_angle) o->error("max_wing_angle_deg", "must not be below min_wing_angle_deg");
+  st.max_dynamic_pressure = o->number("max_dynamic_pressure_pa", Range::positive("Pa"), kInf);
+  st.max_axial_accel_g = o->number("max_axial_accel_g", Range::positive("g"), kInf);
+  st.max_coast = o->number("max_coast_s", Range::non_negative("s"), st.max_coast);
+  st.vertical_rise = o->number("vertical_rise_s", Range::non_negative("s"), st.vertical_rise);
+  st.terminal = o->choice("terminal", {"impulsive", "circular"}, "impulsive") == "circular" ? TerminalCondition::circular
+                                                                                          : TerminalCondition::impulsive;
+  st.mesh_tolerance = o->number("mesh_tolerance", {1e-12, 1.0, false, false, ""}, st.mesh_tolerance);
+  st.mesh_iterations = o->integer("mesh_iterations", 1, 10, st.mesh_iterations);
+  if (auto ip = o->map("ipopt", false)) {
+    ip->only_keys({"tol", "max_iter", "print_level", "hessian", "options"});
+    st.ipopt.tolerance = ip->number("tol", {1e-14, 1.0, false, false, ""}, st.ipopt.tolerance);
+    st.ipopt.max_iterations = ip->integer("max_iter", 1, 100000, st.ipopt.max_iterations);
+    st.ipopt.print_level = ip->integer("print_level", 0, 12, 0);
+    st.ipopt.exact_hessian = ip->choice("hessian", {"exact", "lbfgs"}, "exact") == "exact";
+    if (auto opts = ip->map("options", false)) {
+      for (auto it = opts->node().begin(); it != opts->node().end(); ++it) {
+        const std::string key = it->first.Scalar();
+        const YAML::Node val = it->second;
+        if (!val.IsScalar()) {
+          opts->error(key, "expected a number or a string");
+          continue;
+        }
+        try {
+          const double d = val.as<double>();
+          if (std::floor(d) == d && val.Scalar().find_first_of(".eE") == std::string::npos)
+            st.ipopt.integer_options[key] = static_cast<int>(d);
+          else
+            st.ipopt.numeric_options[key] = d;
+        } catch (const YAML::Exception&) {
+          st.ipopt.string_options[key] = val.Scalar();
+        }
+      }
+    }
+  }
+  reader.throw_if_errors();
+  return st;
+}
+
+OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  OptimizeResult out;
+  const core::SimulationResult hand = core::simulate(mission);
+  out.hand_tuned_final_mass = hand.reached_orbit ? hand.final_mass : 0.0;
+  Built b = build(mission, settings, hand);
+  for (const auto& p : b.model.phases) out.phase_names.push_back(p.name);
+
+  std::vector<optim::PhaseTrajectory> previous;
+  std::vector<double> durations;
+  Eigen::VectorXd x;
+  for (int it = 0; it < settings.mesh_iterations; ++it) {
+    Nlp nlp(b.model, b.spec);
+    if (it == 0) {
+      for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
+      nlp.set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
+    } else {
+      nlp.set_guess(durations, guess_from_solution(previous));
+    }
+    out.solver = optim::solve_with_ipopt(nlp, settings.ipopt);
+    out.mesh_iterations = it + 1;
+    x = out.solver.x;
+    if (x.size() != nlp.num_variables()) break;
+    previous = nlp.trajectory(x);
+    durations.clear();
+    for (const auto& p : previous) durations.push_back(p.duration);
+    out.intervals.clear();
+    out.max_defect_error = 0.0;
+    bool refine = false;
+    for (std::size_t p = 0; p < b.spec.phases.size(); ++p) {
+      const std::vector<double> err = nlp.interval_errors(x, p);
+      const double worst = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
+      out.max_defect_error = std::max(out.max_defect_error, worst);
+      out.intervals.push_back(b.spec.phases[p].intervals);
+      if (worst > settings.mesh_tolerance && b.spec.phases[p].intervals < 320) {
+        b.spec.phases[p].intervals = std::min(320, 2 * b.spec.phases[p].intervals);
+        refine = true;
+      }
+    }
+    if (!out.solver.success || !refine) break;
+  }
+  out.trajectory = previous;
+  if (previous.empty()) {
+    out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+
+  // The optimum, and its lambda breakdown from the ledger states.
+  const Eigen::VectorXd zf = previous.back().z.back();
+  out.final_mass = b.model.mass_in_orbit(zf.data());
+  const core::Vehicle& v = mission.vehicle;
+  const double m0 = v.liftoff_mass();
+  double dropped = 0.0;
+  for (std::size_t p = 1; p < previous.size(); ++p)
+    dropped += b.model.phases[p].mass_drop_at_start - b.model.phases[p].mass_drop_per_previous_second * previous[p - 1].duration;
+  const core::ImpulseLedger imp =
+      settings.terminal == TerminalCondition::impulsive
+          ? core::impulse_ledger(zf[3], zf[1], zf[2], b.model.circular_speed(zf[0]), b.model.circularisation_exhaust_speed,
+                                 v.stages[v.circularisation_stage].engine->rocket.accelerator_efficiency)
+          : core::ImpulseLedger{};
+  const double burned = m0 - out.final_mass - dropped;
+  out.lambda.P = burned / m0;
+  out.lambda.P_KE = (zf[7] + imp.propellant_to_kinetic) / m0;
+  out.lambda.P_PE = zf[8] / m0;
+  out.lambda.P_LOSS = out.lambda.P - out.lambda.P_KE - out.lambda.P_PE;
+  out.lambda.D = v.structural_mass() / m0;
+  out.lambda.PL = v.payload_mass / m0;
+  out.lambda.UP = 1.0 - out.lambda.P - out.lambda.D - out.lambda.PL;
+
+  // Fly the optimal controls with the exact thesis models.
+  core::Mission resim = mission;
+  core::ControlSchedule sc;
+  for (const auto& ph : previous) {
+    for (std::size_t j = 0; j < ph.tau.size(); ++j) {
+      const double t = ph.start_time + ph.tau[j] * ph.duration;
+      if (!sc.time.empty() && t <= sc.time.back()) continue;
+      sc.time.push_back(t);
+      sc.thrust_angle.push_back(ph.u[j][0]);
+      sc.wing_angle.push_back(ph.u[j][1]);
+    }
+  }
+  for (std::size_t p = 0; p + 1 < previous.size(); ++p) sc.phase_durations.push_back(previous[p].duration);
+  if (b.rise_phase) {  // the rise is part of the first vehicle phase
+    sc.phase_durations[1] += sc.phase_durations[0];
+    sc.phase_durations.erase(sc.phase_durations.begin());
+  }
+  sc.end_time = previous.back().start_time + previous.back().duration;
+  sc.launch_angle = previous.front().z.front()[2];
+  resim.schedule = sc;
+  resim.simulation.max_time = sc.end_time + 10.0;
+  out.resimulation = core::simulate(resim);
+  for (const auto& e : out.resimulation.events) {
+    if (e.name == "orbital altitude reached") {
+      out.resim_altitude_error = e.altitude - zf[0];
+      out.resim_speed_error = e.speed - zf[1];
+    }
+  }
+  out.resim_mass_difference = out.resimulation.final_mass - out.final_mass;
+  out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace ascentopt::problems
+
+namespace ascentopt::problems {
+optim::Collocation<AscentModel>* debug_nlp(const core::Mission& mission, const OptimizeSettings& settings) {
+  static core::SimulationResult hand;
+  hand = core::simulate(mission);
+  static Built b;
+  b = build(mission, settings, hand);
+  std::vector<double> d;
+  for (const auto& p : b.spec.phases) d.push_back(p.duration_guess);
+  auto* nlp = new optim::Collocation<AscentModel>(b.model, b.spec);
+  nlp->set_guess(d, guess_from_simulation(b, hand, b.model.earth_radius));
+  return nlp;
+}
+}  // namespace ascentopt::problems

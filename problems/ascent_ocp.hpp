@@ -1,0 +1,188 @@
+#pragma once
+// The optimal ascent: a mission's point-mass dynamics and energy ledger as a
+// multi-phase collocation model (maximise the final mass in orbit), built
+// from the same templated core models the simulator flies, in their smooth
+// variants (C1 atmosphere, blended body-drag regime switch).
+#include <string>
+#include <vector>
+
+#include "core/aero.hpp"
+#include "core/dynamics.hpp"
+#include "core/energy.hpp"
+#include "core/mission.hpp"
+#include "core/simulate.hpp"
+#include "optim/collocation.hpp"
+#include "optim/ipopt_solver.hpp"
+
+namespace ascentopt::problems {
+
+enum class TerminalCondition { impulsive, circular };
+
+struct OptimizeSettings {
+  optim::Transcription transcription = optim::Transcription::hermite_simpson;
+  int intervals_per_phase = 20;
+  double max_thrust_angle = 0.5;       // rad
+  double min_wing_angle = 0.0, max_wing_angle = 0.0;  // rad; [0, 0] keeps the wing at zero incidence
+  double max_dynamic_pressure = 1e20;  // Pa
+  double max_axial_accel_g = 1e20;
+  double max_coast = 1000.0;           // s, the coast to the orbit after the last burn
+  // A vertical rise opens the first burn: the flight-path dynamics are
+  // singular at the launch speed (dgamma/dt ~ g/V), so the pitch-over starts
+  // from a vertical climb at a few tens of m/s, as real ascents do.
+  double vertical_rise = 10.0;         // s
+  TerminalCondition terminal = TerminalCondition::impulsive;
+  double mesh_tolerance = 1e-6;        // scaled local defect error
+  int mesh_iterations = 3;
+  optim::IpoptOptions ipopt;
+};
+
+// One NLP phase: which engines burn (per-group flows), aerodynamic body
+// factor, and how its duration may vary.
+struct AscentPhase {
+  std::string name;
+  struct Rocket {
+    double mass_flow, exhaust_speed, accelerator_efficiency;
+  };
+  std::vector<Rocket> rockets;
+  bool coast = false;
+  double duration_lo = 0, duration_hi = 0, duration_guess = 0;
+  double mass_drop_at_start = 0;         // constant part of the mass jump into this phase
+  double mass_drop_per_previous_second = 0;  // + this times the previous phase's duration
+};
+
+// Collocation model: x = (h, V, gamma, m), q = (range angle, fuel energy GJ,
+// lost work GJ, dm_KE, dm_PE), u = (thrust angle, wing angle), c = (q_dyn,
+// axial acceleration in g), psi = (h - h_orbit, V - V_circ, gamma, final
+// mass above the floor).
+struct AscentModel {
+  static constexpr int NX = 4, NQ = 5, NU = 2, NC = 2, NT = 4;
+  core::Models models;
+  core::Vehicle vehicle;
+  std::vector<AscentPhase> phases;
+  double earth_radius = 6378137.0, mu = 3.98e14;
+  double orbit_radius = 0.0;
+  double circularisation_exhaust_speed = 3000.0;
+  double mass_floor = 0.0;  // what must remain after the circularisation burn
+  TerminalCondition terminal_condition = TerminalCondition::impulsive;
+
+  template <class T>
+  void rates(int phase, const T* x, const T* u, T* dx, T* dq) const {
+    using std::cos;
+    using std::sin;
+    const AscentPhase& ph = phases[static_cast<std::size_t>(phase)];
+    const T& h = x[0];
+    const T& speed = x[1];
+    const T& path = x[2];
+    const T& mass = x[3];
+    const core::AtmosphereState<T> atm = models.atmosphere.at(h);
+    const T g = models.gravity.at(h);
+    std::array<core::EngineFlow<T>, 8> flows{};
+    std::size_t n = 0;
+    T thrust(0.0), mdot(0.0);
+    for (const auto& r : ph.rockets) {
+      core::EngineFlow<T>& f = flows[n++];
+      f.mass_flow = T(r.mass_flow);
+      f.thrust = T(r.mass_flow * r.exhaust_speed);
+      f.exhaust_speed = T(r.exhaust_speed);
+      f.heating_value = T(r.accelerator_efficiency * r.exhaust_speed * r.exhaust_speed / 2.0);
+      f.accelerator_efficiency = r.accelerator_efficiency;
+      thrust += f.thrust;
+      mdot += f.mass_flow;
+    }
+    const core::AeroForces<T> aero = core::aero_forces(atm, speed, u[1], vehicle.geometry, 1.0, models.aero);
+    const core::PlanarState<T> s{T(earth_radius) + h, T(0.0), speed, path, mass};
+    const core::PlanarForces<T> f{thrust, u[0], aero.lift, aero.drag, g, -mdot};
+    const core::PlanarState<T> d = core::planar_rhs(s, f, models.earth, earth_radius);
+    dx[0] = d.radius;
+    dx[1] = d.speed;
+    dx[2] = d.flight_path_angle;
+    dx[3] = d.mass;
+    struct Span {
+      const core::EngineFlow<T>* a;
+      std::size_t n;
+      const core::EngineFlow<T>* begin() const { return a; }
+      const core::EngineFlow<T>* end() const { return a + n; }
+    };
+    const core::EnergyRates<T> e =
+        core::energy_rates(mass, speed, d.radius, d.speed, g, u[0], aero.drag, Span{flows.data(), n});
+    // Energies in GJ: in joules (~1e12) their defects would carry round-off
+    // larger than any absolute constraint tolerance.
+    dq[0] = d.range_angle;
+    dq[1] = e.fuel_power * 1e-9;
+    dq[2] = e.lost_work_rate * 1e-9;
+    dq[3] = e.propellant_to_kinetic;
+    dq[4] = e.propellant_to_potential;
+  }
+
+  template <class T>
+  void path(int phase, const T* x, const T* u, T* c) const {
+    using std::cos;
+    const AscentPhase& ph = phases[static_cast<std::size_t>(phase)];
+    const core::AtmosphereState<T> atm = models.atmosphere.at(x[0]);
+    const core::AeroForces<T> aero = core::aero_forces(atm, x[1], u[1], vehicle.geometry, 1.0, models.aero);
+    double thrust = 0.0;
+    for (const auto& r : ph.rockets) thrust += r.mass_flow * r.exhaust_speed;
+    c[0] = aero.dynamic_pressure;
+    c[1] = (thrust * cos(u[0]) - aero.drag) / x[3] / models.constants.g0;
+  }
+
+  template <class T>
+  T circular_speed(const T& h) const {
+    using std::sqrt;
+    return sqrt(mu / (T(earth_radius) + h));
+  }
+  // Eq 78: the impulse that turns (V, gamma) into the circular velocity.
+  template <class T>
+  T circularisation_delta_v(const T* z) const {
+    using std::cos;
+    using std::sqrt;
+    const T vc = circular_speed(z[0]);
+    return sqrt(vc * vc + z[1] * z[1] - 2.0 * vc * z[1] * cos(z[2]) + 1e-6);
+  }
+  template <class T>
+  T mass_in_orbit(const T* z) const {
+    using std::exp;
+    if (terminal_condition == TerminalCondition::circular) return z[3];
+    return z[3] * exp(-circularisation_delta_v(z) / circularisation_exhaust_speed);  // eq 79
+  }
+  template <class T>
+  void terminal(const T* z, T* psi) const {
+    psi[0] = z[0] + earth_radius - orbit_radius;
+    psi[1] = z[1] - circular_speed(z[0]);
+    psi[2] = z[2];
+    psi[3] = mass_in_orbit(z) - mass_floor;
+  }
+  // Once the orbit can be reached without the circularisation burn the final
+  // mass saturates and the optimum is a flat manifold; this tie-breaker
+  // (1e-4 kg per kg of propellant burned) picks the solution that burns least.
+  double propellant_tiebreak = 0.0;  // kg per GJ of fuel energy
+  template <class T>
+  T objective(const T* z) const {
+    return mass_in_orbit(z) - propellant_tiebreak * z[5];
+  }
+};
+
+struct OptimizeResult {
+  optim::SolveResult solver;
+  int mesh_iterations = 0;
+  std::vector<int> intervals;            // final mesh, per phase
+  double final_mass = 0.0;               // in orbit, from the NLP
+  double hand_tuned_final_mass = 0.0;
+  std::vector<optim::PhaseTrajectory> trajectory;
+  std::vector<std::string> phase_names;
+  core::SimulationResult resimulation;   // the optimal controls flown with the exact models
+  double resim_altitude_error = 0.0, resim_speed_error = 0.0, resim_mass_difference = 0.0;
+  core::LambdaBreakdown lambda;          // from the NLP's ledger states
+  double max_defect_error = 0.0;
+  double total_seconds = 0.0;
+};
+
+// Reads the mission's `optimize:` section (defaults when absent); errors are
+// ConfigError with the key path.
+OptimizeSettings load_optimize_settings(const std::string& path);
+
+// Builds the model from the mission, seeds it with the hand-tuned
+// simulation, solves with mesh refinement and re-simulates the optimum.
+OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings);
+
+}  // namespace ascentopt::problems
