@@ -80,7 +80,9 @@ int run_optimize(const std::string& config, const std::string& out_dir) {
   double t = 0.0;
   for (std::size_t p = 0; p < r.trajectory.size(); ++p) {
     t += r.trajectory[p].duration;
-    fmt::print("  phase {:<34} duration {:8.2f} s, ends at {:8.2f} s\n", r.phase_names[p], r.trajectory[p].duration, t);
+    const auto& z = r.trajectory[p].z.back();
+    fmt::print("  phase {:<44} {:8.2f} s, ends at {:8.2f} s: h {:9.0f} m, V {:8.2f} m/s, gamma {:7.3f} deg, m {:10.1f} kg\n",
+               r.phase_names[p], r.trajectory[p].duration, t, z[0], z[1], z[2] * core::kRadToDeg, z[3]);
   }
   fmt::print("lambda at the optimum: P {:.4f} (KE {:.4f}, PE {:.4f}, LOSS {:.4f}), UP {:.4f}, D {:.4f}, PL {:.4f}\n",
              r.lambda.P, r.lambda.P_KE, r.lambda.P_PE, r.lambda.P_LOSS, r.lambda.UP, r.lambda.D, r.lambda.PL);

@@ -92,3 +92,11 @@ simulation:
   relative_tolerance: 1.0e-10
   max_time_s: 10000.0
   output_interval_s: 1.0
+
+optimize:
+  transcription: hermite_simpson
+  intervals_per_phase: 40
+  vertical_rise_s: 20             # liftoff T/W 1.32: 20 s of vertical climb reach about 90 m/s
+  max_thrust_angle_deg: 30
+  terminal: circular
+  mesh_iterations: 3

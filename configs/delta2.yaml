@@ -99,4 +99,5 @@ optimize:
   transcription: hermite_simpson
   intervals_per_phase: 20
   max_thrust_angle_deg: 30
-  mesh_iterations: 1
+  mesh_iterations: 3
+  terminal: circular

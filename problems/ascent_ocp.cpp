@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -82,7 +83,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.z_lo = Eigen::VectorXd::Constant(NZ, -kInf);
     p.z_hi = Eigen::VectorXd::Constant(NZ, kInf);
     p.z_lo.head(4) << std::min(0.0, mission.launch.altitude), 0.5, -core::kPi / 2, 1.0;
-    p.z_hi.head(4) << 2.0e6, 2.0e4, core::kPi / 2, m0;
+    p.z_hi.head(4) << st.max_altitude, 2.0e4, core::kPi / 2, m0;
     p.z_scale = Eigen::VectorXd(NZ);
     const double energy_ref = std::max(1e-3, m0 * 4.0e6 * 1e-9);  // GJ
     p.z_scale << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
@@ -260,7 +261,7 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   auto o = root.map("optimize", false);
   if (!o) return st;
   o->only_keys({"transcription", "intervals_per_phase", "max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg",
-                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_coast_s", "vertical_rise_s", "terminal", "mesh_tolerance", "mesh_iterations", "ipopt"});
+                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_coast_s", "vertical_rise_s", "max_altitude_m", "terminal", "mesh_tolerance", "mesh_iterations", "ipopt"});
   st.transcription = o->choice("transcription", {"hermite_simpson", "trapezoidal"}, "hermite_simpson") == "trapezoidal"
                          ? optim::Transcription::trapezoidal
                          : optim::Transcription::hermite_simpson;
@@ -273,6 +274,7 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   st.max_axial_accel_g = o->number("max_axial_accel_g", Range::positive("g"), kInf);
   st.max_coast = o->number("max_coast_s", Range::non_negative("s"), st.max_coast);
   st.vertical_rise = o->number("vertical_rise_s", Range::non_negative("s"), st.vertical_rise);
+  st.max_altitude = o->number("max_altitude_m", Range::positive("m"), st.max_altitude);
   st.terminal = o->choice("terminal", {"impulsive", "circular"}, "impulsive") == "circular" ? TerminalCondition::circular
                                                                                           : TerminalCondition::impulsive;
   st.mesh_tolerance = o->number("mesh_tolerance", {1e-12, 1.0, false, false, ""}, st.mesh_tolerance);
@@ -326,7 +328,9 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
     } else {
       nlp.set_guess(durations, guess_from_solution(previous));
     }
-    out.solver = optim::solve_with_ipopt(nlp, settings.ipopt);
+    optim::IpoptOptions ipopt = settings.ipopt;
+    if (it > 0 && !ipopt.numeric_options.count("mu_init")) ipopt.numeric_options["mu_init"] = 1e-5;  // warm start
+    out.solver = optim::solve_with_ipopt(nlp, ipopt);
     out.mesh_iterations = it + 1;
     x = out.solver.x;
     if (x.size() != nlp.num_variables()) break;
@@ -379,14 +383,34 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   // Fly the optimal controls with the exact thesis models.
   core::Mission resim = mission;
   core::ControlSchedule sc;
+  const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
+  auto add_sample = [&sc](double t, double eps, double alpha) {
+    // A phase boundary may carry a control step: keep both sides.
+    if (!sc.time.empty() && t <= sc.time.back()) t = sc.time.back() + 1e-6;
+    sc.time.push_back(t);
+    sc.thrust_angle.push_back(eps);
+    sc.wing_angle.push_back(alpha);
+  };
   for (const auto& ph : previous) {
-    for (std::size_t j = 0; j < ph.tau.size(); ++j) {
-      const double t = ph.start_time + ph.tau[j] * ph.duration;
-      if (!sc.time.empty() && t <= sc.time.back()) continue;
-      sc.time.push_back(t);
-      sc.thrust_angle.push_back(ph.u[j][0]);
-      sc.wing_angle.push_back(ph.u[j][1]);
+    // Sample the controls as the transcription interpolates them (quadratic
+    // through node, midpoint, node for Hermite-Simpson; linear otherwise).
+    const std::size_t step = hs ? 2 : 1;
+    constexpr int kSamples = 8;
+    for (std::size_t j0 = 0; j0 + step < ph.tau.size(); j0 += step) {
+      const std::size_t j1 = j0 + step;
+      for (int n = 0; n < kSamples; ++n) {
+        const double sfrac = static_cast<double>(n) / kSamples;
+        double u[2];
+        for (int i = 0; i < 2; ++i) {
+          const double a = ph.u[j0][i], b = ph.u[j1][i];
+          u[i] = hs ? a * (1 - sfrac) * (1 - 2 * sfrac) + 4 * ph.u[j0 + 1][i] * sfrac * (1 - sfrac) + b * sfrac * (2 * sfrac - 1)
+                    : a + sfrac * (b - a);
+        }
+        const double tau = ph.tau[j0] + sfrac * (ph.tau[j1] - ph.tau[j0]);
+        add_sample(ph.start_time + tau * ph.duration, u[0], u[1]);
+      }
     }
+    add_sample(ph.start_time + ph.duration, ph.u.back()[0], ph.u.back()[1]);
   }
   for (std::size_t p = 0; p + 1 < previous.size(); ++p) sc.phase_durations.push_back(previous[p].duration);
   if (b.rise_phase) {  // the rise is part of the first vehicle phase

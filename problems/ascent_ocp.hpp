@@ -26,6 +26,7 @@ struct OptimizeSettings {
   double max_dynamic_pressure = 1e20;  // Pa
   double max_axial_accel_g = 1e20;
   double max_coast = 1000.0;           // s, the coast to the orbit after the last burn
+  double max_altitude = 2.0e6;         // m, a ceiling on the whole ascent (no lofting above it)
   // A vertical rise opens the first burn: the flight-path dynamics are
   // singular at the launch speed (dgamma/dt ~ g/V), so the pitch-over starts
   // from a vertical climb at a few tens of m/s, as real ascents do.
@@ -155,10 +156,13 @@ struct AscentModel {
   // Once the orbit can be reached without the circularisation burn the final
   // mass saturates and the optimum is a flat manifold; this tie-breaker
   // (1e-4 kg per kg of propellant burned) picks the solution that burns least.
+  // The same holds for a coast along the circular orbit; a second tie-breaker
+  // (1e-3 kg per radian of range) prefers the earliest insertion.
   double propellant_tiebreak = 0.0;  // kg per GJ of fuel energy
+  double range_tiebreak = 1e-3;      // kg per rad
   template <class T>
   T objective(const T* z) const {
-    return mass_in_orbit(z) - propellant_tiebreak * z[5];
+    return mass_in_orbit(z) - propellant_tiebreak * z[5] - range_tiebreak * z[4];
   }
 };
 

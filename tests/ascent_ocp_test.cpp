@@ -1,0 +1,144 @@
+// The optimal ascent (issue 4): exact derivatives of the ascent NLP, the
+// optimum against the hand-tuned flight, and the optimal controls flown
+// through the exact thesis models.
+#include "problems/ascent_ocp.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "problems/mission_config.hpp"
+#include "test_paths.hpp"
+
+namespace ascentopt::problems {
+optim::Collocation<AscentModel>* debug_nlp(const core::Mission&, const OptimizeSettings&);
+}
+
+namespace {
+using namespace ascentopt;
+using ascentopt::testing::source_path;
+
+TEST(AscentNlp, JacobianAndHessianMatchCentralDifferences) {
+  // Every defect, path, linkage and terminal row of the Delta II NLP (3
+  // intervals per phase) at the hand-tuned guess. Steps of 1e-7 in scaled
+  // units: the launch at 1 m/s makes the flight-path rates vary on that scale;
+  // scaled error 1e-6 of the largest entry (the issue's bound).
+  const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  problems::OptimizeSettings st;
+  st.intervals_per_phase = 3;
+  std::unique_ptr<optim::Collocation<problems::AscentModel>> nlp(problems::debug_nlp(m, st));
+  const int n = nlp->num_variables(), rows = nlp->num_constraints();
+  const Eigen::VectorXd x = nlp->initial_guess(), xs = nlp->variable_scaling(), gs = nlp->constraint_scaling();
+  const auto& jp = nlp->jacobian_pattern();
+  std::vector<double> jv(jp.size());
+  nlp->jacobian_values(x.data(), jv.data());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, n);
+  for (std::size_t e = 0; e < jp.size(); ++e) J(jp.rows[e], jp.cols[e]) += jv[e];
+  Eigen::VectorXd gp(rows), gm(rows);
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double h = 1e-7 / xs[i];
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    nlp->constraints(xp.data(), gp.data());
+    nlp->constraints(xm.data(), gm.data());
+    const Eigen::VectorXd col = (gp - gm) / (2 * h);
+    for (int r = 0; r < rows; ++r) {
+      const double err = std::abs(col[r] - J(r, i)) * gs[r] / xs[i];
+      worst = std::max(worst, err);
+      if (std::abs(col[r]) * gs[r] / xs[i] > 1e-6) {
+        EXPECT_NE(J(r, i), 0.0) << "undeclared entry " << r << "," << i;
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
+  // Hessian of the Lagrangian from differences of its gradient, on the
+  // variables of the first two phases (the rest repeat the same block code).
+  Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(rows, -1.0, 1.0);
+  const auto& hp = nlp->hessian_pattern();
+  std::vector<double> hv(hp.size());
+  nlp->hessian_values(x.data(), 1.0, lambda.data(), hv.data());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (std::size_t e = 0; e < hp.size(); ++e) {
+    H(hp.rows[e], hp.cols[e]) += hv[e];
+    if (hp.rows[e] != hp.cols[e]) H(hp.cols[e], hp.rows[e]) += hv[e];
+  }
+  auto grad_l = [&](const Eigen::VectorXd& xx) {
+    Eigen::VectorXd g(n);
+    nlp->objective_gradient(xx.data(), g.data());
+    std::vector<double> v(jp.size());
+    nlp->jacobian_values(xx.data(), v.data());
+    for (std::size_t e = 0; e < jp.size(); ++e) g[jp.cols[e]] += lambda[jp.rows[e]] * v[e];
+    return g;
+  };
+  double hworst = 0.0, hmax = 0.0;
+  for (int i = 0; i < std::min(n, 120); ++i) {
+    const double h = 1e-6 / xs[i];
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    const Eigen::VectorXd col = (grad_l(xp) - grad_l(xm)) / (2 * h);
+    for (int r = 0; r < n; ++r) {
+      hworst = std::max(hworst, std::abs(col[r] - H(r, i)) / (xs[i] * xs[r]));
+      hmax = std::max(hmax, std::abs(col[r]) / (xs[i] * xs[r]));
+    }
+  }
+  EXPECT_LT(hworst, 1e-6 * std::max(1.0, hmax)) << "largest scaled entry " << hmax;
+}
+
+struct Optimised {
+  core::Mission mission;
+  problems::OptimizeResult result;
+};
+
+Optimised optimise(const std::string& config, optim::Transcription tr = optim::Transcription::hermite_simpson) {
+  Optimised o;
+  o.mission = problems::load_mission(source_path("configs/" + config)).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/" + config));
+  st.transcription = tr;
+  o.result = problems::optimize_ascent(o.mission, st);
+  const auto& r = o.result;
+  std::printf("%s: %s, %d iterations, mesh %d, optimal %.2f kg vs hand-tuned %.2f kg; re-simulation dh %.1f m dV %.3f m/s "
+              "dm %.2f kg; lambda KE %.4f PE %.4f LOSS %.4f; %.2f s\n",
+              config.c_str(), r.solver.status.c_str(), r.solver.iterations, r.mesh_iterations, r.final_mass,
+              r.hand_tuned_final_mass, r.resim_altitude_error, r.resim_speed_error, r.resim_mass_difference, r.lambda.P_KE,
+              r.lambda.P_PE, r.lambda.P_LOSS, r.total_seconds);
+  return o;
+}
+
+TEST(OptimalAscent, DeltaIIBeatsHandTunedAndFliesTheExactModels) {
+  const Optimised o = optimise("delta2.yaml");
+  const auto& r = o.result;
+  ASSERT_TRUE(r.solver.success) << r.solver.status;
+  EXPECT_LT(r.solver.max_violation, 1e-6);
+  EXPECT_GE(r.final_mass, r.hand_tuned_final_mass);
+  // Issue bounds on re-simulating the optimal controls with the exact thesis
+  // models (7-region atmosphere with its jumps, the Mach-4 body-drag switch).
+  EXPECT_LT(std::abs(r.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(r.resim_speed_error), 5.0);
+  ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
+  // The lambda breakdown at the optimum is a partition of the liftoff mass.
+  EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
+  EXPECT_GT(r.lambda.P_KE, 0.0);
+  EXPECT_GT(r.lambda.P_LOSS, 0.0);
+}
+
+TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
+  // Two transcriptions of the same problem: final masses within 0.1 % (the
+  // issue's bound for comparing transcriptions).
+  const Optimised hs = optimise("delta2.yaml");
+  const Optimised tr = optimise("delta2.yaml", optim::Transcription::trapezoidal);
+  ASSERT_TRUE(hs.result.solver.success);
+  ASSERT_TRUE(tr.result.solver.success) << tr.result.solver.status;
+  EXPECT_NEAR(tr.result.final_mass, hs.result.final_mass, 1e-3 * hs.result.final_mass);
+}
+
+TEST(OptimalAscent, Apollo11BeatsHandTuned) {
+  const Optimised o = optimise("apollo11.yaml");
+  ASSERT_TRUE(o.result.solver.success) << o.result.solver.status;
+  EXPECT_GE(o.result.final_mass, o.result.hand_tuned_final_mass);
+  EXPECT_LT(o.result.solver.max_violation, 1e-6);
+}
+
+}  // namespace
