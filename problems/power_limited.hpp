@@ -74,12 +74,11 @@
 // the note computes them "from straightforward equations".
 #include <cmath>
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace ascentopt::problems {
 
@@ -139,8 +138,8 @@ T eq4_net_fraction(const T& mu_w, const T& gamma2, const T& eta, const T& sigma,
 
 // Eq 5: fixed powerplant mass and power; returns m_L/m_W.
 template <class T>
-T eq5_net_to_powerplant(const T& mw_over_m0, const T& mu_delta, const T& gamma2_d, const T& gamma2_h,
-                        const T& gamma2_c, const T& eta) {
+T eq5_net_to_powerplant(const T& mw_over_m0, const T& mu_delta, const T& gamma2_d, const T& gamma2_h, const T& gamma2_c,
+                        const T& eta) {
   return T(1) / ((mw_over_m0 + gamma2_d / eta) / mu_delta + (gamma2_h + gamma2_c) / eta) - T(1);
 }
 
@@ -228,9 +227,9 @@ T eq4_alpha_w_max(const T& eta, const T& j_total, const T& sigma, const T& rho, 
 struct EfficiencyLaw {
   enum class Kind { constant, rational };
   Kind kind = Kind::constant;
-  double value = 0.7;                   // constant law
-  double peak = 0.8;                    // b, the rational law's limit
-  double characteristic_speed = 0.0;    // d, m/s
+  double value = 0.7;                 // constant law
+  double peak = 0.8;                  // b, the rational law's limit
+  double characteristic_speed = 0.0;  // d, m/s
   bool depends_on_exhaust_speed() const { return kind == Kind::rational && characteristic_speed > 0.0; }
   template <class T>
   T at(const T& exhaust_speed) const {
@@ -257,13 +256,15 @@ T clamp_to_grid(const std::vector<double>& grid, const T& x) {
 
 // A trajectory requirement (J, an acceleration, dV): a number, or a table
 // over trip time and/or hyperbolic excess speed, (bi)linearly interpolated.
+// The cell search converts the query to double (the grid is data, not a
+// function of T); an AD scalar type needs that conversion.
 struct Requirement {
   enum class Axes { constant, time, v_inf, time_and_v_inf };
   Axes axes = Axes::constant;
   double constant = 0.0;
-  std::vector<double> times;    // s, strictly increasing
-  std::vector<double> v_infs;   // m/s, strictly increasing
-  std::vector<double> values;   // row-major: values[i * v_infs.size() + j] at (times[i], v_infs[j])
+  std::vector<double> times;   // s, strictly increasing
+  std::vector<double> v_infs;  // m/s, strictly increasing
+  std::vector<double> values;  // row-major: values[i * v_infs.size() + j] at (times[i], v_infs[j])
 
   static Requirement number(double x) { return {Axes::constant, x, {}, {}, {}}; }
   bool over_time() const { return axes == Axes::time || axes == Axes::time_and_v_inf; }
@@ -336,9 +337,9 @@ struct PowerplantParams {
 
 struct ThrusterParams {
   EfficiencyLaw efficiency;
-  std::optional<double> exhaust_speed;   // C, m/s, fixed (when eq 6 is not used)
-  ExhaustSpeedCurve specific_mass;       // alpha_F(C), kg/W (eq 4)
-  double min_exhaust_speed = 1.0e3;      // bracket of eq 6's root, m/s
+  std::optional<double> exhaust_speed;  // C, m/s, fixed (when eq 6 is not used)
+  ExhaustSpeedCurve specific_mass;      // alpha_F(C), kg/W (eq 4)
+  double min_exhaust_speed = 1.0e3;     // bracket of eq 6's root, m/s
   double max_exhaust_speed = 1.0e6;
   void validate() const;
 };
@@ -355,14 +356,14 @@ struct ExhaustSpeedRelation {
 // One low-thrust phase. Departure and capture J may be tables over their
 // own duration; the heliocentric J over (T_H, V_inf).
 struct PhaseParams {
-  Requirement j;           // m^2/s^3
-  double duration = 0.0;   // s; used when j is not a table over time (capture: always)
+  Requirement j;          // m^2/s^3
+  double duration = 0.0;  // s; used when j is not a table over time (capture: always)
 };
 
 struct TrajectoryParams {
   double trip_time = 0.0;  // total mission duration T, s: T_H = T - T_D - T_C
   PhaseParams departure, heliocentric, capture;
-  double v_inf = 0.0;      // fixed hyperbolic excess speed where it is not searched, m/s
+  double v_inf = 0.0;  // fixed hyperbolic excess speed where it is not searched, m/s
   void validate() const;
 };
 
@@ -399,9 +400,9 @@ struct SearchParams {
 struct OptimizerParams {
   enum class Local { bobyqa, sbplx };
   Local local = Local::bobyqa;
-  bool global_search = true;        // DIRECT-L first, then the local polish
+  bool global_search = true;  // DIRECT-L first, then the local polish
   int global_evaluations = 2000;
-  int max_evaluations = 20000;      // local
+  int max_evaluations = 20000;        // local
   double relative_tolerance = 1e-12;  // on x and f
   void validate() const;
 };
@@ -422,9 +423,9 @@ struct PowerLimitedMission {
   ThrusterParams thruster;
   ExhaustSpeedRelation eq6;
   TrajectoryParams trajectory;
-  HighThrustParams high_thrust;     // eqs 2, 5
-  StructureParams structure;        // eq 4
-  InitialMassParams initial_mass;   // eq 5
+  HighThrustParams high_thrust;    // eqs 2, 5
+  StructureParams structure;       // eq 4
+  InitialMassParams initial_mass;  // eq 5
   SearchParams search;
   OptimizerParams optimizer;
   SweepParams sweep;
@@ -438,9 +439,9 @@ struct PowerLimitedMission {
 
 // The searched variables; those a mission does not search are ignored.
 struct SearchVariables {
-  double fraction = 0.3;         // mu_W (eq 1, 4), mu_WH (eq 2), m_W/m_0 (eq 5)
-  double departure_time = 0.0;   // T_D, s (when J_D is a table over time)
-  double v_inf = 0.0;            // V_inf, m/s (eqs 2, 5, when something depends on it)
+  double fraction = 0.3;        // mu_W (eq 1, 4), mu_WH (eq 2), m_W/m_0 (eq 5)
+  double departure_time = 0.0;  // T_D, s (when J_D is a table over time)
+  double v_inf = 0.0;           // V_inf, m/s (eqs 2, 5, when something depends on it)
 };
 
 // Everything about one design point.
@@ -451,20 +452,20 @@ struct PowerLimitedPoint {
   // points score -1 - violation, below every feasible point (mu_L and
   // m_L/m_W are both > -1), so the search is steered back.
   double objective = 0.0;
-  double net_fraction = 0.0;          // mu_L = m_L/m_0
-  double powerplant_fraction = 0.0;   // mu_W = m_W/m_0
-  double heliocentric_powerplant_fraction = 0.0;  // mu_WH = m_W/m_2
+  double net_fraction = 0.0;                                                 // mu_L = m_L/m_0
+  double powerplant_fraction = 0.0;                                          // mu_W = m_W/m_0
+  double heliocentric_powerplant_fraction = 0.0;                             // mu_WH = m_W/m_2
   double departure_time = 0.0, heliocentric_time = 0.0, capture_time = 0.0;  // s
-  double v_inf = 0.0;                  // m/s
-  double j_departure = 0.0, j_heliocentric = 0.0, j_capture = 0.0;  // m^2/s^3
+  double v_inf = 0.0;                                                        // m/s
+  double j_departure = 0.0, j_heliocentric = 0.0, j_capture = 0.0;           // m^2/s^3
   double eta = 0.0;
-  double exhaust_speed = std::nan("");  // m/s; NaN when the model does not fix it
+  double exhaust_speed = std::nan("");      // m/s; NaN when the model does not fix it
   double mean_acceleration = std::nan("");  // eq 6's abar, m/s^2
-  double thruster_specific_mass = 0.0;  // alpha_F, kg/W
-  double delta_v = 0.0;                 // m/s
-  double high_thrust_fraction = 1.0;    // mu_Delta
-  double initial_mass = std::nan("");   // kg (eq 5)
-  double net_mass = std::nan("");       // kg (eq 5)
+  double thruster_specific_mass = 0.0;      // alpha_F, kg/W
+  double delta_v = 0.0;                     // m/s
+  double high_thrust_fraction = 1.0;        // mu_Delta
+  double initial_mass = std::nan("");       // kg (eq 5)
+  double net_mass = std::nan("");           // kg (eq 5)
 };
 
 // Evaluates the mission's model at one point. Throws std::invalid_argument
@@ -486,12 +487,12 @@ SearchBox search_box(const PowerLimitedMission& mission, double alpha_w, double 
 struct PowerLimitedOptimum {
   PowerLimitedPoint point;
   SearchVariables variables;
-  std::vector<std::string> names;         // searched variables
-  std::vector<double> x;                  // their optimum values
-  std::vector<bool> at_lower, at_upper;   // optimum on a bound
+  std::vector<std::string> names;        // searched variables
+  std::vector<double> x;                 // their optimum values
+  std::vector<bool> at_lower, at_upper;  // optimum on a bound
   int evaluations = 0;
   std::string algorithm;
-  std::string status;                     // NLopt's result of the local polish
+  std::string status;  // NLopt's result of the local polish
 };
 
 // Maximises the objective over the search box: DIRECT-L (if enabled), then
@@ -510,8 +511,8 @@ struct SweepRow {
   PowerLimitedOptimum optimum;
 };
 struct PowerLimitedSweep {
-  std::vector<double> trip_times;                   // s
-  std::vector<std::optional<double>> alpha_w_max;   // per trip time, kg/W
+  std::vector<double> trip_times;                  // s
+  std::vector<std::optional<double>> alpha_w_max;  // per trip time, kg/W
   std::vector<SweepRow> rows;
 };
 PowerLimitedSweep sweep(const PowerLimitedMission& mission);
