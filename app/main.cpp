@@ -4,12 +4,14 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
 #include "app/powerlimited_command.hpp"
 #include "core/errors.hpp"
 #include "core/simulate.hpp"
+#include "optim/ipopt_solver.hpp"
 #include "problems/ascent_ocp.hpp"
 #include "problems/mission_config.hpp"
 #include "problems/outputs.hpp"
@@ -65,8 +67,13 @@ int run_simulate(const std::string& config, const std::string& out_dir) {
   return result.reached_orbit ? 0 : 1;
 }
 
+// Ctrl-C: the solver stops at its next iteration; the best point is written.
+void on_interrupt(int) { optim::request_solver_stop(); }
+
 int run_optimize(const std::string& config, const std::string& out_dir) {
   const problems::LoadedMission loaded = problems::load_mission(config);
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
   const problems::OptimizeSettings settings = problems::load_optimize_settings(config);
   const problems::OptimizeResult r = problems::optimize_ascent(loaded.mission, settings);
   fmt::print("mission: {}\n", loaded.mission.name);

@@ -92,6 +92,32 @@ TEST(Cli, LimitsPrintsTheSstoMinimumAndWritesTheBreakdown) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, InterruptedOptimizeKeepsTheBestPointAndWholeFiles) {
+  // Issue 7: Ctrl-C during optimize stops at the next iteration and writes the
+  // best point; the files are whole (written to a temporary and renamed).
+  const std::string dir = temp_dir("sigint");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("configs/delta2.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find("intervals_per_phase: 20"), 23, "intervals_per_phase: 400");
+  std::ofstream(dir + "/big.yaml") << text;
+  const std::string cmd = "timeout --preserve-status -s INT 3 " + binary_path() + " optimize " + dir + "/big.yaml --out " +
+                          dir + "/out > " + dir + "/log.txt 2>&1";
+  const int status = std::system(cmd.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream log(dir + "/log.txt");
+  const std::string output((std::istreambuf_iterator<char>(log)), {});
+  ASSERT_TRUE(code == 0 || code == 1) << output;
+  std::ifstream s(dir + "/out/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(s);  // throws on a truncated file
+  if (code == 1) {
+    EXPECT_EQ(j["solver"]["status"].get<std::string>(), "user requested stop") << output;
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/trajectory.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/summary.json.tmp"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, MissionFailureExitsOneWithAdvice) {
   const std::string dir = temp_dir("fail");
   std::filesystem::create_directories(dir);
