@@ -248,7 +248,7 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
 
 // Wing angle whose lift equals the weight (thesis, constant-altitude AB leg:
 // "the necessary wing angle to balance lift and weight was calculated at each
-// time step"). Secant iteration from the linearised estimate, bracketed.
+// time step"), by bracketed false position on the lift.
 double MissionSimulator::balance_wing_angle(const AtmosphereState<double>& atm, double speed, double weight,
                                             double body_factor) const {
   const double upper = 1.5 * mission_.guidance.max_wing_angle;
@@ -260,10 +260,7 @@ double MissionSimulator::balance_wing_angle(const AtmosphereState<double>& atm, 
   double f_lo = lift_excess(lo), f_hi = lift_excess(hi);
   if (f_hi < 0.0) return upper;  // no angle balances the weight: the wing-angle limit fails the run
   if (f_lo >= 0.0) return 0.0;
-  double a = lo, fa = f_lo, b = hi, fb = f_hi;
-  for (int it = 0; it < 60 && (b - a) > 1e-12; ++it) {
-    double m = b - fb * (b - a) / (fb - fa);
-    if (!(m > lo && m < hi)) m = 0.5 * (lo + hi);
+  auto shrink = [&](double m) {
     const double fm = lift_excess(m);
     if (fm < 0.0) {
       lo = m;
@@ -272,26 +269,13 @@ double MissionSimulator::balance_wing_angle(const AtmosphereState<double>& atm, 
       hi = m;
       f_hi = fm;
     }
-    if (std::abs(fm) <= 1e-9 * weight) return m;
-    a = lo;
-    fa = f_lo;
-    b = hi;
-    fb = f_hi;
-    if (it % 3 == 2) {  // guarantee progress when secant stalls on one side
-      const double mid = 0.5 * (lo + hi);
-      const double fmid = lift_excess(mid);
-      if (fmid < 0.0) {
-        lo = mid;
-        f_lo = fmid;
-      } else {
-        hi = mid;
-        f_hi = fmid;
-      }
-      a = lo;
-      fa = f_lo;
-      b = hi;
-      fb = f_hi;
-    }
+    return fm;
+  };
+  for (int it = 0; it < 60 && (hi - lo) > 1e-12; ++it) {
+    // False position, with a bisection every third step so a side that
+    // stalls still moves.
+    const double m = it % 3 == 2 ? 0.5 * (lo + hi) : lo - f_lo * (hi - lo) / (f_hi - f_lo);
+    if (std::abs(shrink(m)) <= 1e-9 * weight) return m;
   }
   return 0.5 * (lo + hi);
 }
