@@ -212,6 +212,8 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
       }
       d.thrust += flow.thrust;
       d.mass_rate -= flow.mass_flow;
+      if (d.n_flows == kMaxBurning)
+        throw ModelDomainError("more than " + std::to_string(kMaxBurning) + " stages burn together", t);
       d.flows[d.n_flows] = flow;
       d.flow_stage[d.n_flows] = s;
       ++d.n_flows;

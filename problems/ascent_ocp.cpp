@@ -113,6 +113,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       if (free_phase[s] >= 0)
         throw std::invalid_argument("optimize: stage '" + stage.name + "' burns after a free-length phase");
       const double mdot = stage.count * stage.engine->rocket.mass_flow;
+      if (ap.rockets.size() == 8) throw std::invalid_argument("optimize: at most 8 stages may burn together");
       ap.rockets.push_back({mdot, stage.engine->rocket.exhaust_speed, stage.engine->rocket.accelerator_efficiency});
       depletion = std::min(depletion, (stage.total_propellant() - used_fixed[s]) / mdot);
       burned[s] = true;

@@ -1,6 +1,7 @@
 #include "problems/config_reader.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <charconv>
@@ -88,51 +89,35 @@ bool parse_integer(std::string_view s, long long& out) {
   return ec == std::errc() && p == end;
 }
 
-// Screens the raw text: problems that make a parse meaningless (or, for
-// yaml-cpp, unsafe) are reported before it runs. Columns count bytes, like
-// yaml-cpp's marks.
-std::vector<ConfigIssue> screen_text(std::string_view text) {
-  std::vector<ConfigIssue> out;
-  if (text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') || (text[0] == '\xFE' && text[1] == '\xFF')))
-    return {{"", 1, 1, "the file is UTF-16 text: save it as UTF-8"}};
-  if (text.find('\0') != std::string_view::npos) return {{"", 0, 0, "the file is binary, not YAML text"}};
+// Screens the raw text before yaml-cpp runs. Encoding problems and control
+// characters make a parse meaningless (`out`). Tabs at the start of a line
+// are collected apart (`tabs`): YAML allows them in flow context and in
+// continued plain scalars, so they only explain a syntax error on their line
+// (yaml-cpp's "illegal map value" is the usual one). Columns count bytes,
+// like yaml-cpp's marks.
+void screen_text(std::string_view text, std::vector<ConfigIssue>& out, std::vector<ConfigIssue>& tabs) {
+  if (text.size() >= 2 && ((text[0] == '\xFF' && text[1] == '\xFE') || (text[0] == '\xFE' && text[1] == '\xFF'))) {
+    out.push_back({"", 1, 1, "the file is UTF-16 text: save it as UTF-8"});
+    return;
+  }
+  if (text.find('\0') != std::string_view::npos) {
+    out.push_back({"", 0, 0, "the file is binary, not YAML text"});
+    return;
+  }
   std::size_t start = 0;
   if (text.substr(0, 3) == "\xEF\xBB\xBF") start = 3;  // a UTF-8 byte-order mark is allowed
 
   int line = 1;
-  std::size_t line_start = 0;
+  std::size_t line_start = start;
   std::size_t bad_bytes = 0, controls = 0;
-  // Block scalars (| and >) may hold tabs after their indentation; their
-  // content is the lines indented deeper than the line that opened them.
-  int block_parent_indent = -1;
   for (std::size_t i = start; i < text.size();) {
     // One line at a time: first its indentation, then its bytes.
     const std::size_t eol = std::min(text.find('\n', i), text.size());
     const std::string_view l = text.substr(i, eol - i);
-    std::size_t spaces = 0;
-    while (spaces < l.size() && l[spaces] == ' ') ++spaces;
-    std::size_t ws = spaces;
-    bool tab_in_indent = false;
-    while (ws < l.size() && (l[ws] == ' ' || l[ws] == '\t')) tab_in_indent |= l[ws++] == '\t';
-    const bool blank = ws == l.size() || l[ws] == '\r';
-    const bool comment = !blank && l[ws] == '#';
-    bool in_block = block_parent_indent >= 0 && (blank || static_cast<int>(spaces) > block_parent_indent);
-    if (!in_block) block_parent_indent = -1;
-    if (tab_in_indent && !blank && !comment && !in_block) {
-      out.push_back({"", line, static_cast<int>(l.find('\t') + 1),
-                     "tab in the indentation: YAML indents with spaces only"});
-    }
-    if (!in_block && !blank && !comment) {
-      // Does this line open a block scalar? "key: |", "- >-", "key: |2 # note".
-      std::string_view body = l;
-      if (auto hash = body.find(" #"); hash != std::string_view::npos) body = body.substr(0, hash);
-      while (!body.empty() && (body.back() == ' ' || body.back() == '\t' || body.back() == '\r')) body.remove_suffix(1);
-      std::size_t k = body.size();
-      while (k > 0 && (body[k - 1] == '-' || body[k - 1] == '+' || (body[k - 1] >= '0' && body[k - 1] <= '9'))) --k;
-      if (k > 0 && (body[k - 1] == '|' || body[k - 1] == '>') &&
-          (k == 1 || body[k - 2] == ' ' || body[k - 2] == '\t'))
-        block_parent_indent = static_cast<int>(spaces);
-    }
+    const std::size_t indent = l.find_first_not_of(" \t");
+    const std::size_t tab = l.substr(0, indent).find('\t');
+    if (tab != std::string_view::npos)
+      tabs.push_back({"", line, static_cast<int>(tab + 1), "tab in the indentation: YAML indents with spaces only"});
     for (std::size_t j = 0; j < l.size();) {
       const unsigned char c = static_cast<unsigned char>(l[j]);
       const int column = static_cast<int>(i + j - line_start + 1);
@@ -160,13 +145,32 @@ std::vector<ConfigIssue> screen_text(std::string_view text) {
   if (bad_bytes > 1 && !out.empty())
     out.push_back({"", 0, 0, fmt::format("{} bytes in all are not UTF-8", bad_bytes)});
   if (controls > 1) out.push_back({"", 0, 0, fmt::format("{} control characters in all", controls)});
-  return out;
 }
+
+// A key as it appears in a key path: as written when it is a plain name,
+// quoted otherwise (so "a.b" or "x y" cannot be misread as a path).
+std::string key_in_path(const std::string& key) {
+  const bool plain = !key.empty() && key.size() <= 60 && std::all_of(key.begin(), key.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  return plain ? key : quoted_value(key, 40);
+}
+
+// Long key paths (deep nesting) are cut for the message.
+std::string short_path(const std::string& path) { return path.size() <= 120 ? path : path.substr(0, 120) + "..."; }
 
 // Thrown from inside the yaml-cpp parser to stop it descending further.
 struct TooDeep {
   YAML::Mark mark;
   std::string path;
+};
+
+// Thrown when yaml-cpp 0.7 starts a document where the last one started: on
+// a stray ',' (also ']' or '}' in some places) at the top level,
+// Parser::HandleNextDocument reports an empty document without consuming the
+// token, forever. Found by fuzz/config_fuzzer.cpp.
+struct Stuck {
+  YAML::Mark mark;
 };
 
 // Walks the parser's event stream with a stack of open maps and lists, so
@@ -181,8 +185,19 @@ class StructureCheck : public YAML::EventHandler {
   };
   std::vector<Found> found;
   int documents = 0;
+  std::set<int> wanted_lines;            // 1-based lines whose key path is wanted
+  std::map<int, std::string> line_paths; // line -> path of its first node
+
+  // Where the parser is: the open collection and, in a map, the pending key.
+  std::string context() const {
+    if (stack_.empty()) return {};
+    const Frame& top = stack_.back();
+    return top.is_map && !top.expect_key ? join(top.path, top.key) : top.path;
+  }
 
   void OnDocumentStart(const YAML::Mark& mark) override {
+    if (documents > 0 && mark.pos == last_document_pos_) throw Stuck{mark};
+    last_document_pos_ = mark.pos;
     if (++documents == 2)
       found.push_back({"", mark, "a second YAML document ('---'): a mission file holds exactly one"});
   }
@@ -222,7 +237,7 @@ class StructureCheck : public YAML::EventHandler {
         path = top.path + "[" + std::to_string(top.index++) + "]";
       } else if (top.expect_key) {
         top.expect_key = false;
-        top.key = scalar && !collection ? quoted_key(*scalar) : "?";
+        top.key = scalar && !collection ? key_in_path(*scalar) : "?";
         path = join(top.path, top.key);
         if (scalar && !collection) {
           auto [it, fresh] = top.keys.emplace(*scalar, mark.line + 1);
@@ -236,8 +251,9 @@ class StructureCheck : public YAML::EventHandler {
         path = join(top.path, top.key);
       }
     }
+    if (wanted_lines.count(mark.line + 1)) line_paths.emplace(mark.line + 1, path);
     if (!collection) return;
-    if (static_cast<int>(stack_.size()) >= kMaxConfigNesting) throw TooDeep{mark, path};
+    if (static_cast<int>(stack_.size()) >= kMaxConfigNesting) throw TooDeep{mark, short_path(path)};
     Frame f;
     f.is_map = is_map;
     f.path = std::move(path);
@@ -248,23 +264,19 @@ class StructureCheck : public YAML::EventHandler {
     if (!stack_.empty()) stack_.pop_back();
   }
 
-  // Keys in paths are shown as written when they are plain names.
-  static std::string quoted_key(const std::string& key) {
-    const bool plain = !key.empty() && key.size() <= 60 && std::all_of(key.begin(), key.end(), [](char c) {
-      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-    });
-    return plain ? key : quoted_value(key, 40);
-  }
-
   std::vector<Frame> stack_;
+  int last_document_pos_ = -1;
 };
 
 }  // namespace
 
-std::string quoted_value(std::string_view text, std::size_t max_bytes) {
-  std::string out = "'";
+namespace {
+// Appends `text` with control characters and non-UTF-8 bytes escaped, up to
+// about max_bytes; returns how much of `text` it took.
+std::size_t append_escaped(std::string& out, std::string_view text, std::size_t max_bytes) {
+  const std::size_t limit = out.size() + max_bytes;
   std::size_t i = 0;
-  for (; i < text.size() && out.size() < max_bytes + 1;) {
+  for (; i < text.size() && out.size() < limit;) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c >= 0x20 && c < 0x7F) {
       out += static_cast<char>(c);
@@ -283,7 +295,22 @@ std::string quoted_value(std::string_view text, std::size_t max_bytes) {
       ++i;
     }
   }
-  if (i < text.size()) out += fmt::format("...' ({} bytes)", text.size());
+  return i;
+}
+
+// yaml-cpp's messages can quote the raw byte it choked on ("unknown escape
+// character: \x04" at the end of the input).
+std::string syntax_message(const std::string& msg) {
+  std::string out = "YAML syntax error: ";
+  append_escaped(out, msg, 200);
+  return out;
+}
+}  // namespace
+
+std::string quoted_value(std::string_view text, std::size_t max_bytes) {
+  std::string out = "'";
+  const std::size_t taken = append_escaped(out, text, max_bytes);
+  if (taken < text.size()) out += fmt::format("...' ({} bytes)", text.size());
   else out += "'";
   return out;
 }
@@ -329,26 +356,43 @@ ConfigReader::ConfigReader(FromText, const std::string& text, const std::string&
 void ConfigReader::parse(const std::string& text) {
   if (text.size() > kMaxConfigBytes)
     throw ConfigError(file_, {{"", 0, 0, fmt::format("the file is larger than {} bytes: not a mission file", kMaxConfigBytes)}});
-  if (auto screened = screen_text(text); !screened.empty()) throw ConfigError(file_, std::move(screened));
+  std::vector<ConfigIssue> screened, tabs;
+  screen_text(text, screened, tabs);
+  if (!screened.empty()) throw ConfigError(file_, std::move(screened));
 
   StructureCheck check;
+  for (const auto& t : tabs) check.wanted_lines.insert(t.line);
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);
-    while (parser.HandleNextDocument(check)) {
+    // A second document is an error already: no need to read on.
+    while (check.documents < 2 && parser.HandleNextDocument(check)) {
     }
+  } catch (const Stuck& stuck) {
+    const std::size_t pos = stuck.mark.pos >= 0 ? static_cast<std::size_t>(stuck.mark.pos) : text.size();
+    const std::string what = pos < text.size() ? " " + quoted_value(text.substr(pos, 1)) : "";
+    throw ConfigError(file_, {{"", stuck.mark.line + 1, stuck.mark.column + 1,
+                               "YAML syntax error: unexpected" + what + " outside a list or map"}});
   } catch (const TooDeep& deep) {
     throw ConfigError(file_, {{deep.path, deep.mark.line + 1, deep.mark.column + 1,
                                fmt::format("maps and lists nested more than {} deep", kMaxConfigNesting)}});
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file_, {{"", e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg}});
+    // A tab in the indentation of the failing line is the cause; saying so
+    // is clearer than yaml-cpp's message.
+    for (auto t : tabs) {
+      if (t.line != e.mark.line + 1) continue;
+      auto it = check.line_paths.find(t.line);
+      t.key_path = it != check.line_paths.end() ? it->second : short_path(check.context());
+      throw ConfigError(file_, {t});
+    }
+    throw ConfigError(file_, {{short_path(check.context()), e.mark.line + 1, e.mark.column + 1, syntax_message(e.msg)}});
   }
   for (const auto& f : check.found) add(f.path, f.mark.line + 1, f.mark.column + 1, f.message);
 
   try {
     document_ = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file_, {{"", e.mark.line + 1, e.mark.column + 1, "YAML syntax error: " + e.msg}});
+    throw ConfigError(file_, {{"", e.mark.line + 1, e.mark.column + 1, syntax_message(e.msg)}});
   }
   if (!document_.IsMap()) {
     add("", 1, 1, document_.IsNull() ? "the file is empty: expected a mission map"
@@ -627,8 +671,7 @@ void ConfigMap::only_keys(const std::vector<std::string>& allowed) {
     }
     const std::string& key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      const bool plain = key.size() <= 60 && quoted_value(key) == "'" + key + "'";
-      reader_.add(child_path(plain ? key : quoted_value(key, 40)), it->first, "unknown key (allowed here: " + list + ")");
+      reader_.add(child_path(key_in_path(key)), it->first, "unknown key (allowed here: " + list + ")");
     }
   }
 }

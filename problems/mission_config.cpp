@@ -500,7 +500,7 @@ LoadedMission guarded(const std::string& name, MakeReader make) {
   } catch (const ConfigError&) {
     throw;
   } catch (const YAML::Exception& e) {
-    throw ConfigError(name, {{"", e.mark.line + 1, e.mark.column + 1, std::string("cannot read the YAML: ") + e.msg}});
+    throw ConfigError(name, {{"", e.mark.line + 1, e.mark.column + 1, "cannot read the YAML: " + quoted_value(e.msg, 200)}});
   }
 }
 

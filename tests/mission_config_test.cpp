@@ -3,7 +3,9 @@
 #include "problems/mission_config.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -37,9 +39,16 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text;
 }
 
+// A top-level `kind:` other than "launch" marks a file for another loader
+// (kind: power_limited is read by `ascentopt powerlimited`).
+bool is_launch_mission(const std::filesystem::path& path) {
+  const YAML::Node kind = YAML::LoadFile(path.string())["kind"];
+  return !kind.IsDefined() || kind.IsNull() || (kind.IsScalar() && kind.Scalar() == "launch");
+}
+
 TEST(ShippedConfigs, AllLoad) {
   for (const auto& entry : std::filesystem::directory_iterator(source_path("configs"))) {
-    if (entry.path().extension() != ".yaml") continue;
+    if (entry.path().extension() != ".yaml" || !is_launch_mission(entry.path())) continue;
     EXPECT_NO_THROW(problems::load_mission(entry.path().string())) << entry.path();
   }
 }
@@ -174,6 +183,52 @@ TEST(Warnings, OrbitInsideTheAtmosphere) {
   ASSERT_EQ(loaded.warnings.size(), 1u);
   EXPECT_NE(loaded.warnings[0].find("within the atmosphere"), std::string::npos);
   std::filesystem::remove(path);
+}
+
+}  // namespace
+
+namespace {
+using namespace ascentopt;
+using ascentopt::testing::source_path;
+
+// A warning says where, like an error: file:line:column: key path.
+TEST(Warnings, NameTheFileLineAndKeyPath) {
+  std::string text = read_text(source_path("configs/delta2.yaml"));
+  text = replaced(text, "orbital_altitude_m: 189000.0", "orbital_altitude_m: 100000.0");
+  text = replaced(text, "burnout_altitude_m: 189000.0", "burnout_altitude_m: 100000.0");
+  text = replaced(text, "target_altitude_m: 195000", "target_altitude_m: 105000");
+  text = replaced(text, "min_horizon_angle_deg: 0.0", "min_horizon_angle_deg: -5.0");
+  const problems::LoadedMission loaded = problems::load_mission_from_string(text, "warn.yaml");
+  ASSERT_EQ(loaded.warnings.size(), 2u);
+  const std::size_t pos = text.find("orbital_altitude_m");
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+  bool found = false;
+  for (const auto& w : loaded.warnings)
+    found |= w.rfind("warn.yaml:" + std::to_string(line) + ":", 0) == 0 && w.find("target.orbital_altitude_m") != std::string::npos;
+  EXPECT_TRUE(found) << loaded.warnings[0] << "\n" << loaded.warnings[1];
+}
+
+TEST(LoadFromString, MatchesTheFile) {
+  const auto from_file = problems::load_mission(source_path("configs/rabcc.yaml"));
+  const auto from_text = problems::load_mission_from_string(read_text(source_path("configs/rabcc.yaml")), "rabcc.yaml");
+  EXPECT_EQ(from_file.mission.name, from_text.mission.name);
+  EXPECT_EQ(from_file.mission.vehicle.stages.size(), from_text.mission.vehicle.stages.size());
+  EXPECT_EQ(from_file.mission.vehicle.liftoff_mass(), from_text.mission.vehicle.liftoff_mass());
+  EXPECT_EQ(from_file.warnings.size(), from_text.warnings.size());
+}
+
+// `kind: launch` is this loader's; any other kind is refused by name.
+TEST(Kind, LaunchIsAcceptedOthersAreNot) {
+  const std::string text = read_text(source_path("configs/delta2.yaml"));
+  EXPECT_NO_THROW(problems::load_mission_from_string("kind: launch\n" + text));
+  try {
+    problems::load_mission_from_string("kind: power_limited\n" + text, "pl.yaml");
+    FAIL();
+  } catch (const problems::ConfigError& e) {
+    ASSERT_EQ(e.issues().size(), 1u) << e.what();
+    EXPECT_EQ(e.issues()[0].key_path, "kind");
+    EXPECT_EQ(e.issues()[0].line, 1);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,4 @@
+name: x
+name: y
+target:
+	orbital_altitude_m: 1

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Builds the project with AddressSanitizer + UndefinedBehaviorSanitizer in
+# build-asan/ (Debug; ASCENTOPT_ASAN_DIR overrides the folder) and runs the
+# whole ctest suite there.
+#   bash scripts/sanitize.sh [extra ctest arguments, e.g. -E 'Slow']
+# Exits non-zero on a build failure, a failing test or any sanitizer report:
+# ASan and UBSan (-fno-sanitize-recover) abort the process, which fails its test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/install_deps.sh
+build_dir=${ASCENTOPT_ASAN_DIR:-build-asan}
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DASCENTOPT_SANITIZE=ON -DASCENTOPT_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build_dir"
+
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+start=$(date +%s)
+ctest --test-dir "$build_dir" -j2 --output-on-failure "$@"
+echo "sanitizer suite passed in $(( $(date +%s) - start )) s"
