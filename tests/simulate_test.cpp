@@ -296,6 +296,22 @@ TEST(EnergyLedger, ClosureFallsWithTheTolerance) {
   EXPECT_LT(previous, 1e-8);
 }
 
+TEST(Failures, ModelDomainErrorEndsTheRunKeepingThePartialTrajectory) {
+  // Issue 7: a model evaluated outside its domain raises a typed error with
+  // the time; the run ends as a failure (exit 1 in the CLI) and keeps what
+  // it flew. Here an air-breather body factor outside eq 65's [0, 1], set
+  // past the loader, trips the aerodynamics when the air-breather lights.
+  core::Mission m = load("rabcc.yaml");
+  m.vehicle.airbreather_body_factor = 2.0;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  EXPECT_EQ(r.failure, core::FailureReason::model_domain);
+  EXPECT_NE(r.failure_message.find("F_ab"), std::string::npos) << r.failure_message;
+  EXPECT_NE(r.failure_message.find("at t = "), std::string::npos) << r.failure_message;
+  ASSERT_GT(r.trajectory.size(), 50u);  // the rocket leg up to the air-breather is kept
+  EXPECT_GT(r.trajectory.back().altitude, 5000.0);
+}
+
 TEST(Trajectory, RowsAreTimeOrderedAndPhysical) {
   const core::SimulationResult r = core::simulate(load("delta2.yaml"));
   ASSERT_GT(r.trajectory.size(), 100u);
