@@ -608,20 +608,8 @@ TEST(PowerLimitedEq5, SearchedInitialMassGoesToItsUpperBound) {
 // ---------------------------------------------------------------------------
 // CLI
 
-struct CommandResult {
-  int code;
-  std::string output;
-};
-
-CommandResult run(const std::string& args) {
-  const std::string cmd = binary_path() + " " + args + " 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
-  const int status = pclose(pipe.release());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using ascentopt::testing::CommandResult;
+using ascentopt::testing::run;
 
 std::string temp_dir(const std::string& tag) {
   const auto dir =
