@@ -310,6 +310,18 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   return st;
 }
 
+std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const OptimizeSettings& settings) {
+  const core::SimulationResult hand = core::simulate(mission);
+  const Built b = build(mission, settings, hand);
+  auto out = std::make_unique<AscentNlp>();
+  out->model = b.model;
+  out->nlp = std::make_unique<Nlp>(out->model, b.spec);
+  std::vector<double> durations;
+  for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
+  out->nlp->set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
+  return out;
+}
+
 OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   OptimizeResult out;
@@ -436,16 +448,3 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
 
 }  // namespace ascentopt::problems
 
-namespace ascentopt::problems {
-optim::Collocation<AscentModel>* debug_nlp(const core::Mission& mission, const OptimizeSettings& settings) {
-  static core::SimulationResult hand;
-  hand = core::simulate(mission);
-  static Built b;
-  b = build(mission, settings, hand);
-  std::vector<double> d;
-  for (const auto& p : b.spec.phases) d.push_back(p.duration_guess);
-  auto* nlp = new optim::Collocation<AscentModel>(b.model, b.spec);
-  nlp->set_guess(d, guess_from_simulation(b, hand, b.model.earth_radius));
-  return nlp;
-}
-}  // namespace ascentopt::problems

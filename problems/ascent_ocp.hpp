@@ -3,6 +3,7 @@
 // multi-phase collocation model (maximise the final mass in orbit), built
 // from the same templated core models the simulator flies, in their smooth
 // variants (C1 atmosphere, blended body-drag regime switch).
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -184,6 +185,14 @@ struct OptimizeResult {
 // Reads the mission's `optimize:` section (defaults when absent); errors are
 // ConfigError with the key path.
 OptimizeSettings load_optimize_settings(const std::string& path);
+
+// The first-mesh NLP of a mission seeded with its hand-tuned flight, for
+// derivative checks and inspection. The NLP refers to the model it owns.
+struct AscentNlp {
+  AscentModel model;
+  std::unique_ptr<optim::Collocation<AscentModel>> nlp;
+};
+std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const OptimizeSettings& settings);
 
 // Builds the model from the mission, seeds it with the hand-tuned
 // simulation, solves with mesh refinement and re-simulates the optimum.

@@ -10,10 +10,6 @@
 #include "problems/mission_config.hpp"
 #include "test_paths.hpp"
 
-namespace ascentopt::problems {
-optim::Collocation<AscentModel>* debug_nlp(const core::Mission&, const OptimizeSettings&);
-}
-
 namespace {
 using namespace ascentopt;
 using ascentopt::testing::source_path;
@@ -26,7 +22,8 @@ TEST(AscentNlp, JacobianAndHessianMatchCentralDifferences) {
   const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
   problems::OptimizeSettings st;
   st.intervals_per_phase = 3;
-  std::unique_ptr<optim::Collocation<problems::AscentModel>> nlp(problems::debug_nlp(m, st));
+  const std::unique_ptr<problems::AscentNlp> problem = problems::build_ascent_nlp(m, st);
+  optim::Collocation<problems::AscentModel>* nlp = problem->nlp.get();
   const int n = nlp->num_variables(), rows = nlp->num_constraints();
   const Eigen::VectorXd x = nlp->initial_guess(), xs = nlp->variable_scaling(), gs = nlp->constraint_scaling();
   const auto& jp = nlp->jacobian_pattern();
