@@ -28,7 +28,8 @@
 
 namespace ascentopt::optim {
 
-enum class Transcription { hermite_simpson, trapezoidal };
+// multiple_shooting is optim/shooting.hpp's; the OcpSpec is shared.
+enum class Transcription { hermite_simpson, trapezoidal, multiple_shooting };
 
 struct PhaseSpec {
   int intervals = 20;
@@ -279,6 +280,8 @@ class Collocation final : public Nlp {
   void layout() {
     const std::size_t np = spec_.phases.size();
     if (np == 0) throw std::invalid_argument("collocation: no phases");
+    if (spec_.transcription == Transcription::multiple_shooting)
+      throw std::invalid_argument("collocation: multiple shooting is optim::MultipleShooting");
     phase_offset_.resize(np);
     points_.resize(np);
     defect_row_.resize(np);

@@ -64,18 +64,24 @@ class Adapter : public Ipopt::TNLP {
   }
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
     const Timer t(eval_seconds_);
-    f = nlp_.objective(x);
-    return std::isfinite(f);
+    return guarded([&] {
+      f = nlp_.objective(x);
+      return std::isfinite(f);
+    });
   }
   bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
     const Timer t(eval_seconds_);
-    nlp_.objective_gradient(x, grad);
-    return true;
+    return guarded([&] {
+      nlp_.objective_gradient(x, grad);
+      return true;
+    });
   }
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
     const Timer t(eval_seconds_);
-    nlp_.constraints(x, g);
-    return std::all_of(g, g + m, [](double v) { return std::isfinite(v); });
+    return guarded([&] {
+      nlp_.constraints(x, g);
+      return std::all_of(g, g + m, [](double v) { return std::isfinite(v); });
+    });
   }
   bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele, Ipopt::Index* rows,
                   Ipopt::Index* cols, Ipopt::Number* values) override {
@@ -86,10 +92,12 @@ class Adapter : public Ipopt::TNLP {
         rows[e] = p.rows[static_cast<std::size_t>(e)];
         cols[e] = p.cols[static_cast<std::size_t>(e)];
       }
-    } else {
-      nlp_.jacobian_values(x, values);
+      return true;
     }
-    return true;
+    return guarded([&] {
+      nlp_.jacobian_values(x, values);
+      return true;
+    });
   }
   bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number sigma, Ipopt::Index, const Ipopt::Number* lambda,
               bool, Ipopt::Index nele, Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
@@ -100,10 +108,12 @@ class Adapter : public Ipopt::TNLP {
         rows[e] = p.rows[static_cast<std::size_t>(e)];
         cols[e] = p.cols[static_cast<std::size_t>(e)];
       }
-    } else {
-      nlp_.hessian_values(x, sigma, lambda, values);
+      return true;
     }
-    return true;
+    return guarded([&] {
+      nlp_.hessian_values(x, sigma, lambda, values);
+      return true;
+    });
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
@@ -126,6 +136,18 @@ class Adapter : public Ipopt::TNLP {
   double eval_seconds() const { return eval_seconds_; }
 
  private:
+  // A trial point outside a model's domain (the integrator of a shooting
+  // segment failing, a negative density) is an evaluation error: Ipopt then
+  // shortens the step instead of the solve aborting.
+  template <class F>
+  static bool guarded(const F& f) {
+    try {
+      return f();
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+
   struct Timer {
     explicit Timer(double& acc) : acc_(acc), start_(Clock::now()) {}
     ~Timer() { acc_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
@@ -175,7 +197,7 @@ SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options) {
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
   app->Options()->SetStringValue("mu_strategy", "adaptive");
-  if (!options.exact_hessian) app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  if (!options.exact_hessian || !nlp.has_exact_hessian()) app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   for (const auto& [k, v] : options.string_options) app->Options()->SetStringValue(k, v);
   for (const auto& [k, v] : options.numeric_options) app->Options()->SetNumericValue(k, v);
   for (const auto& [k, v] : options.integer_options) app->Options()->SetIntegerValue(k, v);

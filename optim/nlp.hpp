@@ -25,6 +25,8 @@ class Nlp {
   virtual void constraints(const double* x, double* g) = 0;
   virtual const SparsityPattern& jacobian_pattern() const = 0;
   virtual void jacobian_values(const double* x, double* values) = 0;
+  // False: no exact Hessian; the solver approximates it (L-BFGS).
+  virtual bool has_exact_hessian() const { return true; }
   virtual const SparsityPattern& hessian_pattern() const = 0;  // lower triangle (row >= col)
   virtual void hessian_values(const double* x, double objective_factor, const double* multipliers,
                               double* values) = 0;

@@ -9,6 +9,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "optim/shooting.hpp"
 #include "problems/config_reader.hpp"
 
 namespace ascentopt::problems {
@@ -253,6 +254,59 @@ optim::GuessFunction guess_from_solution(const std::vector<optim::PhaseTrajector
   };
 }
 
+// Solve on the mesh, refine where the local error is large, re-solve warm.
+template <class NlpT>
+NlpT make_nlp(const Built& b, const OptimizeSettings&) {
+  return NlpT(b.model, b.spec);
+}
+template <>
+optim::MultipleShooting<Model> make_nlp<optim::MultipleShooting<Model>>(const Built& b, const OptimizeSettings& st) {
+  optim::ShootingOptions o;
+  o.integrator.relative_tolerance = st.shooting_tolerance;
+  return optim::MultipleShooting<Model>(b.model, b.spec, o);
+}
+
+template <class NlpT>
+std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSettings& settings,
+                                                    const core::SimulationResult& hand, OptimizeResult& out) {
+  std::vector<optim::PhaseTrajectory> previous;
+  std::vector<double> durations;
+  Eigen::VectorXd x;
+  for (int it = 0; it < settings.mesh_iterations; ++it) {
+    NlpT nlp = make_nlp<NlpT>(b, settings);
+    if (it == 0) {
+      for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
+      nlp.set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
+    } else {
+      nlp.set_guess(durations, guess_from_solution(previous));
+    }
+    optim::IpoptOptions ipopt = settings.ipopt;
+    if (it > 0 && !ipopt.numeric_options.count("mu_init")) ipopt.numeric_options["mu_init"] = 1e-5;  // warm start
+    out.solver = optim::solve_with_ipopt(nlp, ipopt);
+    out.mesh_iterations = it + 1;
+    x = out.solver.x;
+    if (x.size() != nlp.num_variables()) break;
+    previous = nlp.trajectory(x);
+    durations.clear();
+    for (const auto& p : previous) durations.push_back(p.duration);
+    out.intervals.clear();
+    out.max_defect_error = 0.0;
+    bool refine = false;
+    for (std::size_t p = 0; p < b.spec.phases.size(); ++p) {
+      const std::vector<double> err = nlp.interval_errors(x, p);
+      const double worst = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
+      out.max_defect_error = std::max(out.max_defect_error, worst);
+      out.intervals.push_back(b.spec.phases[p].intervals);
+      if (worst > settings.mesh_tolerance && b.spec.phases[p].intervals < 320) {
+        b.spec.phases[p].intervals = std::min(320, 2 * b.spec.phases[p].intervals);
+        refine = true;
+      }
+    }
+    if (!out.solver.success || !refine) break;
+  }
+  return previous;
+}
+
 }  // namespace
 
 OptimizeSettings load_optimize_settings(const std::string& path) {
@@ -262,10 +316,13 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   auto o = root.map("optimize", false);
   if (!o) return st;
   o->only_keys({"transcription", "intervals_per_phase", "max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg",
-                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_coast_s", "vertical_rise_s", "max_altitude_m", "terminal", "mesh_tolerance", "mesh_iterations", "ipopt"});
-  st.transcription = o->choice("transcription", {"hermite_simpson", "trapezoidal"}, "hermite_simpson") == "trapezoidal"
-                         ? optim::Transcription::trapezoidal
-                         : optim::Transcription::hermite_simpson;
+                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_coast_s", "vertical_rise_s", "max_altitude_m", "terminal", "mesh_tolerance", "mesh_iterations", "shooting_tolerance", "ipopt"});
+  const std::string transcription =
+      o->choice("transcription", {"hermite_simpson", "trapezoidal", "multiple_shooting"}, "hermite_simpson");
+  st.transcription = transcription == "trapezoidal"         ? optim::Transcription::trapezoidal
+                     : transcription == "multiple_shooting" ? optim::Transcription::multiple_shooting
+                                                            : optim::Transcription::hermite_simpson;
+  st.shooting_tolerance = o->number("shooting_tolerance", {1e-13, 1e-3, false, false, ""}, st.shooting_tolerance);
   st.intervals_per_phase = o->integer("intervals_per_phase", 2, 2000, st.intervals_per_phase);
   st.max_thrust_angle = o->number("max_thrust_angle_deg", Range::closed(0.0, 90.0, "deg"), 30.0) * core::kDegToRad;
   st.min_wing_angle = o->number("min_wing_angle_deg", Range::closed(-45.0, 45.0, "deg"), 0.0) * core::kDegToRad;
@@ -330,41 +387,10 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   Built b = build(mission, settings, hand);
   for (const auto& p : b.model.phases) out.phase_names.push_back(p.name);
 
-  std::vector<optim::PhaseTrajectory> previous;
-  std::vector<double> durations;
-  Eigen::VectorXd x;
-  for (int it = 0; it < settings.mesh_iterations; ++it) {
-    Nlp nlp(b.model, b.spec);
-    if (it == 0) {
-      for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
-      nlp.set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
-    } else {
-      nlp.set_guess(durations, guess_from_solution(previous));
-    }
-    optim::IpoptOptions ipopt = settings.ipopt;
-    if (it > 0 && !ipopt.numeric_options.count("mu_init")) ipopt.numeric_options["mu_init"] = 1e-5;  // warm start
-    out.solver = optim::solve_with_ipopt(nlp, ipopt);
-    out.mesh_iterations = it + 1;
-    x = out.solver.x;
-    if (x.size() != nlp.num_variables()) break;
-    previous = nlp.trajectory(x);
-    durations.clear();
-    for (const auto& p : previous) durations.push_back(p.duration);
-    out.intervals.clear();
-    out.max_defect_error = 0.0;
-    bool refine = false;
-    for (std::size_t p = 0; p < b.spec.phases.size(); ++p) {
-      const std::vector<double> err = nlp.interval_errors(x, p);
-      const double worst = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
-      out.max_defect_error = std::max(out.max_defect_error, worst);
-      out.intervals.push_back(b.spec.phases[p].intervals);
-      if (worst > settings.mesh_tolerance && b.spec.phases[p].intervals < 320) {
-        b.spec.phases[p].intervals = std::min(320, 2 * b.spec.phases[p].intervals);
-        refine = true;
-      }
-    }
-    if (!out.solver.success || !refine) break;
-  }
+  std::vector<optim::PhaseTrajectory> previous =
+      settings.transcription == optim::Transcription::multiple_shooting
+          ? solve_on_meshes<optim::MultipleShooting<Model>>(b, settings, hand, out)
+          : solve_on_meshes<Nlp>(b, settings, hand, out);
   out.trajectory = previous;
   if (previous.empty()) {
     out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -34,6 +34,7 @@ struct OptimizeSettings {
   double vertical_rise = 10.0;         // s
   TerminalCondition terminal = TerminalCondition::impulsive;
   double mesh_tolerance = 1e-6;        // scaled local defect error
+  double shooting_tolerance = 1e-10;   // relative, the integrator of each shooting segment
   int mesh_iterations = 3;
   optim::IpoptOptions ipopt;
 };
