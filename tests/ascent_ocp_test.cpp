@@ -131,6 +131,20 @@ TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
   EXPECT_NEAR(tr.result.final_mass, hs.result.final_mass, 1e-3 * hs.result.final_mass);
 }
 
+TEST(OptimalAscent, MultipleShootingAgreesWithCollocation) {
+  // The bound: collocation and multiple shooting within 0.1 % of the
+  // final mass on delta2. Shooting flies each segment with the adaptive
+  // integrator, so its re-simulation differs only by the exact models.
+  const Optimised hs = optimise("delta2.yaml");
+  const Optimised ms = optimise("delta2.yaml", optim::Transcription::multiple_shooting);
+  ASSERT_TRUE(hs.result.solver.success);
+  ASSERT_TRUE(ms.result.solver.success) << ms.result.solver.status;
+  EXPECT_NEAR(ms.result.final_mass, hs.result.final_mass, 1e-3 * hs.result.final_mass);
+  EXPECT_LT(ms.result.solver.max_violation, 1e-6);
+  EXPECT_LT(std::abs(ms.result.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(ms.result.resim_speed_error), 5.0);
+}
+
 TEST(OptimalAscent, Apollo11BeatsHandTuned) {
   const Optimised o = optimise("apollo11.yaml");
   ASSERT_TRUE(o.result.solver.success) << o.result.solver.status;

@@ -1,0 +1,134 @@
+// Direct multiple shooting (optim/shooting.hpp): the sensitivities against
+// central differences, the adaptive sensitivities against a fine fixed-step
+// flight, and the published orbit-raising optimum (benchmarks.md).
+#include "optim/shooting.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "optim/ipopt_solver.hpp"
+#include "problems/benchmark_ocp.hpp"
+
+namespace {
+using namespace ascentopt;
+using Shooting = optim::MultipleShooting<problems::OrbitRaisingModel>;
+
+optim::ShootingOptions fixed_steps(int per_segment) {
+  optim::ShootingOptions o;
+  o.integrator.method = core::IntegrationMethod::fixed_step;
+  o.integrator.fixed_step = 1.0 / per_segment;
+  return o;
+}
+
+Eigen::VectorXd perturbed_guess(Shooting& nlp, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  Eigen::VectorXd x = nlp.initial_guess();
+  for (int i = 0; i < x.size(); ++i) x[i] += 1e-2 * noise(rng) * (1.0 + std::abs(x[i]));
+  return x;
+}
+
+Eigen::MatrixXd dense_jacobian(Shooting& nlp, const Eigen::VectorXd& x) {
+  const auto& jp = nlp.jacobian_pattern();
+  std::vector<double> jv(jp.size());
+  nlp.jacobian_values(x.data(), jv.data());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nlp.num_constraints(), nlp.num_variables());
+  for (std::size_t e = 0; e < jp.size(); ++e) J(jp.rows[e], jp.cols[e]) += jv[e];
+  return J;
+}
+
+TEST(MultipleShooting, FixedStepSensitivitiesAreTheExactDerivativeOfTheFlow) {
+  // With a fixed step sequence the variational equations integrated on the
+  // same RK4 steps are the exact derivative of the discrete flow map, so
+  // central differences (step 1e-6, truncation ~1e-12, round-off ~1e-10)
+  // must agree to the 1e-6 relative.
+  problems::OrbitRaisingModel model;
+  Shooting nlp(model, problems::orbit_raising_spec(5, optim::Transcription::multiple_shooting), fixed_steps(20));
+  nlp.set_guess({3.32}, problems::orbit_raising_guess);
+  const Eigen::VectorXd x = perturbed_guess(nlp, 3);
+  const Eigen::MatrixXd J = dense_jacobian(nlp, x);
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  Eigen::MatrixXd Jfd(m, n);
+  Eigen::VectorXd gp(m), gm(m);
+  for (int i = 0; i < n; ++i) {
+    const double step = 1e-6 * (1.0 + std::abs(x[i]));
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += step;
+    xm[i] -= step;
+    nlp.constraints(xp.data(), gp.data());
+    nlp.constraints(xm.data(), gm.data());
+    Jfd.col(i) = (gp - gm) / (2 * step);
+  }
+  const double scale = std::max(1.0, Jfd.cwiseAbs().maxCoeff());
+  EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff() / scale, 1e-6);
+  // The declared sparsity covers every entry the differences see.
+  Eigen::MatrixXi declared = Eigen::MatrixXi::Zero(m, n);
+  const auto& jp = nlp.jacobian_pattern();
+  for (std::size_t e = 0; e < jp.size(); ++e) declared(jp.rows[e], jp.cols[e]) = 1;
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < n; ++c)
+      if (std::abs(Jfd(r, c)) > 1e-9 * scale) {
+        EXPECT_EQ(declared(r, c), 1) << "row " << r << " col " << c;
+      }
+  // The objective gradient too.
+  Eigen::VectorXd grad(n);
+  nlp.objective_gradient(x.data(), grad.data());
+  for (int i = 0; i < n; ++i) {
+    const double step = 1e-6 * (1.0 + std::abs(x[i]));
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += step;
+    xm[i] -= step;
+    EXPECT_NEAR(grad[i], (nlp.objective(xp.data()) - nlp.objective(xm.data())) / (2 * step), 1e-8);
+  }
+  EXPECT_FALSE(nlp.has_exact_hessian());
+}
+
+TEST(MultipleShooting, AdaptiveSensitivitiesMatchAFineFixedStepFlight) {
+  // Both approximate the derivative of the continuous flow: the adaptive one
+  // at relative tolerance 1e-10, RK4 with 2000 steps per segment to ~1e-13.
+  // 1e-7 of the largest entry leaves room for the adaptive error.
+  problems::OrbitRaisingModel model;
+  Shooting adaptive(model, problems::orbit_raising_spec(5, optim::Transcription::multiple_shooting));
+  Shooting fine(model, problems::orbit_raising_spec(5, optim::Transcription::multiple_shooting), fixed_steps(2000));
+  adaptive.set_guess({3.32}, problems::orbit_raising_guess);
+  fine.set_guess({3.32}, problems::orbit_raising_guess);
+  const Eigen::VectorXd x = perturbed_guess(adaptive, 7);
+  const Eigen::MatrixXd Ja = dense_jacobian(adaptive, x), Jf = dense_jacobian(fine, x);
+  EXPECT_LT((Ja - Jf).cwiseAbs().maxCoeff() / Jf.cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_GT(adaptive.last_stats().rhs_evaluations, 0);
+  EXPECT_LT(adaptive.last_stats().rhs_evaluations, fine.last_stats().rhs_evaluations);
+}
+
+TEST(MultipleShooting, OrbitRaisingMaximumRadius) {
+  // benchmarks.md: r(t_f) = 1.5252777. Shooting integrates the dynamics to
+  // 1e-10; what remains is the piecewise-linear control on 40 segments, an
+  // O(h^2) loss of the objective: 1e-4 absolute. The guess sweeps the thrust
+  // angle linearly; from the collocation tests' two-valued guess the
+  // quasi-Newton shooting solve stops in the 1.5189 local optimum.
+  problems::OrbitRaisingModel model;
+  Shooting nlp(model, problems::orbit_raising_spec(40, optim::Transcription::multiple_shooting));
+  nlp.set_guess({3.32}, [](int p, double tau, double* z, double* u) {
+    problems::orbit_raising_guess(p, tau, z, u);
+    u[0] = 0.3 + 4.0 * tau;
+  });
+  const optim::SolveResult r = optim::solve_with_ipopt(nlp, optim::IpoptOptions{});
+  ASSERT_TRUE(r.success) << r.status;
+  const double rf = -r.objective;
+  std::printf("orbit raising by multiple shooting: r_f = %.8f, %d iterations, %.3f s (eval %.3f s)\n", rf, r.iterations,
+              r.wall_seconds, r.eval_seconds);
+  EXPECT_NEAR(rf, 1.5252777, 1e-4);
+  EXPECT_LE(rf, 1.5252777 + 1e-6);  // a control parameterisation can only lose
+  EXPECT_LT(r.max_violation, 1e-6);
+}
+
+TEST(MultipleShooting, CollocationSpecIsRefused) {
+  problems::OrbitRaisingModel model;
+  EXPECT_THROW(optim::Collocation<problems::OrbitRaisingModel>(
+                   model, problems::orbit_raising_spec(5, optim::Transcription::multiple_shooting)),
+               std::invalid_argument);
+}
+
+}  // namespace
