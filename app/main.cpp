@@ -7,6 +7,7 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "app/powerlimited_command.hpp"
 #include "core/errors.hpp"
@@ -70,12 +71,14 @@ int run_simulate(const std::string& config, const std::string& out_dir) {
 // Ctrl-C: the solver stops at its next iteration; the best point is written.
 void on_interrupt(int) { optim::request_solver_stop(); }
 
-int run_optimize(const std::string& config, const std::string& out_dir) {
+int run_optimize(const std::string& config, const std::string& out_dir, const std::string& warm_dir) {
   const problems::LoadedMission loaded = problems::load_mission(config);
+  const problems::OptimizeSettings settings = problems::load_optimize_settings(config);
+  std::optional<problems::WarmStart> warm;
+  if (!warm_dir.empty()) warm = problems::load_warm_start(warm_dir);
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
-  const problems::OptimizeSettings settings = problems::load_optimize_settings(config);
-  const problems::OptimizeResult r = problems::optimize_ascent(loaded.mission, settings);
+  const problems::OptimizeResult r = problems::optimize_ascent(loaded.mission, settings, warm ? &*warm : nullptr);
   fmt::print("mission: {}\n", loaded.mission.name);
   fmt::print("solver: {} after {} iterations, {} mesh iterations (intervals per phase:", r.solver.status, r.solver.iterations,
              r.mesh_iterations);
@@ -111,6 +114,7 @@ int run_optimize(const std::string& config, const std::string& out_dir) {
     j["resimulation"] = {{"altitude_error_m", r.resim_altitude_error}, {"speed_error_m_s", r.resim_speed_error},
                          {"final_mass_difference_kg", r.resim_mass_difference}};
     problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(r.resimulation));
+    problems::write_file_atomically(out_dir + "/solution.json", problems::solution_json(r).dump() + "\n");
     problems::write_file_atomically(out_dir + "/summary.json", j.dump(2) + "\n");
     fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
     for (const auto& png : problems::plot_mission_report(out_dir, r.resimulation)) fmt::print("plot: {}\n", png);
@@ -153,10 +157,11 @@ int main(int argc, char** argv) {
   limits->add_option("--g0", limit_g0, "Gravity, m/s^2 (thesis 9.81)")->check(CLI::PositiveNumber);
   limits->add_option("--out", limits_out, "Directory for lambda_breakdown.csv and limits.png");
 
-  std::string opt_config, opt_out;
+  std::string opt_config, opt_out, opt_warm;
   auto* optimize = app.add_subcommand("optimize", "Optimal ascent with Ipopt (multi-phase direct collocation)");
   optimize->add_option("config", opt_config, "Mission YAML file (its optimize: section)")->required();
-  optimize->add_option("--out", opt_out, "Directory for summary.json and trajectory.csv");
+  optimize->add_option("--out", opt_out, "Directory for summary.json, trajectory.csv and solution.json");
+  optimize->add_option("--warm", opt_warm, "Start from an earlier solution: a directory with solution.json");
 
   app::PowerLimitedCommand powerlimited;
   app::register_powerlimited(app, powerlimited);
@@ -170,7 +175,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*simulate) return run_simulate(config, out_dir);
-    if (*optimize) return run_optimize(opt_config, opt_out);
+    if (*optimize) return run_optimize(opt_config, opt_out, opt_warm);
     if (*limits) return run_limits(h_prop, limit_altitude, limit_speed, limit_g0, limits_out);
     if (*powerlimited.subcommand) return powerlimited.run();
   } catch (const problems::ConfigError& e) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -268,20 +269,25 @@ optim::MultipleShooting<Model> make_nlp<optim::MultipleShooting<Model>>(const Bu
 
 template <class NlpT>
 std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSettings& settings,
-                                                    const core::SimulationResult& hand, OptimizeResult& out) {
+                                                    const core::SimulationResult& hand, const WarmStart* warm,
+                                                    OptimizeResult& out) {
   std::vector<optim::PhaseTrajectory> previous;
   std::vector<double> durations;
   Eigen::VectorXd x;
   for (int it = 0; it < settings.mesh_iterations; ++it) {
     NlpT nlp = make_nlp<NlpT>(b, settings);
-    if (it == 0) {
+    if (it == 0 && warm) {
+      for (std::size_t p = 0; p < b.spec.phases.size(); ++p)
+        durations.push_back(std::clamp(warm->phases[p].duration, b.spec.phases[p].duration_lo, b.spec.phases[p].duration_hi));
+      nlp.set_guess(durations, guess_from_solution(warm->phases));
+    } else if (it == 0) {
       for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
       nlp.set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
     } else {
       nlp.set_guess(durations, guess_from_solution(previous));
     }
     optim::IpoptOptions ipopt = settings.ipopt;
-    if (it > 0 && !ipopt.numeric_options.count("mu_init")) ipopt.numeric_options["mu_init"] = 1e-5;  // warm start
+    if ((it > 0 || warm) && !ipopt.numeric_options.count("mu_init")) ipopt.numeric_options["mu_init"] = 1e-5;  // warm start
     out.solver = optim::solve_with_ipopt(nlp, ipopt);
     out.mesh_iterations = it + 1;
     x = out.solver.x;
@@ -379,18 +385,26 @@ std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const 
   return out;
 }
 
-OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings) {
+OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings, const WarmStart* warm) {
   const auto start = std::chrono::steady_clock::now();
   OptimizeResult out;
   const core::SimulationResult hand = core::simulate(mission);
   out.hand_tuned_final_mass = hand.reached_orbit ? hand.final_mass : 0.0;
   Built b = build(mission, settings, hand);
   for (const auto& p : b.model.phases) out.phase_names.push_back(p.name);
+  if (warm && warm->phase_names != out.phase_names) {
+    std::string have, want;
+    for (const auto& n : warm->phase_names) have += (have.empty() ? "" : ", ") + n;
+    for (const auto& n : out.phase_names) want += (want.empty() ? "" : ", ") + n;
+    throw ConfigError(warm->source, {{"phases", 0, 0,
+                                      "the warm start's phases (" + have + ") are not this mission's (" + want +
+                                          "); it must come from the same vehicle and optimize settings"}});
+  }
 
   std::vector<optim::PhaseTrajectory> previous =
       settings.transcription == optim::Transcription::multiple_shooting
-          ? solve_on_meshes<optim::MultipleShooting<Model>>(b, settings, hand, out)
-          : solve_on_meshes<Nlp>(b, settings, hand, out);
+          ? solve_on_meshes<optim::MultipleShooting<Model>>(b, settings, hand, warm, out)
+          : solve_on_meshes<Nlp>(b, settings, hand, warm, out);
   out.trajectory = previous;
   if (previous.empty()) {
     out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -470,6 +484,89 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   out.resim_mass_difference = out.resimulation.final_mass - out.final_mass;
   out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+nlohmann::json solution_json(const OptimizeResult& r) {
+  nlohmann::json phases = nlohmann::json::array();
+  for (std::size_t p = 0; p < r.trajectory.size(); ++p) {
+    const optim::PhaseTrajectory& ph = r.trajectory[p];
+    nlohmann::json z = nlohmann::json::array(), u = nlohmann::json::array();
+    for (const auto& v : ph.z) z.push_back(std::vector<double>(v.data(), v.data() + v.size()));
+    for (const auto& v : ph.u) u.push_back(std::vector<double>(v.data(), v.data() + v.size()));
+    phases.push_back({{"name", p < r.phase_names.size() ? r.phase_names[p] : ""},
+                      {"start_time_s", ph.start_time},
+                      {"duration_s", ph.duration},
+                      {"tau", ph.tau},
+                      {"states", std::move(z)},
+                      {"controls", std::move(u)}});
+  }
+  return {{"format", "ascentopt solution 1"},
+          {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad", "fuel_energy_GJ",
+                      "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg"}},
+          {"controls", {"thrust_angle_rad", "wing_angle_rad"}},
+          {"phases", std::move(phases)}};
+}
+
+WarmStart load_warm_start(const std::string& dir) {
+  WarmStart w;
+  w.source = dir + "/solution.json";
+  auto fail = [&](const std::string& path, const std::string& message) {
+    throw ConfigError(w.source, {{path, 0, 0, message}});
+  };
+  std::ifstream in(w.source);
+  if (!in) fail("", "cannot read the warm start (write one with `ascentopt optimize CONFIG --out DIR`)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    fail("", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != "ascentopt solution 1")
+    fail("format", "expected \"ascentopt solution 1\"");
+  if (!j.contains("phases") || !j["phases"].is_array() || j["phases"].empty()) fail("phases", "expected a non-empty list");
+  for (std::size_t p = 0; p < j["phases"].size(); ++p) {
+    const nlohmann::json& ph = j["phases"][p];
+    const std::string at = "phases[" + std::to_string(p) + "]";
+    auto number = [&](const char* key) {
+      if (!ph.contains(key) || !ph[key].is_number() || !std::isfinite(ph[key].get<double>()))
+        fail(at + "." + key, "expected a finite number");
+      return ph[key].get<double>();
+    };
+    optim::PhaseTrajectory tr;
+    if (!ph.contains("name") || !ph["name"].is_string()) fail(at + ".name", "expected a string");
+    w.phase_names.push_back(ph["name"].get<std::string>());
+    tr.start_time = number("start_time_s");
+    tr.duration = number("duration_s");
+    if (tr.duration < 0.0) fail(at + ".duration_s", "must not be negative");
+    auto rows = [&](const char* key, std::size_t width) {
+      std::vector<Eigen::VectorXd> out;
+      if (!ph.contains(key) || !ph[key].is_array()) fail(at + "." + key, "expected a list");
+      for (std::size_t k = 0; k < ph[key].size(); ++k) {
+        const nlohmann::json& row = ph[key][k];
+        const std::string rat = at + "." + key + "[" + std::to_string(k) + "]";
+        if (!row.is_array() || row.size() != width) fail(rat, "expected " + std::to_string(width) + " numbers");
+        Eigen::VectorXd v(static_cast<Eigen::Index>(width));
+        for (std::size_t i = 0; i < width; ++i) {
+          if (!row[i].is_number() || !std::isfinite(row[i].get<double>())) fail(rat, "expected finite numbers");
+          v[static_cast<Eigen::Index>(i)] = row[i].get<double>();
+        }
+        out.push_back(std::move(v));
+      }
+      return out;
+    };
+    tr.z = rows("states", NZ);
+    tr.u = rows("controls", Model::NU);
+    if (!ph.contains("tau") || !ph["tau"].is_array()) fail(at + ".tau", "expected a list");
+    for (const auto& t : ph["tau"]) {
+      if (!t.is_number() || !(t.get<double>() >= 0.0 && t.get<double>() <= 1.0)) fail(at + ".tau", "expected numbers in [0, 1]");
+      if (!tr.tau.empty() && t.get<double>() < tr.tau.back()) fail(at + ".tau", "must not decrease");
+      tr.tau.push_back(t.get<double>());
+    }
+    if (tr.tau.size() < 2 || tr.z.size() != tr.tau.size() || tr.u.size() != tr.tau.size())
+      fail(at, "tau, states and controls need the same length, at least 2");
+    w.phases.push_back(std::move(tr));
+  }
+  return w;
 }
 
 }  // namespace ascentopt::problems

@@ -4,6 +4,7 @@
 // from the same templated core models the simulator flies, in their smooth
 // variants (C1 atmosphere, blended body-drag regime switch).
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -195,8 +196,24 @@ struct AscentNlp {
 };
 std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const OptimizeSettings& settings);
 
+// An earlier solution to start from (`optimize --warm DIR`): the NLP's
+// phases as written to DIR/solution.json.
+struct WarmStart {
+  std::string source;                     // the file, for messages
+  std::vector<std::string> phase_names;
+  std::vector<optim::PhaseTrajectory> phases;
+};
+// The solution file of a result: phase names, durations, and the states and
+// controls at the collocation points (or shooting nodes).
+nlohmann::json solution_json(const OptimizeResult& result);
+// Reads DIR/solution.json; a missing, unreadable or malformed file is a
+// ConfigError naming the file and the JSON path.
+WarmStart load_warm_start(const std::string& dir);
+
 // Builds the model from the mission, seeds it with the hand-tuned
-// simulation, solves with mesh refinement and re-simulates the optimum.
-OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings);
+// simulation (or the warm start, whose phases must be this mission's),
+// solves with mesh refinement and re-simulates the optimum.
+OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings,
+                               const WarmStart* warm = nullptr);
 
 }  // namespace ascentopt::problems
