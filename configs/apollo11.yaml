@@ -94,7 +94,10 @@ simulation:
   output_interval_s: 1.0
 
 optimize:
-  transcription: hermite_simpson
+  # Multiple shooting flies every segment with the adaptive integrator: the
+  # S-IC pitch-over is sensitive to the control between collocation points
+  # (Hermite-Simpson re-simulates 3.2 km off at insertion, shooting 7 m).
+  transcription: multiple_shooting
   intervals_per_phase: 40
   vertical_rise_s: 20             # liftoff T/W 1.32: 20 s of vertical climb reach about 90 m/s
   max_thrust_angle_deg: 30

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include "problems/mission_config.hpp"
 #include "test_paths.hpp"
@@ -146,10 +148,51 @@ TEST(OptimalAscent, MultipleShootingAgreesWithCollocation) {
 }
 
 TEST(OptimalAscent, Apollo11BeatsHandTuned) {
-  const Optimised o = optimise("apollo11.yaml");
+  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/apollo11.yaml"));
+  const Optimised o = optimise("apollo11.yaml", st.transcription);
   ASSERT_TRUE(o.result.solver.success) << o.result.solver.status;
   EXPECT_GE(o.result.final_mass, o.result.hand_tuned_final_mass);
   EXPECT_LT(o.result.solver.max_violation, 1e-6);
+  EXPECT_LT(std::abs(o.result.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(o.result.resim_speed_error), 5.0);
+  ASSERT_TRUE(o.result.resimulation.reached_orbit) << o.result.resimulation.failure_message;
+}
+
+TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
+  const Optimised cold = optimise("delta2.yaml");
+  ASSERT_TRUE(cold.result.solver.success);
+  const std::string dir = ::testing::TempDir() + "/ascentopt_warm";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/solution.json") << problems::solution_json(cold.result).dump();
+  const problems::WarmStart warm = problems::load_warm_start(dir);
+  ASSERT_EQ(warm.phases.size(), cold.result.trajectory.size());
+  EXPECT_EQ(warm.phase_names, cold.result.phase_names);
+  EXPECT_DOUBLE_EQ(warm.phases.back().z.back()[3], cold.result.trajectory.back().z.back()[3]);
+  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const problems::OptimizeResult again = problems::optimize_ascent(cold.mission, st, &warm);
+  ASSERT_TRUE(again.solver.success) << again.solver.status;
+  // The same optimum (to Ipopt's tolerance on the scaled objective).
+  EXPECT_NEAR(again.final_mass, cold.result.final_mass, 1e-3);
+}
+
+TEST(WarmStart, AnotherMissionsOrAMalformedSolutionIsAConfigError) {
+  const std::string dir = ::testing::TempDir() + "/ascentopt_warm_bad";
+  std::filesystem::create_directories(dir);
+  EXPECT_THROW(problems::load_warm_start(dir + "/missing"), problems::ConfigError);
+  std::ofstream(dir + "/solution.json") << "{\"format\": \"ascentopt solution 1\", \"phases\": [{\"name\": \"a\"}]}";
+  try {
+    problems::load_warm_start(dir);
+    FAIL() << "a phase without a duration was accepted";
+  } catch (const problems::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("phases[0].start_time_s"), std::string::npos) << e.what();
+  }
+  problems::WarmStart other;
+  other.source = "other.json";
+  other.phase_names = {"not a delta II phase"};
+  other.phases.resize(1);
+  const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  EXPECT_THROW(problems::optimize_ascent(m, problems::load_optimize_settings(source_path("configs/delta2.yaml")), &other),
+               problems::ConfigError);
 }
 
 }  // namespace
