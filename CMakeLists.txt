@@ -50,7 +50,9 @@ add_library(ascentopt_problems
   problems/report.cpp
   problems/power_limited.cpp
   problems/benchmark_ocp.cpp
-  problems/ascent_ocp.cpp)
+  problems/ascent_ocp.cpp
+  problems/launch3d_ocp.cpp
+  problems/launch3d_config.cpp)
 target_include_directories(ascentopt_problems PUBLIC ${NLOPT_INCLUDE_DIR})
 target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
   ${NLOPT_CXX_LIBRARY})

@@ -14,6 +14,7 @@
 #include "core/simulate.hpp"
 #include "optim/ipopt_solver.hpp"
 #include "problems/ascent_ocp.hpp"
+#include "problems/launch3d_config.hpp"
 #include "problems/mission_config.hpp"
 #include "problems/outputs.hpp"
 #include "problems/report.hpp"
@@ -71,7 +72,25 @@ int run_simulate(const std::string& config, const std::string& out_dir) {
 // Ctrl-C: the solver stops at its next iteration; the best point is written.
 void on_interrupt(int) { optim::request_solver_stop(); }
 
+// `kind: launch3d`: the 3-D rotating-Earth launch (docs/launch3d.md).
+int run_launch3d(const std::string& config, const std::string& out_dir) {
+  const problems::LoadedLaunch3d loaded = problems::load_launch3d(config);
+  for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const problems::Launch3dResult r = problems::optimize_launch3d(loaded.problem, loaded.settings);
+  fmt::print("{}", problems::launch3d_report(loaded.problem, r));
+  if (!out_dir.empty() && !r.trajectory.empty()) {
+    std::filesystem::create_directories(out_dir);
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::launch3d_trajectory_csv(r));
+    problems::write_file_atomically(out_dir + "/summary.json", problems::launch3d_summary_json(loaded.problem, r));
+    fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+  }
+  return r.success ? 0 : 1;
+}
+
 int run_optimize(const std::string& config, const std::string& out_dir, const std::string& warm_dir) {
+  if (problems::peek_kind(config) == "launch3d") return run_launch3d(config, out_dir);
   const problems::LoadedMission loaded = problems::load_mission(config);
   const problems::OptimizeSettings settings = problems::load_optimize_settings(config);
   std::optional<problems::WarmStart> warm;
