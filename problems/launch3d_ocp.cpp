@@ -502,11 +502,10 @@ Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dS
   for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
   for (int it = 0; it < settings.mesh_iterations; ++it) {
     Nlp nlp(b.model, b.spec);
-    std::vector<optim::PhaseTrajectory> guess_source = previous;
     if (it == 0) {
       nlp.set_guess(durations, cold_guess(b));
     } else {
-      nlp.set_guess(durations, guess_from_solution(guess_source, hs));
+      nlp.set_guess(durations, guess_from_solution(previous, hs));
     }
     optim::IpoptOptions ipopt = settings.ipopt;
     if (it > 0) {  // warm start: the guess is already nearly optimal
