@@ -103,3 +103,15 @@ optimize:
   max_thrust_angle_deg: 30
   terminal: circular
   mesh_iterations: 3
+
+# NLopt outer tuning (ascentopt tune / compare; docs/tune.md).
+tune:
+  algorithm: sbplx
+  max_evaluations: 200
+  seed: 1
+  parameters:
+    - {key: guidance.launch_angle_deg, lo: 89.9, hi: 90.0}
+    - {key: target.burnout_altitude_m, lo: 170000, hi: 189000}
+    - {key: guidance.thrust_vector_control.target_altitude_m, lo: 189000, hi: 200000}
+    - {key: guidance.thrust_vector_control.altitude_time_constant_s, lo: 60, hi: 300}
+    - {key: guidance.thrust_vector_control.max_climb_rate_m_s, lo: 400, hi: 800}

@@ -101,3 +101,15 @@ optimize:
   max_thrust_angle_deg: 30
   mesh_iterations: 3
   terminal: circular
+
+# NLopt outer tuning (ascentopt tune / compare; docs/tune.md): the thesis's
+# hand-tuned constants (section 4.2.8) searched for the largest final mass.
+tune:
+  algorithm: sbplx
+  max_evaluations: 300
+  seed: 1
+  parameters:
+    - {key: guidance.launch_angle_deg, lo: 89.95, hi: 90.0}           # a few hundredths of a degree off vertical
+    - {key: target.burnout_altitude_m, lo: 150000, hi: 189000}        # cut-off at or below the orbit, then coast
+    - {key: guidance.thrust_vector_control.target_altitude_m, lo: 189000, hi: 230000}
+    - {key: guidance.thrust_vector_control.altitude_time_constant_s, lo: 50, hi: 400}

@@ -87,3 +87,16 @@ simulation:
   relative_tolerance: 1.0e-10
   max_time_s: 10000.0
   output_interval_s: 1.0
+
+# NLopt outer tuning (ascentopt tune / compare; docs/tune.md): launch angle,
+# burnout altitude and the thesis deck's transition constants.
+tune:
+  algorithm: sbplx
+  max_evaluations: 200
+  seed: 1
+  parameters:
+    - {key: guidance.launch_angle_deg, lo: 35, hi: 45}                # the body-angle limit is 45 deg
+    - {key: target.burnout_altitude_m, lo: 100000, hi: 189000}      # the final rocket circularises: it may coast up
+    - {key: "vehicle.phases[0].end.altitude_m", lo: 12000, hi: 30000}     # R-AB transition altitude
+    - {key: "vehicle.phases[1].end.mach", lo: 7, hi: 12}                 # AB-R transition Mach
+    - {key: "vehicle.phases[1].wing.angle_deg", lo: 0, hi: 4}            # AB climb wing angle

@@ -1,0 +1,46 @@
+// `ascentopt compare CONFIG [--out DIR]`: runs the file as written, the
+// NLopt tuning of its `tune:` section and the Ipopt optimum seeded with the
+// tuned flight; prints one table and writes DIR/comparison.json, the three
+// trajectories, the tuning outputs (tuned.yaml, tune_history.csv) and the
+// overlay plots.
+#include "app/compare_command.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "app/tune_command.hpp"
+#include "problems/compare.hpp"
+#include "problems/outputs.hpp"
+
+namespace ascentopt::app {
+
+void register_compare(CLI::App& app, CompareCommand& command) {
+  command.subcommand =
+      app.add_subcommand("compare", "Hand-tuned vs NLopt-tuned vs Ipopt-optimal (tune: and optimize: sections)");
+  command.subcommand->add_option("config", command.config, "Mission YAML file with a tune: section")->required();
+  command.subcommand->add_option("--out", command.out_dir, "Directory for comparison.json, trajectories and plots");
+}
+
+int CompareCommand::run() const {
+  const problems::TuneInput input = problems::read_tune_input(config);
+  const problems::OptimizeSettings optimize = problems::load_optimize_settings(config);
+  const problems::Comparison c = problems::compare_mission(input, optimize, tune_progress_printer(input.settings));
+  print_tune_result(c.tune);
+  fmt::print("optimum: Ipopt {} after {} iterations ({:.2f} s), seeded with the tuned flight\n", c.optimum.solver.status,
+             c.optimum.solver.iterations, c.optimum.solver.wall_seconds);
+  fmt::print("\n{}\n", c.hand_tuned.mission.name);
+  fmt::print("{}", problems::comparison_table(c));
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    problems::write_file_atomically(out_dir + "/comparison.json", problems::comparison_json(c).dump(2) + "\n");
+    problems::write_file_atomically(out_dir + "/tuned.yaml", c.tune.tuned_text);
+    problems::write_file_atomically(out_dir + "/tune_history.csv", problems::tune_history_csv(c.tune));
+    fmt::print("wrote {0}/comparison.json, {0}/tuned.yaml, {0}/tune_history.csv and {0}/{{hand_tuned,tuned,optimal}}.csv\n",
+               out_dir);
+    for (const auto& png : problems::plot_comparison(out_dir, c)) fmt::print("plot: {}\n", png);
+  }
+  return c.hand_tuned.reached_orbit && c.tuned.reached_orbit && c.optimal.reached_orbit ? 0 : 1;
+}
+
+}  // namespace ascentopt::app

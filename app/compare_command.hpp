@@ -1,0 +1,20 @@
+#pragma once
+// `ascentopt compare CONFIG [--out DIR]`: hand-tuned vs NLopt-tuned vs
+// Ipopt-optimal on one mission (problems/compare.hpp).
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace ascentopt::app {
+
+struct CompareCommand {
+  CLI::App* subcommand = nullptr;
+  std::string config;
+  std::string out_dir;
+  // Exit 0 when all three reach the orbit, 1 otherwise; bad input throws
+  // problems::ConfigError (exit 2 in main).
+  int run() const;
+};
+
+void register_compare(CLI::App& app, CompareCommand& command);
+
+}  // namespace ascentopt::app
