@@ -52,12 +52,14 @@ add_library(ascentopt_problems
   problems/benchmark_ocp.cpp
   problems/ascent_ocp.cpp
   problems/launch3d_ocp.cpp
-  problems/launch3d_config.cpp)
+  problems/launch3d_config.cpp
+  problems/tune.cpp
+  problems/compare.cpp)
 target_include_directories(ascentopt_problems PUBLIC ${NLOPT_INCLUDE_DIR})
 target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
   ${NLOPT_CXX_LIBRARY})
 
-add_executable(ascentopt app/main.cpp app/powerlimited_command.cpp)
+add_executable(ascentopt app/main.cpp app/powerlimited_command.cpp app/tune_command.cpp app/compare_command.cpp)
 target_link_libraries(ascentopt PRIVATE ascentopt_problems CLI11::CLI11 fmt::fmt)
 set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

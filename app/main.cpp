@@ -9,7 +9,9 @@
 #include <iostream>
 #include <optional>
 
+#include "app/compare_command.hpp"
 #include "app/powerlimited_command.hpp"
+#include "app/tune_command.hpp"
 #include "core/errors.hpp"
 #include "core/simulate.hpp"
 #include "optim/ipopt_solver.hpp"
@@ -89,10 +91,11 @@ int run_launch3d(const std::string& config, const std::string& out_dir) {
   return r.success ? 0 : 1;
 }
 
-int run_optimize(const std::string& config, const std::string& out_dir, const std::string& warm_dir) {
+int run_optimize(const std::string& config, const std::string& out_dir, const std::string& warm_dir, bool from_tuned) {
   if (problems::peek_kind(config) == "launch3d") return run_launch3d(config, out_dir);
-  const problems::LoadedMission loaded = problems::load_mission(config);
+  problems::LoadedMission loaded = problems::load_mission(config);
   const problems::OptimizeSettings settings = problems::load_optimize_settings(config);
+  if (from_tuned) loaded.mission = app::tune_for_optimize(config);  // seeds Ipopt with the tuned flight
   std::optional<problems::WarmStart> warm;
   if (!warm_dir.empty()) warm = problems::load_warm_start(warm_dir);
   std::signal(SIGINT, on_interrupt);
@@ -181,9 +184,15 @@ int main(int argc, char** argv) {
   optimize->add_option("config", opt_config, "Mission YAML file (its optimize: section)")->required();
   optimize->add_option("--out", opt_out, "Directory for summary.json, trajectory.csv and solution.json");
   optimize->add_option("--warm", opt_warm, "Start from an earlier solution: a directory with solution.json");
+  bool opt_from_tuned = false;
+  optimize->add_flag("--from-tuned", opt_from_tuned, "Run the tune: section first and seed Ipopt with the tuned flight");
 
   app::PowerLimitedCommand powerlimited;
   app::register_powerlimited(app, powerlimited);
+  app::TuneCommand tune;
+  app::register_tune(app, tune);
+  app::CompareCommand compare;
+  app::register_compare(app, compare);
 
   try {
     app.parse(argc, argv);
@@ -194,9 +203,11 @@ int main(int argc, char** argv) {
 
   try {
     if (*simulate) return run_simulate(config, out_dir);
-    if (*optimize) return run_optimize(opt_config, opt_out, opt_warm);
+    if (*optimize) return run_optimize(opt_config, opt_out, opt_warm, opt_from_tuned);
     if (*limits) return run_limits(h_prop, limit_altitude, limit_speed, limit_g0, limits_out);
     if (*powerlimited.subcommand) return powerlimited.run();
+    if (*tune.subcommand) return tune.run();
+    if (*compare.subcommand) return compare.run();
   } catch (const problems::ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
