@@ -50,6 +50,8 @@ add_library(ascentopt_problems
   problems/report.cpp
   problems/power_limited.cpp
   problems/benchmark_ocp.cpp
+  problems/benchmark_config.cpp
+  problems/bench_suite.cpp
   problems/ascent_ocp.cpp
   problems/launch3d_ocp.cpp
   problems/launch3d_config.cpp
@@ -59,7 +61,7 @@ target_include_directories(ascentopt_problems PUBLIC ${NLOPT_INCLUDE_DIR})
 target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
   ${NLOPT_CXX_LIBRARY})
 
-add_executable(ascentopt app/main.cpp app/powerlimited_command.cpp app/tune_command.cpp app/compare_command.cpp)
+add_executable(ascentopt app/main.cpp app/powerlimited_command.cpp app/bench_command.cpp app/tune_command.cpp app/compare_command.cpp)
 target_link_libraries(ascentopt PRIVATE ascentopt_problems CLI11::CLI11 fmt::fmt)
 set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -10,12 +10,14 @@
 #include <optional>
 
 #include "app/compare_command.hpp"
+#include "app/bench_command.hpp"
 #include "app/powerlimited_command.hpp"
 #include "app/tune_command.hpp"
 #include "core/errors.hpp"
 #include "core/simulate.hpp"
 #include "optim/ipopt_solver.hpp"
 #include "problems/ascent_ocp.hpp"
+#include "problems/benchmark_config.hpp"
 #include "problems/launch3d_config.hpp"
 #include "problems/mission_config.hpp"
 #include "problems/outputs.hpp"
@@ -93,6 +95,10 @@ int run_launch3d(const std::string& config, const std::string& out_dir) {
 
 int run_optimize(const std::string& config, const std::string& out_dir, const std::string& warm_dir, bool from_tuned) {
   if (problems::peek_kind(config) == "launch3d") return run_launch3d(config, out_dir);
+  if (problems::is_benchmark_kind(problems::peek_kind(config))) {  // kind: goddard | orbit_raising | ssto
+    std::signal(SIGINT, on_interrupt);
+    return app::run_benchmark_optimize(config, out_dir);
+  }
   problems::LoadedMission loaded = problems::load_mission(config);
   const problems::OptimizeSettings settings = problems::load_optimize_settings(config);
   if (from_tuned) loaded.mission = app::tune_for_optimize(config);  // seeds Ipopt with the tuned flight
@@ -189,6 +195,8 @@ int main(int argc, char** argv) {
 
   app::PowerLimitedCommand powerlimited;
   app::register_powerlimited(app, powerlimited);
+  app::BenchCommand bench;
+  app::register_bench(app, bench);
   app::TuneCommand tune;
   app::register_tune(app, tune);
   app::CompareCommand compare;
@@ -206,6 +214,7 @@ int main(int argc, char** argv) {
     if (*optimize) return run_optimize(opt_config, opt_out, opt_warm, opt_from_tuned);
     if (*limits) return run_limits(h_prop, limit_altitude, limit_speed, limit_g0, limits_out);
     if (*powerlimited.subcommand) return powerlimited.run();
+    if (*bench.subcommand) return bench.run();
     if (*tune.subcommand) return tune.run();
     if (*compare.subcommand) return compare.run();
   } catch (const problems::ConfigError& e) {

@@ -19,6 +19,10 @@ Eigen::VectorXd vec(std::initializer_list<double> v) {
 }  // namespace
 
 optim::OcpSpec goddard_spec(int intervals, optim::Transcription transcription) {
+  return goddard_spec(GoddardModel{}, intervals, transcription);
+}
+
+optim::OcpSpec goddard_spec(const GoddardModel& model, int intervals, optim::Transcription transcription) {
   optim::OcpSpec s;
   s.transcription = transcription;
   optim::PhaseSpec p;
@@ -26,11 +30,11 @@ optim::OcpSpec goddard_spec(int intervals, optim::Transcription transcription) {
   p.duration_lo = 0.01;
   p.duration_hi = 1.0;
   p.duration_guess = 0.2;
-  p.z_lo = vec({1.0, 0.0, 0.6});
+  p.z_lo = vec({1.0, 0.0, model.final_mass});
   p.z_hi = vec({kInf, kInf, 1.0});
   p.z_scale = vec({1.0, 10.0, 1.0});
   p.u_lo = vec({0.0});
-  p.u_hi = vec({3.5});
+  p.u_hi = vec({model.max_thrust});
   p.u_scale = vec({1.0});
   p.c_lo = p.c_hi = p.c_scale = Eigen::VectorXd(0);
   p.jump = Eigen::VectorXd::Zero(3);
@@ -50,11 +54,15 @@ void goddard_guess(int, double tau, double* z, double* u) {
 }
 
 optim::OcpSpec orbit_raising_spec(int intervals, optim::Transcription transcription) {
+  return orbit_raising_spec(OrbitRaisingModel{}, intervals, transcription);
+}
+
+optim::OcpSpec orbit_raising_spec(const OrbitRaisingModel& model, int intervals, optim::Transcription transcription) {
   optim::OcpSpec s;
   s.transcription = transcription;
   optim::PhaseSpec p;
   p.intervals = intervals;
-  p.duration_lo = p.duration_hi = p.duration_guess = 3.32;
+  p.duration_lo = p.duration_hi = p.duration_guess = model.duration;
   p.z_lo = vec({0.5, -kInf, -kInf, 0.1, -kInf});
   p.z_hi = vec({kInf, kInf, kInf, 1.0, kInf});
   p.z_scale = vec({1.0, 1.0, 1.0, 1.0, 1.0});

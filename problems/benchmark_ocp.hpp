@@ -15,6 +15,7 @@ namespace ascentopt::problems {
 struct GoddardModel {
   static constexpr int NX = 3, NQ = 0, NU = 1, NC = 0, NT = 1;
   double drag_coefficient = 310.0, drag_scale = 500.0, exhaust_speed = 0.5, final_mass = 0.6;
+  double max_thrust = 3.5;  // bound on the control (the spec's u_hi)
 
   template <class T>
   void rates(int, const T* x, const T* u, T* dx, T*) const {
@@ -45,6 +46,7 @@ struct GoddardModel {
 struct OrbitRaisingModel {
   static constexpr int NX = 4, NQ = 1, NU = 1, NC = 0, NT = 2;
   double thrust = 0.1405, mass_rate = 0.0749;
+  double duration = 3.32;  // fixed t_f (the spec's duration)
 
   template <class T>
   void rates(int, const T* x, const T* u, T* dx, T* dq) const {
@@ -140,8 +142,10 @@ struct SstoModel {
 
 // Single-phase problem definitions (bounds, guesses, scaling).
 optim::OcpSpec goddard_spec(int intervals, optim::Transcription transcription);
+optim::OcpSpec goddard_spec(const GoddardModel& model, int intervals, optim::Transcription transcription);
 void goddard_guess(int, double tau, double* z, double* u);
 optim::OcpSpec orbit_raising_spec(int intervals, optim::Transcription transcription);
+optim::OcpSpec orbit_raising_spec(const OrbitRaisingModel& model, int intervals, optim::Transcription transcription);
 void orbit_raising_guess(int, double tau, double* z, double* u);
 optim::OcpSpec ssto_spec(const SstoParameters& p, int intervals, optim::Transcription transcription);
 // A straight climb to the target state over a guessed duration (what the

@@ -1,0 +1,65 @@
+#include "app/bench_command.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "problems/bench_suite.hpp"
+#include "problems/benchmark_config.hpp"
+#include "problems/outputs.hpp"
+
+namespace ascentopt::app {
+
+void register_bench(CLI::App& app, BenchCommand& c) {
+  c.subcommand = app.add_subcommand("bench", "Macro benchmark suite: published optimal-control problems and the thesis missions");
+  c.subcommand->add_option("--json", c.json_file, "Also write the results as JSON to this file");
+  c.subcommand->add_flag("--quick", c.quick, "Smoke test: one run per case, coarse meshes for the missions");
+  c.subcommand->add_option("--repeats", c.repeats, "Runs per case (median wall time reported)")->check(CLI::Range(1, 100));
+  c.subcommand->add_option("--configs", c.configs_dir, "Directory holding goddard.yaml, delta2.yaml, ...");
+  c.subcommand->add_option("--case", c.only, "Run only this case (repeatable)");
+}
+
+int BenchCommand::run() const {
+  problems::BenchOptions opt;
+  opt.configs_dir = configs_dir;
+  opt.quick = quick;
+  opt.repeats = repeats;
+  opt.only = only;
+  fmt::print("ascentopt bench{}: {} run(s) per case, each case in its own process\n", quick ? " --quick" : "",
+             quick ? 1 : repeats);
+  const problems::BenchReport report = problems::run_bench_suite(opt);
+  fmt::print("{}", problems::bench_table(report));
+  if (!json_file.empty()) {
+    const std::filesystem::path p(json_file);
+    if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+    problems::write_file_atomically(json_file, problems::bench_json(report).dump(2) + "\n");
+    fmt::print("wrote {}\n", json_file);
+  }
+  fmt::print("{}\n", report.ok ? "all supported cases converged and passed their checks" : "FAILED: a case did not pass");
+  return report.ok ? 0 : 1;
+}
+
+int run_benchmark_optimize(const std::string& config, const std::string& out_dir) {
+  const problems::BenchmarkConfig cfg = problems::load_benchmark_config(config);
+  const problems::BenchmarkResult r = problems::solve_benchmark(cfg);
+  fmt::print("benchmark: {} ({})\n", cfg.name, problems::kind_name(cfg.kind));
+  fmt::print("solver: {} after {} iterations, {} mesh iteration(s), {} intervals ({} points), max violation {:.2e}, "
+             "wall {:.3f} s (evaluations {:.3f} s), max interval error {:.2e}\n",
+             r.solver.status, r.solver.iterations, r.mesh_iterations, r.intervals, r.nodes, r.solver.max_violation,
+             r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
+  fmt::print("objective {} = {:.9g}", r.objective_name, r.objective);
+  if (cfg.reference_objective)
+    fmt::print(" (reference {:.9g}, relative difference {:.2e})", *cfg.reference_objective,
+               std::abs(r.objective - *cfg.reference_objective) / std::abs(*cfg.reference_objective));
+  fmt::print("\n");
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::benchmark_trajectory_csv(r));
+    problems::write_file_atomically(out_dir + "/summary.json", problems::benchmark_summary_json(cfg, r).dump(2) + "\n");
+    fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+  }
+  return r.solver.success ? 0 : 1;
+}
+
+}  // namespace ascentopt::app

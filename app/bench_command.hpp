@@ -1,0 +1,32 @@
+#pragma once
+// `ascentopt bench [--json FILE] [--quick] [--repeats N] [--configs DIR]`:
+// the macro benchmark suite (problems/bench_suite.hpp), and the
+// `ascentopt optimize` path for benchmark files (`kind: goddard`,
+// `orbit_raising`, `ssto`).
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace ascentopt::app {
+
+struct BenchCommand {
+  CLI::App* subcommand = nullptr;
+  std::string json_file;
+  std::string configs_dir = "configs";
+  bool quick = false;
+  int repeats = 5;
+  std::vector<std::string> only;
+  // Runs the suite, prints the table; exit 0 when every supported case
+  // converged and passed its check, else 1.
+  int run() const;
+};
+
+void register_bench(CLI::App& app, BenchCommand& command);
+
+// `ascentopt optimize CONFIG` for a benchmark file: solves, prints, writes
+// DIR/summary.json and DIR/trajectory.csv; exit 0, or 1 when the solver did
+// not converge (the last point is still written). Bad input throws
+// problems::ConfigError (exit 2 in main).
+int run_benchmark_optimize(const std::string& config, const std::string& out_dir);
+
+}  // namespace ascentopt::app

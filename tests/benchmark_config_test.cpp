@@ -1,0 +1,147 @@
+// Benchmark files (problems/benchmark_config.hpp) through the CLI:
+// `ascentopt optimize` on configs/goddard.yaml, orbit_raising.yaml and
+// ssto.yaml against the published optima (../shared/reference/benchmarks.md),
+// the result files, and bad files (exit 2 naming the key path and line).
+#include "problems/benchmark_config.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "problems/config_reader.hpp"
+#include "test_paths.hpp"
+
+namespace {
+using namespace ascentopt;
+using ascentopt::testing::run;
+using ascentopt::testing::source_path;
+
+std::string temp_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("ascentopt_benchmark_config_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+std::string write_file(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string p = dir + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(BenchmarkCli, GoddardMaximumAltitude) {
+  // Issue 4: h_f within 1e-4 of 1.01283 (Hermite-Simpson, 200 intervals).
+  const std::string out = temp_dir("goddard");
+  const auto r = run("optimize " + source_path("configs/goddard.yaml") + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = read_json(out + "/summary.json");
+  std::printf("Goddard h_f = %.8f, %d iterations\n", j["objective"].get<double>(), j["solver"]["iterations"].get<int>());
+  EXPECT_NEAR(j["objective"].get<double>(), 1.01283, 1e-4);
+  EXPECT_EQ(j["objective_name"], "h_f");
+  EXPECT_EQ(j["solver"]["status"], "success");
+  EXPECT_EQ(j["solver"]["nodes"], 401);  // 200 Hermite-Simpson intervals: nodes and midpoints
+  for (const char* k : {"iterations", "wall_s", "eval_s", "max_violation", "mesh_iterations", "nodes"})
+    EXPECT_TRUE(j["solver"].contains(k)) << k;
+  EXPECT_LT(j["solver"]["max_violation"].get<double>(), 1e-6);
+  // trajectory.csv: a header and one row per collocation point; the mass ends at 0.6.
+  std::ifstream csv(out + "/trajectory.csv");
+  std::string header, line, last;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,h,v,m,thrust");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_EQ(rows, 401);
+  double t, h, v, m;
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf", &t, &h, &v, &m), 4);
+  EXPECT_NEAR(m, 0.6, 1e-8);
+  EXPECT_NEAR(h, j["objective"].get<double>(), 1e-10);  // the CSV keeps 12 significant digits
+}
+
+TEST(BenchmarkCli, OrbitRaisingMaximumRadius) {
+  // Issue 4: r_f within 1e-5 of 1.5252777 (Bryson and Ho).
+  const std::string out = temp_dir("orbit_raising");
+  const auto r = run("optimize " + source_path("configs/orbit_raising.yaml") + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = read_json(out + "/summary.json");
+  EXPECT_NEAR(j["objective"].get<double>(), 1.5252777, 1e-5);
+  EXPECT_EQ(j["objective_name"], "r_f");
+}
+
+TEST(BenchmarkCli, SstoMinimumTime) {
+  // benchmarks.md: t_f about 143 s (1 s: the published precision); the
+  // config refines 50 -> 200 intervals.
+  const std::string out = temp_dir("ssto");
+  const auto r = run("optimize " + source_path("configs/ssto.yaml") + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = read_json(out + "/summary.json");
+  EXPECT_NEAR(j["objective"].get<double>(), 143.0, 1.0);
+  EXPECT_EQ(j["objective_name"], "t_f");
+  EXPECT_GT(j["solver"]["mesh_iterations"].get<int>(), 1);
+  // The terminal conditions hold at the last point.
+  EXPECT_NEAR(j["final_point"]["y_m"].get<double>(), 185000.0, 1e-3);
+  EXPECT_NEAR(j["final_point"]["vx_m_s"].get<double>(), 7796.6961, 1e-4);
+  EXPECT_NEAR(j["final_point"]["vy_m_s"].get<double>(), 0.0, 1e-4);
+}
+
+TEST(BenchmarkCli, NotConvergedExitsOneAndWritesTheLastPoint) {
+  const std::string dir = temp_dir("not_converged");
+  std::ifstream in(source_path("configs/orbit_raising.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("    tol: 1.0e-8"), 15, "    tol: 1.0e-8\n    max_iter: 3");
+  const std::string cfg = write_file(dir, "short.yaml", yaml);
+  const auto r = run("optimize " + cfg + " --out " + dir + "/out");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("maximum iterations exceeded"), std::string::npos) << r.output;
+  const nlohmann::json j = read_json(dir + "/out/summary.json");
+  EXPECT_EQ(j["solver"]["status"], "maximum iterations exceeded");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/trajectory.csv"));
+}
+
+TEST(BenchmarkCli, BadFilesExitTwoWithKeyPathAndLine) {
+  const std::string dir = temp_dir("bad");
+  struct Case {
+    std::string yaml, expect;
+  };
+  const std::vector<Case> cases = {
+      {"kind: goddard\nconstants:\n  drag_coeficient: 310\n", "bad.yaml:3:3: constants.drag_coeficient: unknown key"},
+      {"kind: goddard\nconstants:\n  final_mass: 1.5\n", "bad.yaml:3:15: constants.final_mass"},
+      {"kind: orbit_raising\noptimize:\n  intervals: 1\n", "bad.yaml:3:14: optimize.intervals"},
+      {"kind: orbit_raising\noptimize:\n  transcription: spline\n", "bad.yaml:3:18: optimize.transcription"},
+      {"kind: ssto\noptimize:\n  ipopt:\n    hessian: bfgs\n", "bad.yaml:4:14: optimize.ipopt.hessian"},
+      {"kind: ssto\nconstants:\n  thrust_n: 1.0e6\n", "bad.yaml:3:13: constants.thrust_n"},  // does not lift off
+      {"kind: ssto\nconstants:\n  vacuum: maybe\n", "bad.yaml:3:11: constants.vacuum"},
+      {"kind: ssto\nextra: 1\n", "bad.yaml:2:1: extra: unknown key"},
+  };
+  for (const Case& c : cases) {
+    const std::string cfg = write_file(dir, "bad.yaml", c.yaml);
+    const auto r = run("optimize " + cfg);
+    EXPECT_EQ(r.code, 2) << c.yaml << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.yaml << r.output;
+  }
+}
+
+TEST(BenchmarkConfig, LoaderReadsTheConstantsAndPeeksTheKind) {
+  const problems::BenchmarkConfig c = problems::load_benchmark_config(source_path("configs/ssto.yaml"));
+  EXPECT_EQ(c.kind, problems::BenchmarkKind::ssto);
+  EXPECT_DOUBLE_EQ(c.ssto.initial_mass, 117000.0);
+  EXPECT_DOUBLE_EQ(c.ssto.target_speed, 7796.6961);
+  EXPECT_FALSE(c.ssto.vacuum);
+  EXPECT_EQ(problems::peek_benchmark_kind(source_path("configs/goddard.yaml")), problems::BenchmarkKind::goddard);
+  EXPECT_FALSE(problems::peek_benchmark_kind(source_path("configs/delta2.yaml")).has_value());
+}
+
+}  // namespace
