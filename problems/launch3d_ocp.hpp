@@ -81,6 +81,11 @@ struct Launch3dSettings {
     optim::IpoptOptions o;
     o.tolerance = 1e-10;
     o.constraint_tolerance = 1e-10;  // canonical units: 0.6 mm, 0.8 um/s, 3e-5 kg
+    // MUMPS with the approximate minimum degree ordering: the KKT matrix of a
+    // collocation NLP is a long chain of small blocks, where AMD keeps the
+    // fill linear in the nodes (half the factorisation time of the automatic
+    // choice at 160 intervals per phase, the same at the default mesh).
+    o.integer_options["mumps_pivot_order"] = 0;
     return o;
   }
 };

@@ -90,8 +90,10 @@ TEST(Dynamics3d, VacuumCoastConservesEnergyAndAngularMomentum) {
   // the angular momentum r x v are constants of the two-body problem, and
   // after the period T = 2 pi sqrt(a^3/mu) the state returns (closed form).
   // Fixed-step RK4, 200000 steps (0.19 s; the perigee passage takes ~600 s):
-  // local error ~(h/600)^5, global drift observed ~1e-12 relative; bounds
-  // 1e-10 on the invariants and 1 m / 1 mm/s on the return.
+  // observed drift 8e-14 (energy) and 5e-14 (momentum) relative and a return
+  // within 5e-6 m and 5e-9 m/s; bounds 1e-12 on the invariants and 1e-3 m /
+  // 1e-6 m/s on the return (a sign slip or a wrong exponent in the gravity
+  // term breaks them by orders of magnitude).
   core::PointMass3d b = betts();
   b.atmosphere.surface_density = 0.0;
   const double mu = b.earth.mu, a = 24361140.0, e = 0.7308;
@@ -127,11 +129,11 @@ TEST(Dynamics3d, VacuumCoastConservesEnergyAndAngularMomentum) {
     const V3 hn = momentum(y);
     worst_momentum = std::max(worst_momentum, norm(V3{hn[0] - h0[0], hn[1] - h0[1], hn[2] - h0[2]}) / norm(h0));
   }
-  EXPECT_LT(worst_energy, 1e-10);
-  EXPECT_LT(worst_momentum, 1e-10);
+  EXPECT_LT(worst_energy, 1e-12);
+  EXPECT_LT(worst_momentum, 1e-12);
   for (int j = 0; j < 3; ++j) {
-    EXPECT_NEAR(y[j], s0.position[j], 1.0);
-    EXPECT_NEAR(y[3 + j], s0.velocity[j], 1e-3);
+    EXPECT_NEAR(y[j], s0.position[j], 1e-3);
+    EXPECT_NEAR(y[3 + j], s0.velocity[j], 1e-6);
   }
 }
 
