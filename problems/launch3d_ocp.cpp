@@ -549,6 +549,7 @@ Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dS
     if (!out.solver.success || !refine) break;
   }
   out.success = out.solver.success;
+  out.mesh_converged = out.success && out.max_defect_error <= settings.mesh_tolerance;
   if (!previous.empty()) {
     const Eigen::VectorXd& zf = previous.back().z.back();
     out.final_mass = zf[6] * b.units.mass;
@@ -572,6 +573,9 @@ std::string launch3d_report(const Launch3dProblem& problem, const Launch3dResult
   for (int k : r.intervals) s += fmt::format(" {}", k);
   s += fmt::format(" intervals ({} nodes, {} variables), max violation {:.2e}, max defect error {:.2e}\n", r.nodes, r.variables,
                    r.solver.max_violation, r.max_defect_error);
+  if (r.success && !r.mesh_converged)
+    s += fmt::format("warning: the mesh error {:.2e} is above mesh_tolerance after {} mesh iterations "
+                     "(raise optimize.mesh_iterations or max_intervals)\n", r.max_defect_error, r.mesh_iterations);
   s += fmt::format("time: {:.3f} s wall, {:.3f} s in function evaluations\n", r.total_seconds, r.eval_seconds);
   s += fmt::format("final mass {:.6f} kg at t_f = {:.4f} s\n", r.final_mass, r.final_time);
   double t = 0.0;
@@ -645,7 +649,8 @@ std::string launch3d_summary_json(const Launch3dProblem& problem, const Launch3d
                  {"nodes", r.nodes},
                  {"variables", r.variables},
                  {"constraints", r.constraints},
-                 {"max_defect_error", r.max_defect_error}};
+                 {"max_defect_error", r.max_defect_error},
+                 {"mesh_converged", r.mesh_converged}};
   const Launch3dEnergy& e = r.energy;
   const core::LambdaBreakdown& L = e.lambda;
   j["lambda"] = {{"P", L.P}, {"P_KE", L.P_KE}, {"P_PE", L.P_PE}, {"P_LOSS", L.P_LOSS},

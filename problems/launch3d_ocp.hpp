@@ -130,6 +130,7 @@ struct Launch3dResult {
   int nodes = 0;                   // collocation points of the final mesh
   int variables = 0, constraints = 0;
   double max_defect_error = 0.0;   // scaled local error of the final mesh
+  bool mesh_converged = false;     // max_defect_error within the mesh tolerance
   double total_seconds = 0.0;      // wall, building and all solves
   double eval_seconds = 0.0;       // in function evaluations, all solves
   core::OrbitalElements<double> final_elements;  // SI, rad

@@ -38,6 +38,7 @@ TEST(Launch3d, DeltaIIIReachesBettsOptimum) {
   EXPECT_NEAR(r.final_time, 924.14, 0.01);
   EXPECT_GE(r.mesh_iterations, 2);  // the refined mesh is what is reported
   EXPECT_LT(r.max_defect_error, cfg.settings.mesh_tolerance);
+  EXPECT_TRUE(r.mesh_converged);
   // The five target elements are met (constraint tolerance 1e-10 in
   // canonical units: 0.6 mm on a, 1e-10 rad on the angles).
   const auto& el = r.final_elements;
