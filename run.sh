@@ -6,4 +6,4 @@ cd "$(dirname "$0")"
 bash scripts/install_deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build
-./build/ascentopt simulate configs/delta2.yaml --out out/delta2
+./build/ascentopt compare configs/delta2.yaml --out out/delta2

@@ -27,8 +27,12 @@ int CompareCommand::run() const {
   const problems::OptimizeSettings optimize = problems::load_optimize_settings(config);
   const problems::Comparison c = problems::compare_mission(input, optimize, tune_progress_printer(input.settings));
   print_tune_result(c.tune);
-  fmt::print("optimum: Ipopt {} after {} iterations ({:.2f} s), seeded with the tuned flight\n", c.optimum.solver.status,
-             c.optimum.solver.iterations, c.optimum.solver.wall_seconds);
+  if (c.optimum_error.empty()) {
+    fmt::print("optimum: Ipopt {} after {} iterations ({:.2f} s), seeded with the tuned flight\n", c.optimum.solver.status,
+               c.optimum.solver.iterations, c.optimum.solver.wall_seconds);
+  } else {
+    fmt::print("optimum: none: {}\n", c.optimum_error);
+  }
   fmt::print("\n{}\n", c.hand_tuned.mission.name);
   fmt::print("{}", problems::comparison_table(c));
   if (!out_dir.empty()) {

@@ -38,9 +38,16 @@ Comparison compare_mission(const TuneInput& input, const OptimizeSettings& optim
   const core::Mission hand_mission = load_mission_from_string(input.text, input.name).mission;
   out.hand_tuned = simulated_column("hand_tuned", hand_mission, out.tune.hand_tuned);
   out.tuned = simulated_column("tuned", out.tune.tuned_mission, out.tune.tuned);
-  out.optimum = optimize_ascent(out.tune.tuned_mission, optimize);
-  const OptimizeResult& r = out.optimum;
   ComparisonColumn& o = out.optimal;
+  try {
+    out.optimum = optimize_ascent(out.tune.tuned_mission, optimize);
+  } catch (const std::exception& e) {
+    out.optimum_error = e.what();
+    o = simulated_column("optimal", out.tune.tuned_mission, core::SimulationResult{});
+    o.reached_orbit = false;
+    return out;
+  }
+  const OptimizeResult& r = out.optimum;
   o = simulated_column("optimal", out.tune.tuned_mission, r.resimulation);
   o.reached_orbit = r.solver.success;
   o.final_mass = r.solver.success ? r.final_mass : 0.0;
@@ -99,8 +106,13 @@ nlohmann::json comparison_json(const Comparison& c) {
                    {"P_LOSS", col->lambda.P_LOSS}, {"UP", col->lambda.UP}, {"D", col->lambda.D}, {"PL", col->lambda.PL}};
     j[col->name] = s;
   }
-  j["optimal"]["solver"] = {{"status", c.optimum.solver.status}, {"iterations", c.optimum.solver.iterations},
-                            {"wall_s", c.optimum.solver.wall_seconds}, {"max_violation", c.optimum.solver.max_violation}};
+  if (!c.optimum_error.empty()) {
+    j["optimal"]["error"] = c.optimum_error;
+    j["optimal"]["final_mass_kg"] = nullptr;
+  } else {
+    j["optimal"]["solver"] = {{"status", c.optimum.solver.status}, {"iterations", c.optimum.solver.iterations},
+                              {"wall_s", c.optimum.solver.wall_seconds}, {"max_violation", c.optimum.solver.max_violation}};
+  }
   nlohmann::json tuned = nlohmann::json::object();
   for (std::size_t i = 0; i < c.tune.settings.parameters.size(); ++i)
     tuned[c.tune.settings.parameters[i].key_path] = c.tune.best.x[i];
@@ -111,31 +123,40 @@ nlohmann::json comparison_json(const Comparison& c) {
 }
 
 std::vector<std::string> plot_comparison(const std::string& dir, const Comparison& c) {
-  for (const ComparisonColumn* col : {&c.hand_tuned, &c.tuned, &c.optimal})
-    write_file_atomically(dir + "/" + col->name + ".csv", trajectory_csv(col->flight));
+  struct Curve {
+    const ComparisonColumn* col;
+    const char* title;
+    int color;
+  };
+  std::vector<Curve> curves;
+  for (const Curve& k : {Curve{&c.hand_tuned, "hand-tuned", 1}, Curve{&c.tuned, "NLopt-tuned", 2},
+                         Curve{&c.optimal, "Ipopt-optimal", 3}}) {
+    write_file_atomically(dir + "/" + k.col->name + ".csv", trajectory_csv(k.col->flight));
+    if (!k.col->flight.trajectory.empty()) curves.push_back(k);  // no optimum: two curves
+  }
   // Column numbers follow problems/outputs.cpp trajectory_csv(): 1 time,
   // 3 altitude, 4 speed, 17 fuel energy, 20 lost work.
-  const auto overlay = [](const std::string& using_spec) {
-    return fmt::format(
-        "plot 'hand_tuned.csv' every ::1 using {0} with lines lw 2 title 'hand-tuned', \\\n"
-        "     'tuned.csv' every ::1 using {0} with lines lw 2 title 'NLopt-tuned', \\\n"
-        "     'optimal.csv' every ::1 using {0} with lines lw 2 dt 2 title 'Ipopt-optimal'\n",
-        using_spec);
+  const auto plot = [&](const std::vector<std::pair<std::string, std::string>>& series) {
+    std::string cmd = "plot ";
+    bool first = true;
+    for (const auto& [using_spec, style] : series)
+      for (const Curve& k : curves) {
+        cmd += fmt::format("{}'{}.csv' every ::1 using {} with lines {} lc {} title '{}{}'", first ? "" : ", \\\n     ",
+                           k.col->name, using_spec, style, k.color, series.size() > 1 ? style == "lw 2" ? "fuel, " : "lost work, " : "",
+                           k.title);
+        first = false;
+      }
+    return cmd + "\n";
   };
-  std::string script = fmt::format(
+  const std::string script = fmt::format(
       "set datafile separator ','\nset terminal pngcairo size 1000,650 font ',10'\nset grid\nset key top left\n"
       "set xlabel 'time (s)'\n"
       "set output 'compare_altitude.png'\nset title \"{0}: altitude\"\nset ylabel 'altitude (km)'\n{1}"
       "set output 'compare_speed.png'\nset title \"{0}: speed\"\nset ylabel 'speed (m/s)'\n{2}"
-      "set output 'compare_energy.png'\nset title \"{0}: on-board energy used (fuel energy; dashed-dot: lost work)\"\n"
-      "set ylabel 'energy (GJ)'\n"
-      "plot 'hand_tuned.csv' every ::1 using 1:($17/1e9) with lines lw 2 lc 1 title 'fuel, hand-tuned', \\\n"
-      "     'tuned.csv' every ::1 using 1:($17/1e9) with lines lw 2 lc 2 title 'fuel, NLopt-tuned', \\\n"
-      "     'optimal.csv' every ::1 using 1:($17/1e9) with lines lw 2 lc 3 title 'fuel, Ipopt-optimal', \\\n"
-      "     'hand_tuned.csv' every ::1 using 1:($20/1e9) with lines dt 4 lc 1 title 'lost work, hand-tuned', \\\n"
-      "     'tuned.csv' every ::1 using 1:($20/1e9) with lines dt 4 lc 2 title 'lost work, NLopt-tuned', \\\n"
-      "     'optimal.csv' every ::1 using 1:($20/1e9) with lines dt 4 lc 3 title 'lost work, Ipopt-optimal'\n",
-      c.hand_tuned.mission.name, overlay("1:($3/1000)"), overlay("1:4"));
+      "set output 'compare_energy.png'\nset title \"{0}: on-board energy used (solid: fuel energy; dashed: lost work)\"\n"
+      "set ylabel 'energy (GJ)'\n{3}",
+      c.hand_tuned.mission.name, plot({{"1:($3/1000)", "lw 2"}}), plot({{"1:4", "lw 2"}}),
+      plot({{"1:($17/1e9)", "lw 2"}, {"1:($20/1e9)", "dt 2"}}));
   write_file_atomically(dir + "/compare.gp", script);
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return {};
   if (std::system(fmt::format("cd '{}' && gnuplot compare.gp >/dev/null 2>&1", dir).c_str()) != 0) return {};

@@ -28,9 +28,13 @@ struct Comparison {
   ComparisonColumn hand_tuned, tuned, optimal;
   TuneResult tune;
   OptimizeResult optimum;
+  std::string optimum_error;  // why there is no optimum (a model the NLP does not cover), else empty
 };
 
-// Runs the three. The optimum is optimize_ascent on the tuned mission.
+// Runs the three. The optimum is optimize_ascent on the tuned mission; when
+// the NLP cannot be built for the mission (ConfigError or a model it does
+// not cover, e.g. air-breathing legs) the optimal column is marked not
+// reached and optimum_error says why.
 Comparison compare_mission(const TuneInput& input, const OptimizeSettings& optimize, const TuneProgress& progress = {});
 
 // One row per quantity, one column per run.

@@ -76,7 +76,10 @@ TEST(Compare, DeltaIIEndToEndThroughTheCli) {
 
 TEST(Compare, Apollo11OptimalIsAtLeastTuned) {
   const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/apollo11.yaml", 60, "apollo11"));
-  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/apollo11.yaml"));
+  // One mesh (no refinement) keeps the Saturn V NLP to a few seconds; the
+  // claim checked is the ordering, not the converged optimum.
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/apollo11.yaml"));
+  st.mesh_iterations = 1;
   const problems::Comparison c = problems::compare_mission(input, st);
   ASSERT_TRUE(c.hand_tuned.reached_orbit);
   ASSERT_TRUE(c.tuned.reached_orbit);
@@ -93,6 +96,24 @@ TEST(Compare, OptimizeFromTunedSeedsIpoptWithTheTunedFlight) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("tune: sbplx"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("final mass in orbit: optimal"), std::string::npos);
+}
+
+TEST(Compare, WithoutAnOptimumTheOptimalColumnIsMarkedAndJsonSaysWhy) {
+  // RABCC: the ascent NLP covers rocket phases only; the comparison still
+  // gives the hand-tuned and tuned columns.
+  const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/rabcc.yaml", 30, "rabcc"));
+  const problems::Comparison c = problems::compare_mission(input, problems::OptimizeSettings{});
+  EXPECT_TRUE(c.tuned.reached_orbit);
+  EXPECT_GE(c.tuned.final_mass, c.hand_tuned.final_mass);
+  if (!c.optimum_error.empty()) {
+    EXPECT_FALSE(c.optimal.reached_orbit);
+    const nlohmann::json j = problems::comparison_json(c);
+    EXPECT_TRUE(j["optimal"]["final_mass_kg"].is_null());
+    EXPECT_EQ(j["optimal"]["error"].get<std::string>(), c.optimum_error);
+    EXPECT_NE(problems::comparison_table(c).find("Ipopt-optimal"), std::string::npos);
+  } else {
+    EXPECT_GE(c.optimal.final_mass, c.tuned.final_mass - kNlpMassTolerance);
+  }
 }
 
 TEST(Compare, CompareWithoutATuneSectionIsExitTwo) {
