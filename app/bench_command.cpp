@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -18,6 +19,9 @@ void register_bench(CLI::App& app, BenchCommand& c) {
   c.subcommand->add_option("--repeats", c.repeats, "Runs per case (median wall time reported)")->check(CLI::Range(1, 100));
   c.subcommand->add_option("--configs", c.configs_dir, "Directory holding goddard.yaml, delta2.yaml, ...");
   c.subcommand->add_option("--case", c.only, "Run only this case (repeatable)");
+  c.subcommand->add_flag("--scaling", c.scaling, "Delta III scaling run: time per iteration and total time against the NLP size");
+  c.subcommand->add_option("--sizes", c.scaling_sizes, "Intervals per phase of the scaling run (default 10 20 40 80 160 320)")
+      ->check(CLI::Range(2, 2000));
 }
 
 int BenchCommand::run() const {
@@ -26,6 +30,21 @@ int BenchCommand::run() const {
   opt.quick = quick;
   opt.repeats = repeats;
   opt.only = only;
+  if (scaling) {
+    fmt::print("ascentopt bench --scaling: Delta III, one cold-start solve per mesh, median of {} run(s), each size in its own process\n",
+               quick ? 1 : std::min(repeats, 3));
+    const problems::ScalingReport s = problems::run_delta3_scaling(opt, scaling_sizes);
+    fmt::print("{}", problems::scaling_table(s));
+    if (!json_file.empty()) {
+      const std::filesystem::path p(json_file);
+      if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+      problems::write_file_atomically(json_file, problems::scaling_json(s).dump(2) + "\n");
+      fmt::print("wrote {}\n", json_file);
+    }
+    bool all = true;
+    for (const auto& r : s.rows) all = all && r.converged;
+    return all ? 0 : 1;
+  }
   fmt::print("ascentopt bench{}: {} run(s) per case, each case in its own process\n", quick ? " --quick" : "",
              quick ? 1 : repeats);
   const problems::BenchReport report = problems::run_bench_suite(opt);

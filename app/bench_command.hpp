@@ -1,6 +1,7 @@
 #pragma once
-// `ascentopt bench [--json FILE] [--quick] [--repeats N] [--configs DIR]`:
-// the macro benchmark suite (problems/bench_suite.hpp), and the
+// `ascentopt bench [--json FILE] [--quick] [--repeats N] [--configs DIR]
+// [--case NAME] [--scaling [--sizes N...]]`: the macro benchmark suite or the
+// Delta III scaling run (problems/bench_suite.hpp), and the
 // `ascentopt optimize` path for benchmark files (`kind: goddard`,
 // `orbit_raising`, `ssto`).
 #include <CLI/CLI.hpp>
@@ -14,6 +15,8 @@ struct BenchCommand {
   std::string json_file;
   std::string configs_dir = "configs";
   bool quick = false;
+  bool scaling = false;  // the Delta III scaling run instead of the suite
+  std::vector<int> scaling_sizes = {10, 20, 40, 80, 160, 320};
   int repeats = 5;
   std::vector<std::string> only;
   // Runs the suite, prints the table; exit 0 when every supported case

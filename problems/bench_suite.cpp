@@ -15,6 +15,7 @@
 #include "problems/ascent_ocp.hpp"
 #include "problems/benchmark_config.hpp"
 #include "problems/config_reader.hpp"
+#include "problems/launch3d_config.hpp"
 #include "problems/mission_config.hpp"
 
 namespace ascentopt::problems {
@@ -148,6 +149,36 @@ BenchCase mission_case(const std::string& name, const std::string& file) {
           }};
 }
 
+// Betts' Delta III (configs/delta3_betts.yaml, problems::optimize_launch3d
+// from its own cold start); issue 5: 7529.712 kg within 0.01 kg.
+BenchCase delta3_case() {
+  return {"Delta III", [](const BenchOptions& opt) {
+            const LoadedLaunch3d loaded = load_launch3d(opt.configs_dir + "/delta3_betts.yaml");
+            BenchRow row;
+            row.name = "Delta III";
+            row.objective_name = "m_f kg";
+            row.reference_kind = "published";
+            row.reference = 7529.712;  // Betts, ex. 6.15 (benchmarks.md)
+            row.tolerance = 0.01;
+            repeat(
+                row, opt,
+                [&]() {
+                  const auto t0 = Clock::now();
+                  const Launch3dResult r = optimize_launch3d(loaded.problem, loaded.settings);
+                  RunSample s;
+                  s.wall = seconds_since(t0);
+                  s.eval = r.eval_seconds;
+                  s.objective = r.final_mass;
+                  s.iterations = r.total_iterations;
+                  for (int k : r.intervals) s.nodes += k;
+                  s.converged = r.success;
+                  return s;
+                },
+                [&](double obj) { return std::abs(obj - row.reference) <= row.tolerance; });
+            return row;
+          }};
+}
+
 nlohmann::json row_json(const BenchRow& r) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"case", r.name},
@@ -168,6 +199,7 @@ nlohmann::json row_json(const BenchRow& r) {
           {"max_wall_s", r.max_wall_s},
           {"eval_share", r.eval_share},
           {"peak_rss_kb", r.peak_rss_kb},
+          {"cpu_s", r.cpu_s},
           {"note", r.note}};
 }
 
@@ -201,6 +233,7 @@ BenchRow row_from_json(const nlohmann::json& j) {
 
 std::vector<BenchCase> bench_cases() {
   return {
+      delta3_case(),
       // Tolerances: issue 4's (Goddard 1e-4 of 1.01283 on HS 200 intervals,
       // orbit raising 1e-5 of 1.5252777); SSTO's t_f is published as "about
       // 143 s", so 1 s, its precision.
@@ -213,8 +246,8 @@ std::vector<BenchCase> bench_cases() {
   };
 }
 
-nlohmann::json run_isolated(const std::function<nlohmann::json()>& fn, long& peak_rss_kb) {
-  peak_rss_kb = 0;
+nlohmann::json run_isolated(const std::function<nlohmann::json()>& fn, ChildUsage& usage) {
+  usage = ChildUsage{};
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error(std::string("bench: pipe: ") + std::strerror(errno));
   std::fflush(stdout);
@@ -262,7 +295,9 @@ nlohmann::json run_isolated(const std::function<nlohmann::json()>& fn, long& pea
   struct rusage ru {};
   while (wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
   }
-  peak_rss_kb = ru.ru_maxrss;  // kB on Linux
+  usage.peak_rss_kb = ru.ru_maxrss;  // kB on Linux
+  usage.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   if (WIFSIGNALED(status)) return {{"error", fmt::format("crashed (signal {})", WTERMSIG(status))}};
   try {
     return nlohmann::json::parse(text);
@@ -276,8 +311,8 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   for (const BenchCase& c : bench_cases()) {
     if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), c.name) == options.only.end())
       continue;
-    long rss = 0;
-    const nlohmann::json j = run_isolated([&]() { return row_json(c.run(options)); }, rss);
+    ChildUsage use;
+    const nlohmann::json j = run_isolated([&]() { return row_json(c.run(options)); }, use);
     BenchRow row;
     if (j.contains("error")) {
       if (j.value("bad_input", false)) throw std::runtime_error("bench: case '" + c.name + "': " + j["error"].get<std::string>());
@@ -286,7 +321,8 @@ BenchReport run_bench_suite(const BenchOptions& options) {
     } else {
       row = row_from_json(j);
     }
-    row.peak_rss_kb = rss;
+    row.peak_rss_kb = use.peak_rss_kb;
+    row.cpu_s = row.runs > 0 ? use.cpu_s / row.runs : use.cpu_s;
     if (row.supported && !row.correct) report.ok = false;
     report.rows.push_back(std::move(row));
   }
@@ -294,21 +330,22 @@ BenchReport run_bench_suite(const BenchOptions& options) {
 }
 
 std::string bench_table(const BenchReport& report) {
-  std::string out = fmt::format("{:<14} {:>14} {:>14} {:>10} {:>7} {:>6} {:>10} {:>6} {:>8}  {}\n", "case", "objective",
-                                "reference", "rel.err", "iters", "interv", "median s", "eval%", "peak MB", "check");
+  std::string out = fmt::format("{:<14} {:>14} {:>14} {:>10} {:>6} {:>6} {:>9} {:>8} {:>6} {:>8}  {}\n", "case", "objective",
+                                "reference", "rel.err", "iters", "interv", "median s", "cpu s", "eval%", "peak MB", "check");
   for (const BenchRow& r : report.rows) {
     auto f = [](double v, int prec) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : std::string("-"); };
     const int prec = std::abs(r.reference) > 100.0 ? 3 : 7;
     std::string check = !r.supported ? "unsupported" : r.correct ? "ok" : "FAIL";
     std::string rel = std::isfinite(r.relative_error) ? fmt::format("{:+.2e}", r.relative_error) : "-";
     if (r.reference_kind == "hand-tuned" && std::isfinite(r.relative_error)) rel = fmt::format("{:+.2f}%", 100 * r.relative_error);
-    out += fmt::format("{:<14} {:>14} {:>14} {:>10} {:>7} {:>6} {:>10.4f} {:>6.1f} {:>8.1f}  {}{}\n", r.name,
-                       f(r.objective, prec), f(r.reference, prec), rel, r.iterations, r.nodes, r.median_wall_s,
+    out += fmt::format("{:<14} {:>14} {:>14} {:>10} {:>6} {:>6} {:>9.4f} {:>8.4f} {:>6.1f} {:>8.1f}  {}{}\n", r.name,
+                       f(r.objective, prec), f(r.reference, prec), rel, r.iterations, r.nodes, r.median_wall_s, r.cpu_s,
                        100.0 * r.eval_share, r.peak_rss_kb / 1024.0, check, r.note.empty() ? "" : " (" + r.note + ")");
   }
   out += "reference: published optimum (rel.err = |objective - reference| / reference), or the hand-tuned flight of the\n"
-         "same mission (rel.err = the optimum's gain over it); median of the runs' wall time, eval% = time in function\n"
-         "evaluations / wall time, peak MB = ru_maxrss of the case's own process.\n";
+         "same mission (rel.err = the optimum's gain over it); median s: median wall time of the runs; cpu s: CPU time\n"
+         "per run (user + system, not inflated by other load on the cores); eval% = time in function evaluations / wall\n"
+         "time; peak MB = ru_maxrss of the case's own process.\n";
   return out;
 }
 
@@ -316,6 +353,103 @@ nlohmann::json bench_json(const BenchReport& report) {
   nlohmann::json rows = nlohmann::json::array();
   for (const BenchRow& r : report.rows) rows.push_back(row_json(r));
   return {{"ok", report.ok}, {"cases", rows}};
+}
+
+ScalingReport run_delta3_scaling(const BenchOptions& options, const std::vector<int>& intervals_per_phase) {
+  ScalingReport report;
+  const LoadedLaunch3d loaded = load_launch3d(options.configs_dir + "/delta3_betts.yaml");
+  const int runs = options.quick ? 1 : std::max(1, std::min(options.repeats, 3));
+  for (int n : intervals_per_phase) {
+    ChildUsage use;
+    const nlohmann::json j = run_isolated(
+        [&]() {
+          Launch3dSettings st = loaded.settings;
+          st.intervals.clear();
+          st.intervals_per_phase = n;
+          st.max_intervals = std::max(st.max_intervals, n);
+          st.mesh_iterations = 1;  // one solve on this mesh: the size is what varies
+          std::vector<double> walls;
+          Launch3dResult r;
+          for (int k = 0; k < runs; ++k) {
+            const auto t0 = Clock::now();
+            r = optimize_launch3d(loaded.problem, st);
+            walls.push_back(seconds_since(t0));
+          }
+          return nlohmann::json{{"converged", r.success},   {"objective", r.final_mass}, {"iterations", r.total_iterations},
+                                {"nodes", r.nodes},         {"variables", r.variables},  {"constraints", r.constraints},
+                                {"wall_s", median(walls)},  {"eval_s", r.eval_seconds},  {"solver_s", r.solver.wall_seconds},
+                                {"status", r.solver.status}};
+        },
+        use);
+    ScalingRow row;
+    row.intervals_per_phase = n;
+    row.peak_rss_kb = use.peak_rss_kb;
+    row.cpu_s = use.cpu_s / runs;
+    if (j.contains("error")) {
+      row.status = j["error"].get<std::string>();
+    } else {
+      row.converged = j["converged"].get<bool>();
+      row.objective = j["objective"].get<double>();
+      row.iterations = j["iterations"].get<int>();
+      row.nodes = j["nodes"].get<int>();
+      row.variables = j["variables"].get<int>();
+      row.constraints = j["constraints"].get<int>();
+      row.wall_s = j["wall_s"].get<double>();
+      row.eval_s = j["eval_s"].get<double>();
+      row.status = j["status"].get<std::string>();
+      row.per_iteration_s = row.iterations > 0 ? row.wall_s / row.iterations : 0.0;
+    }
+    report.rows.push_back(row);
+  }
+  // Least-squares slope of log(time) against log(variables), converged rows.
+  auto slope = [&](auto value) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (const ScalingRow& r : report.rows) {
+      const double y = value(r);
+      if (!r.converged || r.variables <= 0 || !(y > 0.0)) continue;
+      const double lx = std::log(static_cast<double>(r.variables)), ly = std::log(y);
+      sx += lx;
+      sy += ly;
+      sxx += lx * lx;
+      sxy += lx * ly;
+      ++n;
+    }
+    if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  };
+  report.exponent_per_iteration = slope([](const ScalingRow& r) { return r.per_iteration_s; });
+  report.exponent_total = slope([](const ScalingRow& r) { return r.wall_s; });
+  return report;
+}
+
+std::string scaling_table(const ScalingReport& report) {
+  std::string out = fmt::format("{:>9} {:>6} {:>9} {:>9} {:>6} {:>12} {:>10} {:>9} {:>12} {:>6} {:>8}  {}\n", "int/phase",
+                                "nodes", "variables", "constr.", "iters", "m_f kg", "total s", "cpu s", "s/iteration",
+                                "eval%", "peak MB", "status");
+  for (const ScalingRow& r : report.rows) {
+    out += fmt::format("{:>9} {:>6} {:>9} {:>9} {:>6} {:>12.4f} {:>10.4f} {:>9.4f} {:>12.6f} {:>6.1f} {:>8.1f}  {}\n",
+                       r.intervals_per_phase, r.nodes, r.variables, r.constraints, r.iterations, r.objective, r.wall_s,
+                       r.cpu_s, r.per_iteration_s, r.wall_s > 0 ? 100.0 * r.eval_s / r.wall_s : 0.0, r.peak_rss_kb / 1024.0,
+                       r.status);
+  }
+  out += fmt::format("log-log fit against the number of variables: time per iteration ~ n^{:.2f}, total time ~ n^{:.2f}\n",
+                     report.exponent_per_iteration, report.exponent_total);
+  return out;
+}
+
+nlohmann::json scaling_json(const ScalingReport& report) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const ScalingRow& r : report.rows)
+    rows.push_back({{"intervals_per_phase", r.intervals_per_phase}, {"nodes", r.nodes}, {"variables", r.variables},
+                    {"constraints", r.constraints}, {"iterations", r.iterations}, {"converged", r.converged},
+                    {"objective", r.objective}, {"wall_s", r.wall_s}, {"eval_s", r.eval_s},
+                    {"per_iteration_s", r.per_iteration_s}, {"peak_rss_kb", r.peak_rss_kb}, {"cpu_s", r.cpu_s},
+                    {"status", r.status}});
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"rows", rows},
+          {"exponent_per_iteration", num(report.exponent_per_iteration)},
+          {"exponent_total", num(report.exponent_total)}};
 }
 
 }  // namespace ascentopt::problems

@@ -41,6 +41,7 @@ struct BenchRow {
   double median_wall_s = 0.0, min_wall_s = 0.0, max_wall_s = 0.0;
   double eval_share = 0.0;      // function-evaluation time / solver wall time, over all runs
   long peak_rss_kb = 0;         // the case's child process
+  double cpu_s = 0.0;           // CPU time of one run (the child's user + system time / runs)
   std::string note;
 };
 
@@ -62,8 +63,36 @@ BenchReport run_bench_suite(const BenchOptions& options);
 std::string bench_table(const BenchReport& report);
 nlohmann::json bench_json(const BenchReport& report);
 
-// Runs fn in a forked child and returns its JSON answer and peak RSS (kB);
-// a child that dies gives {"error": ...}.
-nlohmann::json run_isolated(const std::function<nlohmann::json()>& fn, long& peak_rss_kb);
+// Scaling run on Betts' Delta III: one cold-start solve per mesh (the same
+// intervals in each of the four phases, no refinement), each size in its own
+// process; the exponents are least-squares slopes of log(time) against
+// log(number of NLP variables) over the converged sizes.
+struct ScalingRow {
+  int intervals_per_phase = 0, nodes = 0, variables = 0, constraints = 0, iterations = 0;
+  bool converged = false;
+  double objective = 0.0, wall_s = 0.0, eval_s = 0.0, per_iteration_s = 0.0;
+  long peak_rss_kb = 0;
+  double cpu_s = 0.0;  // per run
+  std::string status;
+};
+struct ScalingReport {
+  std::vector<ScalingRow> rows;
+  double exponent_per_iteration = std::numeric_limits<double>::quiet_NaN();
+  double exponent_total = std::numeric_limits<double>::quiet_NaN();
+};
+ScalingReport run_delta3_scaling(const BenchOptions& options, const std::vector<int>& intervals_per_phase);
+std::string scaling_table(const ScalingReport& report);
+nlohmann::json scaling_json(const ScalingReport& report);
+
+// What a child process used: peak resident memory and CPU time (user +
+// system), which unlike the wall time does not grow when other work shares
+// the cores.
+struct ChildUsage {
+  long peak_rss_kb = 0;
+  double cpu_s = 0.0;
+};
+// Runs fn in a forked child and returns its JSON answer and usage; a child
+// that dies gives {"error": ...}.
+nlohmann::json run_isolated(const std::function<nlohmann::json()>& fn, ChildUsage& usage);
 
 }  // namespace ascentopt::problems

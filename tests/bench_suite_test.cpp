@@ -1,0 +1,78 @@
+// The macro benchmark suite (problems/bench_suite.hpp): `ascentopt bench
+// --quick` as a smoke test of every case (correctness only, no timing
+// assertions: the machine is shared), its JSON, and the isolation of a case
+// in its own process.
+#include "problems/bench_suite.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "test_paths.hpp"
+
+namespace {
+using namespace ascentopt;
+using ascentopt::testing::run;
+using ascentopt::testing::source_path;
+
+TEST(BenchSuite, QuickRunPassesEveryCase) {
+  const std::string json = (std::filesystem::temp_directory_path() / "ascentopt_bench_quick.json").string();
+  std::filesystem::remove(json);
+  const auto r = run("bench --quick --configs " + source_path("configs") + " --json " + json);
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["ok"].get<bool>());
+  std::vector<std::string> names;
+  for (const auto& c : j["cases"]) {
+    names.push_back(c["case"]);
+    if (!c["supported"].get<bool>()) {
+      // An unsupported case says why instead of crashing the suite.
+      EXPECT_FALSE(c["note"].get<std::string>().empty()) << c.dump();
+      continue;
+    }
+    EXPECT_TRUE(c["converged"].get<bool>()) << c.dump();
+    EXPECT_TRUE(c["correct"].get<bool>()) << c.dump();
+    EXPECT_GT(c["iterations"].get<int>(), 0) << c.dump();
+    EXPECT_GT(c["peak_rss_kb"].get<long>(), 0) << c.dump();
+    if (c["reference_kind"] == "published") {
+      // The published optima within the case's tolerance (issue 4 and 5's).
+      EXPECT_LE(std::abs(c["objective"].get<double>() - c["reference"].get<double>()), c["tolerance"].get<double>())
+          << c.dump();
+    } else {
+      // A thesis mission: the optimum at least the hand-tuned flight.
+      EXPECT_GE(c["objective"].get<double>(), c["reference"].get<double>() - 0.1) << c.dump();
+    }
+  }
+  const std::vector<std::string> expected = {"Delta III", "Goddard", "orbit raising", "SSTO", "delta2", "apollo11", "rabcc"};
+  EXPECT_EQ(names, expected);
+}
+
+TEST(BenchSuite, ACrashingCaseBecomesAnErrorNotACrash) {
+  problems::ChildUsage use;
+  const nlohmann::json j = problems::run_isolated(
+      []() -> nlohmann::json {
+        std::raise(SIGSEGV);
+        return {};
+      },
+      use);
+  ASSERT_TRUE(j.contains("error"));
+  EXPECT_NE(j["error"].get<std::string>().find("signal"), std::string::npos);
+  const nlohmann::json k = problems::run_isolated([]() -> nlohmann::json { throw std::runtime_error("no"); }, use);
+  EXPECT_EQ(k["error"], "no");
+  const nlohmann::json ok = problems::run_isolated([]() { return nlohmann::json{{"x", 2}}; }, use);
+  EXPECT_EQ(ok["x"], 2);
+  EXPECT_GT(use.peak_rss_kb, 0);
+}
+
+TEST(BenchSuite, BadArgumentsExitTwo) {
+  EXPECT_EQ(run("bench --repeats 0").code, 2);
+  EXPECT_EQ(run("bench --nonsense").code, 2);
+}
+
+}  // namespace
