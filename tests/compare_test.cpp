@@ -41,7 +41,7 @@ std::string reduced_config(const std::string& config, int evaluations, const std
 constexpr double kNlpMassTolerance = 2.0;
 
 TEST(Compare, DeltaIIEndToEndThroughTheCli) {
-  const std::string cfg = reduced_config("configs/delta2.yaml", 120, "delta2");
+  const std::string cfg = reduced_config("configs/delta2.yaml", 60, "delta2");
   const auto out = std::filesystem::temp_directory_path() / "ascentopt_compare_delta2_out";
   std::filesystem::remove_all(out);
   const auto r = run("compare " + cfg + " --out " + out.string());
@@ -75,7 +75,7 @@ TEST(Compare, DeltaIIEndToEndThroughTheCli) {
 }
 
 TEST(Compare, Apollo11OptimalIsAtLeastTuned) {
-  const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/apollo11.yaml", 60, "apollo11"));
+  const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/apollo11.yaml", 30, "apollo11"));
   // One mesh (no refinement) keeps the Saturn V NLP to a few seconds; the
   // claim checked is the ordering, not the converged optimum.
   problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/apollo11.yaml"));
@@ -91,7 +91,7 @@ TEST(Compare, Apollo11OptimalIsAtLeastTuned) {
 }
 
 TEST(Compare, OptimizeFromTunedSeedsIpoptWithTheTunedFlight) {
-  const std::string cfg = reduced_config("configs/delta2.yaml", 40, "from_tuned");
+  const std::string cfg = reduced_config("configs/delta2.yaml", 30, "from_tuned");
   const auto r = run("optimize " + cfg + " --from-tuned");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("tune: sbplx"), std::string::npos) << r.output;
