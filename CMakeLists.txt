@@ -87,7 +87,7 @@ if(ASCENTOPT_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_executable(ascentopt_microbench bench/micro_bench.cpp)
-    target_link_libraries(ascentopt_microbench PRIVATE ascentopt_core benchmark::benchmark)
+    target_link_libraries(ascentopt_microbench PRIVATE ascentopt_problems benchmark::benchmark)
   endif()
 endif()
 

@@ -1,11 +1,30 @@
-// Micro-benchmarks of the hot models (atmosphere, aerodynamics).
+// Micro-benchmarks of the hot paths (Google Benchmark): the atmosphere, the
+// aerodynamics, the right-hand side of the ascent model, one collocation
+// point's first and second derivatives (a Jet evaluation of AscentModel
+// rates), and one whole NLP evaluation (constraints, Jacobian and Hessian
+// values) of the delta2 ascent and of Betts' Delta III.
+//
+//   build-bench/ascentopt_microbench [--benchmark_filter=REGEX]
+//
+// Run from the repository root (the NLP benchmarks read configs/).
 #include <benchmark/benchmark.h>
+
+#include <array>
+#include <memory>
+#include <vector>
 
 #include "core/aero.hpp"
 #include "core/atmosphere.hpp"
+#include "optim/jet.hpp"
+#include "problems/ascent_ocp.hpp"
+#include "problems/launch3d_config.hpp"
+#include "problems/launch3d_ocp.hpp"
+#include "problems/mission_config.hpp"
 
 namespace {
-using namespace ascentopt::core;
+using namespace ascentopt;
+using core::AeroOptions;
+using core::AtmosphereModel;
 
 void BM_SevenRegionAtmosphere(benchmark::State& state) {
   AtmosphereModel atm;
@@ -17,15 +36,137 @@ void BM_SevenRegionAtmosphere(benchmark::State& state) {
 }
 BENCHMARK(BM_SevenRegionAtmosphere);
 
+void BM_SmoothAtmosphere(benchmark::State& state) {
+  AtmosphereModel atm;
+  atm.smooth = true;  // the C1 variant the NLP uses
+  double h = 0.0;
+  for (auto _ : state) {
+    h = h > 100000.0 ? 0.0 : h + 1234.5;
+    benchmark::DoNotOptimize(atm.at(h));
+  }
+}
+BENCHMARK(BM_SmoothAtmosphere);
+
 void BM_ShockExpansionWing(benchmark::State& state) {
   AeroOptions opt;
   double m = 1.5;
   for (auto _ : state) {
     m = m > 20.0 ? 1.5 : m + 0.37;
-    benchmark::DoNotOptimize(wing_coefficients(m, 0.05, opt));
+    benchmark::DoNotOptimize(core::wing_coefficients(m, 0.05, opt));
   }
 }
 BENCHMARK(BM_ShockExpansionWing);
+
+void BM_AeroForces(benchmark::State& state) {
+  AeroOptions opt;
+  AtmosphereModel atm;
+  core::AeroGeometry geo;
+  geo.wing_area = 10.0;
+  geo.cross_section = 5.0;
+  double v = 100.0;
+  for (auto _ : state) {
+    v = v > 7000.0 ? 100.0 : v + 137.0;
+    const auto a = atm.at(v * 5.0);
+    benchmark::DoNotOptimize(core::aero_forces(a, v, 0.03, geo, 1.0, opt));
+  }
+}
+BENCHMARK(BM_AeroForces);
+
+// The delta2 ascent NLP seeded with its hand-tuned flight (shared by the
+// benchmarks below; built once).
+problems::AscentNlp& delta2_nlp() {
+  static std::unique_ptr<problems::AscentNlp> nlp = [] {
+    const problems::LoadedMission m = problems::load_mission("configs/delta2.yaml");
+    return problems::build_ascent_nlp(m.mission, problems::load_optimize_settings("configs/delta2.yaml"));
+  }();
+  return *nlp;
+}
+
+// A point of the guess: (x, u) of collocation point j of NLP phase p.
+struct NodeInput {
+  int phase = 0;
+  std::array<double, problems::AscentModel::NX> x{};
+  std::array<double, problems::AscentModel::NU> u{};
+};
+NodeInput delta2_node() {
+  auto& a = delta2_nlp();
+  const Eigen::VectorXd g = a.nlp->initial_guess();
+  NodeInput n;
+  n.phase = 1;
+  const int j = a.nlp->points(1) / 2;
+  for (int i = 0; i < problems::AscentModel::NX; ++i) n.x[i] = g[a.nlp->var(1, j, i)];
+  for (int i = 0; i < problems::AscentModel::NU; ++i) n.u[i] = g[a.nlp->var(1, j, problems::AscentModel::NX + problems::AscentModel::NQ + i)];
+  return n;
+}
+
+void BM_AscentRhs(benchmark::State& state) {
+  const auto& model = delta2_nlp().model;
+  const NodeInput n = delta2_node();
+  std::array<double, problems::AscentModel::NX> dx{};
+  std::array<double, problems::AscentModel::NQ> dq{};
+  for (auto _ : state) {
+    model.rates(n.phase, n.x.data(), n.u.data(), dx.data(), dq.data());
+    benchmark::DoNotOptimize(dx);
+    benchmark::DoNotOptimize(dq);
+  }
+}
+BENCHMARK(BM_AscentRhs);
+
+// One point's Jacobian and Hessian blocks: the rates with second-order jets
+// over its NX + NU inputs (what Collocation::prepare does per point).
+void BM_AscentNodeJacobianHessian(benchmark::State& state) {
+  constexpr int NY = problems::AscentModel::NX + problems::AscentModel::NU;
+  using J = optim::Jet<NY>;
+  const auto& model = delta2_nlp().model;
+  const NodeInput n = delta2_node();
+  std::array<J, problems::AscentModel::NX> xs;
+  std::array<J, problems::AscentModel::NU> us;
+  for (int a = 0; a < problems::AscentModel::NX; ++a) xs[a] = J::variable(n.x[a], a);
+  for (int a = 0; a < problems::AscentModel::NU; ++a) us[a] = J::variable(n.u[a], problems::AscentModel::NX + a);
+  std::array<J, problems::AscentModel::NX + problems::AscentModel::NQ> f;
+  for (auto _ : state) {
+    model.rates(n.phase, xs.data(), us.data(), f.data(), f.data() + problems::AscentModel::NX);
+    benchmark::DoNotOptimize(f);
+  }
+}
+BENCHMARK(BM_AscentNodeJacobianHessian);
+
+// One whole NLP evaluation: constraints + Jacobian values + Hessian values.
+// Two points alternate so the per-x cache never answers.
+template <class NlpT>
+void evaluate_nlp(benchmark::State& state, NlpT& nlp) {
+  const Eigen::VectorXd x0 = nlp.initial_guess();
+  Eigen::VectorXd x1 = x0;
+  for (Eigen::Index i = 0; i < x1.size(); ++i) x1[i] *= 1.0 + 1e-7;
+  std::vector<double> g(static_cast<std::size_t>(nlp.num_constraints()));
+  std::vector<double> jv(nlp.jacobian_pattern().size()), hv(nlp.hessian_pattern().size());
+  std::vector<double> lambda(g.size(), 0.5);
+  bool flip = false;
+  for (auto _ : state) {
+    const double* x = (flip = !flip) ? x0.data() : x1.data();
+    nlp.constraints(x, g.data());
+    nlp.jacobian_values(x, jv.data());
+    nlp.hessian_values(x, 1.0, lambda.data(), hv.data());
+    benchmark::DoNotOptimize(hv.data());
+  }
+  state.counters["variables"] = nlp.num_variables();
+  state.counters["constraints"] = nlp.num_constraints();
+  state.counters["jac_nnz"] = static_cast<double>(jv.size());
+  state.counters["hess_nnz"] = static_cast<double>(hv.size());
+}
+
+void BM_Delta2NlpEvaluation(benchmark::State& state) { evaluate_nlp(state, *delta2_nlp().nlp); }
+BENCHMARK(BM_Delta2NlpEvaluation)->Unit(benchmark::kMicrosecond);
+
+void BM_Delta3NlpEvaluation(benchmark::State& state) {
+  static std::unique_ptr<problems::Launch3dNlp> nlp = [] {
+    const problems::LoadedLaunch3d l = problems::load_launch3d("configs/delta3_betts.yaml");
+    return problems::build_launch3d_nlp(l.problem, l.settings);
+  }();
+  evaluate_nlp(state, *nlp->nlp);
+}
+BENCHMARK(BM_Delta3NlpEvaluation)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
