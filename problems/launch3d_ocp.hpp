@@ -86,6 +86,10 @@ struct Launch3dSettings {
     // fill linear in the nodes (half the factorisation time of the automatic
     // choice at 160 intervals per phase, the same at the default mesh).
     o.integer_options["mumps_pivot_order"] = 0;
+    // Workspace 100 % above MUMPS' estimate rather than Ipopt's 1000 %: the
+    // estimate holds for these matrices, and the larger allocation costs
+    // page faults at every factorisation (a fifth of the solve at 160).
+    o.integer_options["mumps_mem_percent"] = 100;
     return o;
   }
 };
