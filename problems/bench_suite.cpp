@@ -302,6 +302,9 @@ nlohmann::json run_isolated(const std::function<nlohmann::json()>& fn, ChildUsag
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception&) {
+    // A sanitizer or an abort handler may end the child with a status instead of the signal.
+    if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+      return {{"error", fmt::format("crashed (exit status {})", WEXITSTATUS(status))}};
     return {{"error", "no answer from the case's process"}};
   }
 }

@@ -55,14 +55,15 @@ TEST(BenchSuite, QuickRunPassesEveryCase) {
 
 TEST(BenchSuite, ACrashingCaseBecomesAnErrorNotACrash) {
   problems::ChildUsage use;
+  // SIGKILL: no handler (a sanitizer's included) can turn it into an exit.
   const nlohmann::json j = problems::run_isolated(
       []() -> nlohmann::json {
-        std::raise(SIGSEGV);
+        std::raise(SIGKILL);
         return {};
       },
       use);
   ASSERT_TRUE(j.contains("error"));
-  EXPECT_NE(j["error"].get<std::string>().find("signal"), std::string::npos);
+  EXPECT_NE(j["error"].get<std::string>().find("crashed (signal 9)"), std::string::npos) << j.dump();
   const nlohmann::json k = problems::run_isolated([]() -> nlohmann::json { throw std::runtime_error("no"); }, use);
   EXPECT_EQ(k["error"], "no");
   const nlohmann::json ok = problems::run_isolated([]() { return nlohmann::json{{"x", 2}}; }, use);

@@ -95,6 +95,24 @@ TEST(BenchmarkCli, SstoMinimumTime) {
   EXPECT_NEAR(j["final_point"]["vy_m_s"].get<double>(), 0.0, 1e-4);
 }
 
+TEST(BenchmarkCli, SstoVacuumSwitch) {
+  // vacuum: true drops the drag: the same target is reached sooner (measured
+  // 143.351 s against 143.580 s with drag on the same 50 -> 200 meshes;
+  // benchmark_ocp_test checks the linear-tangent law itself).
+  const std::string dir = temp_dir("ssto_vacuum");
+  std::ifstream in(source_path("configs/ssto.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::size_t at = yaml.find("  vacuum: false");
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, 15, "  vacuum: true");
+  const auto r = run("optimize " + write_file(dir, "vacuum.yaml", yaml) + " --out " + dir + "/out");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const double tf = read_json(dir + "/out/summary.json")["objective"].get<double>();
+  EXPECT_NEAR(tf, 143.351, 0.01);  // mesh-converged value (400 intervals: 143.3509 s)
+}
+
 TEST(BenchmarkCli, NotConvergedExitsOneAndWritesTheLastPoint) {
   const std::string dir = temp_dir("not_converged");
   std::ifstream in(source_path("configs/orbit_raising.yaml"));
