@@ -58,6 +58,83 @@ SstoSolution solve_ssto(const problems::SstoParameters& p, int intervals) {
   return s;
 }
 
+// The NLP's exact Jacobian and Hessian of the Lagrangian (Jets) against
+// central differences at a perturbed guess, in the scaled variables (the
+// states span 1e-1 to 1e5): relative 1e-6 of the largest entry (issue 4's
+// bound; the truncation error of the 1e-6 relative step is ~1e-10).
+TEST(Ssto, DerivativesMatchCentralDifferences) {
+  for (bool vacuum : {false, true}) {
+    problems::SstoParameters p;
+    p.vacuum = vacuum;
+    problems::SstoModel model{p};
+    optim::Collocation<problems::SstoModel> nlp(model, problems::ssto_spec(p, 4, optim::Transcription::hermite_simpson));
+    nlp.set_guess({problems::ssto_duration_guess(p)}, problems::ssto_guess(p));
+    const int n = nlp.num_variables(), m = nlp.num_constraints();
+    Eigen::VectorXd x = nlp.initial_guess();
+    for (int i = 0; i < n; ++i) x[i] *= 1.0 + 0.01 * std::sin(1.0 + i);  // away from the guess's symmetries
+    const auto& jp = nlp.jacobian_pattern();
+    std::vector<double> jv(jp.size());
+    nlp.jacobian_values(x.data(), jv.data());
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n), Jfd(m, n);
+    for (std::size_t e = 0; e < jp.size(); ++e) J(jp.rows[e], jp.cols[e]) += jv[e];
+    Eigen::VectorXd gp(m), gm(m);
+    for (int i = 0; i < n; ++i) {
+      const double h = 1e-6 * (1.0 + std::abs(x[i]));
+      Eigen::VectorXd xp = x, xm = x;
+      xp[i] += h;
+      xm[i] -= h;
+      nlp.constraints(xp.data(), gp.data());
+      nlp.constraints(xm.data(), gm.data());
+      Jfd.col(i) = (gp - gm) / (2 * h);
+    }
+    // Compare column-scaled (d g / d x times the variable's magnitude) so the
+    // mass and range columns do not hide the angle columns.
+    Eigen::VectorXd mag(n);
+    for (int i = 0; i < n; ++i) mag[i] = 1.0 + std::abs(x[i]);
+    const Eigen::MatrixXd Js = J * mag.asDiagonal(), Jfds = Jfd * mag.asDiagonal();
+    const double jscale = Jfds.cwiseAbs().maxCoeff();
+    EXPECT_LT((Js - Jfds).cwiseAbs().maxCoeff() / jscale, 1e-6) << "vacuum " << vacuum;
+    Eigen::MatrixXi declared = Eigen::MatrixXi::Zero(m, n);
+    for (std::size_t e = 0; e < jp.size(); ++e) declared(jp.rows[e], jp.cols[e]) = 1;
+    for (int r = 0; r < m; ++r)
+      for (int c = 0; c < n; ++c)
+        if (std::abs(Jfds(r, c)) > 1e-8 * jscale) {
+          EXPECT_EQ(declared(r, c), 1) << "row " << r << " col " << c;
+        }
+
+    // Hessian of sigma f + lambda' g from differences of its gradient.
+    Eigen::VectorXd lambda(m);
+    for (int r = 0; r < m; ++r) lambda[r] = std::cos(0.3 * r);
+    const double sigma = 0.7;
+    auto grad_l = [&](const Eigen::VectorXd& xx) {
+      Eigen::VectorXd g(n);
+      nlp.objective_gradient(xx.data(), g.data());
+      g *= sigma;
+      std::vector<double> v(jp.size());
+      nlp.jacobian_values(xx.data(), v.data());
+      for (std::size_t e = 0; e < jp.size(); ++e) g[jp.cols[e]] += lambda[jp.rows[e]] * v[e];
+      return g;
+    };
+    const auto& hp = nlp.hessian_pattern();
+    std::vector<double> hv(hp.size());
+    nlp.hessian_values(x.data(), sigma, lambda.data(), hv.data());
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n), Hfd(n, n);
+    for (std::size_t e = 0; e < hp.size(); ++e) {
+      H(hp.rows[e], hp.cols[e]) += hv[e];
+      if (hp.rows[e] != hp.cols[e]) H(hp.cols[e], hp.rows[e]) += hv[e];
+    }
+    for (int i = 0; i < n; ++i) {
+      const double h = 1e-6 * (1.0 + std::abs(x[i]));
+      Eigen::VectorXd xp = x, xm = x;
+      xp[i] += h;
+      xm[i] -= h;
+      Hfd.col(i) = (grad_l(xp) - grad_l(xm)) / (2 * h);
+    }
+    const Eigen::MatrixXd Hs = mag.asDiagonal() * H * mag.asDiagonal(), Hfds = mag.asDiagonal() * Hfd * mag.asDiagonal();
+    EXPECT_LT((Hs - Hfds).cwiseAbs().maxCoeff() / Hfds.cwiseAbs().maxCoeff(), 1e-6) << "vacuum " << vacuum;
+  }
+}
+
 TEST(Ssto, VacuumFollowsTheLinearTangentLaw) {
   problems::SstoParameters p;
   p.vacuum = true;
