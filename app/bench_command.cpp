@@ -67,6 +67,9 @@ int run_benchmark_optimize(const std::string& config, const std::string& out_dir
              "wall {:.3f} s (evaluations {:.3f} s), max interval error {:.2e}\n",
              r.solver.status, r.solver.iterations, r.mesh_iterations, r.intervals, r.nodes, r.solver.max_violation,
              r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
+  if (!r.mesh_converged)
+    fmt::print("note: the largest interval error {:.2e} is above the mesh tolerance {:.2e} after {} mesh iteration(s)\n",
+               r.max_defect_error, cfg.optimize.mesh_tolerance, r.mesh_iterations);
   fmt::print("objective {} = {:.9g}", r.objective_name, r.objective);
   if (cfg.reference_objective)
     fmt::print(" (reference {:.9g}, relative difference {:.2e})", *cfg.reference_objective,

@@ -149,6 +149,7 @@ BenchmarkResult solve_collocation(const Model& model, optim::OcpSpec spec, doubl
     previous = nlp.trajectory(out.solver.x);
     const std::vector<double> err = nlp.interval_errors(out.solver.x, 0);
     out.max_defect_error = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
+    out.mesh_converged = out.max_defect_error <= st.mesh_tolerance;
     if (!out.solver.success || out.max_defect_error <= st.mesh_tolerance) break;
     if (spec.phases[0].intervals * 2 > st.max_intervals) break;
     spec.phases[0].intervals *= 2;
@@ -269,6 +270,8 @@ nlohmann::json benchmark_summary_json(const BenchmarkConfig& c, const BenchmarkR
                  {"nodes", r.nodes},
                  {"intervals", r.intervals},
                  {"max_defect_error", r.max_defect_error},
+                 {"mesh_converged", r.mesh_converged},
+                 {"mesh_tolerance", c.optimize.mesh_tolerance},
                  {"transcription", c.optimize.transcription == optim::Transcription::trapezoidal ? "trapezoidal"
                                                                                                  : "hermite_simpson"}};
   if (!r.samples.empty()) {

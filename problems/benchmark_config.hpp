@@ -59,6 +59,7 @@ struct BenchmarkResult {
   int intervals = 0;           // final mesh
   int nodes = 0;               // collocation points of the final mesh
   double max_defect_error = 0.0;
+  bool mesh_converged = false;  // the final mesh's largest interval error is within mesh_tolerance
   std::vector<std::string> columns;         // t, states, controls
   std::vector<std::vector<double>> samples;  // one row per collocation point
 };

@@ -89,6 +89,10 @@ TEST(BenchmarkCli, SstoMinimumTime) {
   EXPECT_NEAR(j["objective"].get<double>(), 143.0, 1.0);
   EXPECT_EQ(j["objective_name"], "t_f");
   EXPECT_GT(j["solver"]["mesh_iterations"].get<int>(), 1);
+  // The mass runs down to ~1 t by t_f (2.1 MN: ~170 g at the end), so the
+  // interval error stays above 1e-6 on these meshes, and the summary says so.
+  EXPECT_FALSE(j["solver"]["mesh_converged"].get<bool>());
+  EXPECT_GT(j["solver"]["max_defect_error"].get<double>(), j["solver"]["mesh_tolerance"].get<double>());
   // The terminal conditions hold at the last point.
   EXPECT_NEAR(j["final_point"]["y_m"].get<double>(), 185000.0, 1e-3);
   EXPECT_NEAR(j["final_point"]["vx_m_s"].get<double>(), 7796.6961, 1e-4);
