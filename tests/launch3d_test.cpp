@@ -87,12 +87,13 @@ TEST(Launch3d, ScalingRunUsesTheGivenMesh) {
 
 TEST(Launch3d, JacobianAndHessianMatchCentralDifferences) {
   // Every defect, path, linkage and terminal row of the Delta III NLP on a
-  // 2-interval-per-phase mesh, at the cold-start guess perturbed by 1e-3
+  // 1-interval-per-phase mesh (node, midpoint, node: every row type, 124
+  // variables, quick under the sanitizers), at the cold-start guess perturbed by 1e-3
   // (scaled). Steps 1e-6 in scaled units; the error bound 1e-6 of the
   // largest entry (truncation ~1e-12 x third derivatives, round-off ~1e-10).
   const problems::LoadedLaunch3d cfg = problems::load_launch3d(source_path("configs/delta3_betts.yaml"));
   problems::Launch3dSettings st = cfg.settings;
-  st.intervals_per_phase = 2;
+  st.intervals_per_phase = 1;
   const std::unique_ptr<problems::Launch3dNlp> built = problems::build_launch3d_nlp(cfg.problem, st);
   optim::Collocation<problems::Launch3dModel>& nlp = *built->nlp;
   const int n = nlp.num_variables(), m = nlp.num_constraints();
@@ -152,10 +153,9 @@ TEST(Launch3d, JacobianAndHessianMatchCentralDifferences) {
   EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff() / hscale, 1e-6);
 }
 
-TEST(Launch3d, OtherTargetsAndAtmosphere) {
-  // A circular 300 km orbit at 30 deg, and the thesis seven-region
-  // atmosphere in place of Betts' exponential: both converge from the cold
-  // start and meet their terminal conditions.
+TEST(Launch3d, CircularTarget) {
+  // A circular 300 km orbit at 30 deg converges from the cold start and
+  // meets its terminal conditions.
   std::string text = read_text(source_path("configs/delta3_betts.yaml"));
   const std::size_t at = text.find("target:");
   ASSERT_NE(at, std::string::npos);
@@ -168,7 +168,11 @@ TEST(Launch3d, OtherTargetsAndAtmosphere) {
   EXPECT_NEAR(rc.final_elements.inclination * core::kRadToDeg, 30.0, 1e-7);
   // Less energy than Betts' transfer orbit: more mass arrives.
   EXPECT_GT(rc.final_mass, 7529.712 + 1000.0);
+}
 
+TEST(Launch3d, SevenRegionAtmosphere) {
+  // The thesis seven-region atmosphere in place of Betts' exponential.
+  const std::string text = read_text(source_path("configs/delta3_betts.yaml"));
   std::string seven = text;
   const std::string expo = "  model: exponential              # rho = 1.225 exp(-h / 7200), h = |r| - R_e\n"
                            "  surface_density_kg_m3: 1.225\n  scale_height_m: 7200\n";
