@@ -24,12 +24,17 @@ std::string read(const std::string& path) {
   return ss.str();
 }
 
-// The config with a smaller evaluation budget, to keep the test quick.
+// The config with a smaller evaluation budget and one Ipopt mesh (no
+// refinement), to keep the test quick (CI runs it under ASan too, about 10x
+// slower): the claims checked are the ordering and the files, not the
+// converged optimum.
 std::string reduced_config(const std::string& config, int evaluations, const std::string& tag) {
   std::string text = read(source_path(config));
   const std::size_t at = text.find("max_evaluations:", text.find("\ntune:"));
   const std::size_t eol = text.find('\n', at);
   text.replace(at, eol - at, "max_evaluations: " + std::to_string(evaluations));
+  const std::size_t mesh = text.find("  mesh_iterations: 3");
+  if (mesh != std::string::npos) text.replace(mesh, 20, "  mesh_iterations: 1");
   const auto path = std::filesystem::temp_directory_path() / ("ascentopt_compare_" + tag + ".yaml");
   std::ofstream(path) << text;
   return path.string();
@@ -75,11 +80,11 @@ TEST(Compare, DeltaIIEndToEndThroughTheCli) {
 }
 
 TEST(Compare, Apollo11OptimalIsAtLeastTuned) {
-  const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/apollo11.yaml", 30, "apollo11"));
-  // One mesh (no refinement) keeps the Saturn V NLP to a few seconds; the
-  // claim checked is the ordering, not the converged optimum.
+  const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/apollo11.yaml", 20, "apollo11"));
+  // A coarse single mesh keeps the Saturn V NLP to about a second.
   problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/apollo11.yaml"));
   st.mesh_iterations = 1;
+  st.intervals_per_phase = 12;
   const problems::Comparison c = problems::compare_mission(input, st);
   ASSERT_TRUE(c.hand_tuned.reached_orbit);
   ASSERT_TRUE(c.tuned.reached_orbit);

@@ -45,13 +45,24 @@ std::string write_temp(const std::string& tag, const std::string& text) {
   return path.string();
 }
 
-void expect_tuned_beats_hand_tuned(const std::string& config) {
-  const problems::TuneResult r = problems::tune_mission_file(source_path(config));
+// The config's own tune: section with a smaller budget (CI runs this under
+// ASan too, about 10x slower).
+std::string with_budget(const std::string& config, int evaluations) {
+  std::string text = read(source_path(config));
+  const std::size_t at = text.find("max_evaluations:", text.find("\ntune:"));
+  text.replace(at, text.find('\n', at) - at, "max_evaluations: " + std::to_string(evaluations));
+  return text;
+}
+
+void expect_tuned_beats_hand_tuned(const std::string& config, int evaluations) {
+  const std::string text = with_budget(config, evaluations);
+  const problems::TuneResult r = problems::tune_mission(text, config, problems::read_tune_settings(text, config));
   ASSERT_TRUE(r.initial.feasible) << config << ": " << r.initial.reason;
   ASSERT_TRUE(r.best.feasible);
   // Never worse by construction (the file's point is the first evaluation);
   // the thesis's hand-tuned constants are not the optimum of their own
-  // guidance, so a search of a few hundred flights gains at least 1 kg.
+  // guidance, so a search of 100 flights gains at least 1 kg (measured with
+  // the full budgets: +309 kg Delta II, +231 kg Apollo 11, +298 kg RABCC).
   EXPECT_GE(r.best.final_mass, r.initial.final_mass + 1.0) << config;
   EXPECT_LE(static_cast<int>(r.history.size()), r.settings.max_evaluations);
   for (std::size_t i = 0; i < r.settings.parameters.size(); ++i) {
@@ -65,13 +76,22 @@ void expect_tuned_beats_hand_tuned(const std::string& config) {
   const core::SimulationResult s = core::simulate(tuned.mission);
   ASSERT_TRUE(s.reached_orbit);
   EXPECT_DOUBLE_EQ(problems::delivered_mass(tuned.mission, s), r.best.final_mass);
-  const core::Mission hand = problems::load_mission(source_path(config)).mission;
+  const core::Mission hand = problems::load_mission_from_string(text, config).mission;
   EXPECT_DOUBLE_EQ(problems::delivered_mass(hand, r.hand_tuned), r.initial.final_mass);
 }
 
-TEST(Tune, DeltaIITunedBeatsHandTuned) { expect_tuned_beats_hand_tuned("configs/delta2.yaml"); }
-TEST(Tune, Apollo11TunedBeatsHandTuned) { expect_tuned_beats_hand_tuned("configs/apollo11.yaml"); }
-TEST(Tune, RabccTunedBeatsHandTuned) { expect_tuned_beats_hand_tuned("configs/rabcc.yaml"); }
+TEST(Tune, DeltaIITunedBeatsHandTuned) { expect_tuned_beats_hand_tuned("configs/delta2.yaml", 100); }
+TEST(Tune, Apollo11TunedBeatsHandTuned) { expect_tuned_beats_hand_tuned("configs/apollo11.yaml", 100); }
+TEST(Tune, RabccTunedBeatsHandTuned) { expect_tuned_beats_hand_tuned("configs/rabcc.yaml", 100); }
+
+TEST(Tune, ConfigFileIsReadWithItsTuneSection) {
+  const problems::TuneInput in = problems::read_tune_input(source_path("configs/delta2.yaml"));
+  EXPECT_EQ(in.settings.algorithm, problems::TuneAlgorithm::sbplx);
+  EXPECT_EQ(in.settings.max_evaluations, 300);
+  ASSERT_EQ(in.settings.parameters.size(), 4u);
+  EXPECT_EQ(in.settings.parameters[0].key_path, "guidance.launch_angle_deg");
+  EXPECT_DOUBLE_EQ(in.settings.parameters[0].initial, 89.983);
+}
 
 TEST(Tune, TunedYamlChangesOnlyTheTunedScalars) {
   const std::string text = read(source_path("configs/delta2.yaml"));
@@ -99,7 +119,7 @@ TEST(Tune, TunedYamlChangesOnlyTheTunedScalars) {
 TEST(Tune, SameSeedSameResultForStochasticSearch) {
   const std::string section = R"(tune:
   algorithm: crs2
-  max_evaluations: 40
+  max_evaluations: 25
   seed: 7
   parameters:
     - {key: guidance.launch_angle_deg, lo: 89.95, hi: 90.0}
@@ -125,14 +145,14 @@ TEST(Tune, SameSeedSameResultForStochasticSearch) {
 TEST(Tune, EveryAlgorithmRunsAndKeepsTheStart) {
   for (const char* alg : {"bobyqa", "cobyla", "sbplx", "direct_l", "crs2", "isres"}) {
     const std::string text = with_tune("configs/delta2.yaml", std::string("tune:\n  algorithm: ") + alg + R"(
-  max_evaluations: 25
+  max_evaluations: 15
   parameters:
     - {key: guidance.launch_angle_deg, lo: 89.95, hi: 90.0}
     - {key: guidance.thrust_vector_control.altitude_time_constant_s, lo: 50, hi: 400}
 )");
     const problems::TuneSettings st = problems::read_tune_settings(text, alg);
     const problems::TuneResult r = problems::tune_mission(text, alg, st);
-    EXPECT_LE(static_cast<int>(r.history.size()), 25) << alg;
+    EXPECT_LE(static_cast<int>(r.history.size()), 15) << alg;
     EXPECT_GE(r.history.size(), 2u) << alg;
     EXPECT_GE(r.best.objective, r.initial.objective) << alg;
   }
