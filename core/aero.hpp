@@ -9,8 +9,11 @@
 // (inverse Prandtl-Meyer, oblique-shock angle) run in double and then take one
 // Newton step in T, which carries the derivative of the implicit solution
 // (implicit function theorem) without differentiating through the iterations.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -28,8 +31,12 @@ struct AeroOptions {
   PrandtlMeyerInverse pm_inverse = PrandtlMeyerInverse::exact;
   double gamma = 1.4;
   double gas_constant = 287.0;  // J/(kg K)
-  // Half-width (in Mach) of a C1 blend across the body-drag switch at Mach 4
-  // (eq 63 to eq 64); 0 is the thesis's switch. The optimiser uses a blend.
+  // Half-width (in Mach) of C1 blends across the regime switches: the body
+  // drag at Mach 4 (eq 63 to eq 64) and the wing's band edges (the jump of
+  // eq 55 to eq 56 at 0.3, the kinks of the transonic interpolation at 0.7,
+  // 1.0 and 1.3); with a blend the zero-incidence drag rule becomes a ramp
+  // over the first half degree. 0 is the thesis's switches; the optimiser
+  // uses a blend so that its derivatives exist.
   double regime_blend = 0.0;
 };
 
@@ -67,6 +74,8 @@ namespace detail {
 
 // Below this |alpha| (rad) the thesis sets the wing drag to zero (Drag_Model).
 inline constexpr double kZeroIncidence = 1e-5;
+// With regime blending, wing drag rises from zero over this incidence (rad).
+inline constexpr double kIncidenceRamp = 0.5 * kPi / 180.0;
 
 inline void require_gamma(double gamma) {
   if (!(gamma > 1.0) || !std::isfinite(gamma)) {
@@ -269,8 +278,12 @@ T inverse_prandtl_meyer(const T& nu, double gamma) {
   } else {
     // dM/dnu is unbounded at M = 1; return the value and no derivative there.
     if (m0 == 1.0) return T(1.0);
-    const T mach0 = T(m0);
-    return mach0 + (nu - prandtl_meyer(mach0, gamma)) / detail::prandtl_meyer_slope(m0, gamma);
+    // Two chord steps from the converged value: the first makes the first
+    // derivatives exact, the second the second derivatives (the chord's
+    // error contracts by one order of the perturbation per step).
+    const double slope = detail::prandtl_meyer_slope(m0, gamma);
+    const T mach1 = T(m0) + (nu - prandtl_meyer(T(m0), gamma)) / slope;
+    return mach1 + (nu - prandtl_meyer(mach1, gamma)) / slope;
   }
 }
 
@@ -323,9 +336,11 @@ ObliqueShock<T> weak_oblique_shock(const T& mach, const T& theta, double gamma) 
   if constexpr (std::is_same_v<T, double>) {
     return {b, false};
   } else {
-    const T beta0 = T(b);
-    const T residual = detail::tan_deflection(beta0, mach, gamma) - tan(theta);
-    return {beta0 - residual / detail::tan_deflection_slope(b, m, gamma), false};
+    // Two chord steps: exact first and second derivatives (as for the
+    // inverse Prandtl-Meyer function above).
+    const double slope = detail::tan_deflection_slope(b, m, gamma);
+    const T beta1 = T(b) - (detail::tan_deflection(T(b), mach, gamma) - tan(theta)) / slope;
+    return {beta1 - (detail::tan_deflection(beta1, mach, gamma) - tan(theta)) / slope, false};
   }
 }
 
@@ -409,18 +424,69 @@ WingPolar<T> lerp(const WingPolar<T>& a, const WingPolar<T>& b, const T& w) {
 // 1.3, anchored on the neighbouring models so the band joins them
 // continuously.
 template <class T>
-WingPolar<T> transonic_wing(const T& mach, const T& alpha, const AeroOptions& opt) {
-  const WingPolar<T> sonic = sonic_wing<T>();
-  if (value_of(mach) < MachBands::sonic) {
-    const WingPolar<T> sub = prandtl_glauert_wing(T(MachBands::transonic_start), alpha);
-    const T w = (mach - MachBands::transonic_start) / (MachBands::sonic - MachBands::transonic_start);
-    return lerp(sub, sonic, w);
-  }
+WingPolar<T> transonic_subsonic_wing(const T& mach, const T& alpha) {
+  const WingPolar<T> sub = prandtl_glauert_wing(T(MachBands::transonic_start), alpha);
+  const T w = (mach - MachBands::transonic_start) / (MachBands::sonic - MachBands::transonic_start);
+  return lerp(sub, sonic_wing<T>(), w);
+}
+template <class T>
+WingPolar<T> transonic_supersonic_wing(const T& mach, const T& alpha, const AeroOptions& opt) {
   const WingPolar<T> sup = supersonic_wing(T(MachBands::supersonic_start), alpha, opt);
   const T w = (mach - MachBands::sonic) / (MachBands::supersonic_start - MachBands::sonic);
-  WingPolar<T> c = lerp(sonic, sup, w);
+  WingPolar<T> c = lerp(sonic_wing<T>(), sup, w);
   c.detached = sup.detached && value_of(w) > 0.0;
   return c;
+}
+
+// The wing models in Mach order; each is valid a little past its band's
+// ends, which the blends use.
+enum class WingPiece { incompressible, prandtl_glauert, transonic_subsonic, transonic_supersonic, supersonic };
+
+template <class T>
+WingPolar<T> wing_piece(WingPiece piece, const T& mach, const T& alpha, const AeroOptions& opt) {
+  switch (piece) {
+    case WingPiece::incompressible: return incompressible_wing(alpha);
+    case WingPiece::prandtl_glauert: return prandtl_glauert_wing(mach, alpha);
+    case WingPiece::transonic_subsonic: return transonic_subsonic_wing(mach, alpha);
+    case WingPiece::transonic_supersonic: return transonic_supersonic_wing(mach, alpha, opt);
+    case WingPiece::supersonic: break;
+  }
+  return supersonic_wing(mach, alpha, opt);
+}
+
+inline WingPiece wing_piece_at(double mach) {
+  switch (classify_mach_regime(mach)) {
+    case MachRegime::incompressible: return WingPiece::incompressible;
+    case MachRegime::prandtl_glauert: return WingPiece::prandtl_glauert;
+    case MachRegime::transonic: return mach < MachBands::sonic ? WingPiece::transonic_subsonic : WingPiece::transonic_supersonic;
+    case MachRegime::supersonic:
+    case MachRegime::hypersonic: break;
+  }
+  return WingPiece::supersonic;
+}
+
+// A C1 blend window [lo, hi] across one band edge and the pieces either
+// side. The supersonic (shock-expansion) piece is not evaluated below Mach
+// 1.3, where the shock detaches, so that window lies above the edge.
+struct WingBlend {
+  double lo, hi;
+  WingPiece below, above;
+};
+inline std::optional<WingBlend> wing_blend_at(double mach, double half_width) {
+  if (!(half_width > 0.0)) return std::nullopt;
+  const double b = std::min(half_width, 0.1);
+  const std::array<WingBlend, 4> windows{{
+      {MachBands::incompressible_end - b, MachBands::incompressible_end + b, WingPiece::incompressible,
+       WingPiece::prandtl_glauert},
+      {MachBands::transonic_start - b, MachBands::transonic_start + b, WingPiece::prandtl_glauert,
+       WingPiece::transonic_subsonic},
+      {MachBands::sonic - b, MachBands::sonic + b, WingPiece::transonic_subsonic, WingPiece::transonic_supersonic},
+      {MachBands::supersonic_start, MachBands::supersonic_start + 2.0 * b, WingPiece::transonic_supersonic,
+       WingPiece::supersonic},
+  }};
+  for (const WingBlend& w : windows)
+    if (mach > w.lo && mach < w.hi) return w;
+  return std::nullopt;
 }
 
 }  // namespace detail
@@ -442,20 +508,28 @@ template <class T>
 WingCoefficients<T> wing_coefficients(const T& mach, const T& alpha_rad, const AeroOptions& opt) {
   detail::require_gamma(opt.gamma);
   detail::require_finite(value_of(alpha_rad), "angle of attack");
-  const MachRegime regime = classify_mach_regime(value_of(mach));
+  const detail::WingPiece piece = detail::wing_piece_at(value_of(mach));
   detail::require_finite(value_of(mach), "Mach number");
   const bool negative = value_of(alpha_rad) < 0.0;
   const T alpha = negative ? T(-alpha_rad) : alpha_rad;
 
-  detail::WingPolar<T> c{T(0.0), T(0.0), false};
-  switch (regime) {
-    case MachRegime::incompressible: c = detail::incompressible_wing(alpha); break;
-    case MachRegime::prandtl_glauert: c = detail::prandtl_glauert_wing(mach, alpha); break;
-    case MachRegime::transonic: c = detail::transonic_wing(mach, alpha, opt); break;
-    case MachRegime::supersonic:
-    case MachRegime::hypersonic: c = detail::supersonic_wing(mach, alpha, opt); break;
+  detail::WingPolar<T> c = detail::wing_piece(piece, mach, alpha, opt);
+  if (const auto blend = detail::wing_blend_at(value_of(mach), opt.regime_blend)) {
+    const detail::WingPolar<T> lo = detail::wing_piece(blend->below, mach, alpha, opt);
+    const detail::WingPolar<T> hi = detail::wing_piece(blend->above, mach, alpha, opt);
+    const T w = smoothstep01((mach - blend->lo) / (blend->hi - blend->lo));
+    const bool detached = c.detached;
+    c = detail::lerp(lo, hi, w);
+    c.detached = detached;
   }
-  if (value_of(alpha) < detail::kZeroIncidence) c.drag = T(0.0);
+  if (opt.regime_blend > 0.0) {
+    // An even polynomial in alpha (C1 at the ramp's end, flat there): the
+    // drag stays smooth through zero incidence, where the sign of alpha flips.
+    const T x2 = (alpha / detail::kIncidenceRamp) * (alpha / detail::kIncidenceRamp);
+    if (value_of(x2) < 1.0) c.drag = c.drag * (x2 * (2.0 - x2));
+  } else if (value_of(alpha) < detail::kZeroIncidence) {
+    c.drag = T(0.0);
+  }
   return {negative ? T(-c.lift) : c.lift, c.drag, c.detached};
 }
 

@@ -49,13 +49,20 @@ struct AirBreatherEngine {
 
   // eq 54: T = mdot_air (sqrt(2 cp Tt4) - V); fuel from the burner balance
   // mdot_f H = mdot_air cp (Tt4 - Tt0) with Tt0 = T_inf (1 + (g-1)/2 M^2).
+  // Past the burner limit the thesis cuts the engine off (no heat can be
+  // added); `extend` continues the formulas smoothly instead, for an
+  // optimiser that bounds Tt0 <= Tt4 itself and must not see a jump in thrust
+  // at its own constraint boundary.
+  enum class PastBurnerLimit { cut_off, extend };
+
   template <typename T>
-  AirBreatherOutput<T> evaluate(const AtmosphereState<T>& atm, const T& speed, const T& mach,
-                                double gamma) const {
+  AirBreatherOutput<T> evaluate(const AtmosphereState<T>& atm, const T& speed, const T& mach, double gamma,
+                                PastBurnerLimit past_limit = PastBurnerLimit::cut_off) const {
     using std::sqrt;
     const T air_flow = atm.density * speed * capture_area;
     const T inlet_tt = atm.temperature * (1.0 + 0.5 * (gamma - 1.0) * mach * mach);
-    const bool overheated = value_of(inlet_tt) >= burner_exit_temperature;
+    const bool overheated =
+        past_limit == PastBurnerLimit::cut_off && value_of(inlet_tt) >= burner_exit_temperature;
     const T fuel_flow = overheated ? T(0.0)
                                    : air_flow * cp * (burner_exit_temperature - inlet_tt) / fuel_heating_value;
     const T thrust = overheated ? T(0.0) : air_flow * (sqrt(2.0 * cp * burner_exit_temperature) - speed);

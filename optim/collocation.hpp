@@ -41,7 +41,18 @@ struct PhaseSpec {
   // ... plus this times the previous phase's duration (a stage dropped with
   // the propellant a free-length burn left in it); empty means zero.
   Eigen::VectorXd jump_per_previous_duration;
+  // ... plus this times the previous phase's end state (NZ x NZ; a stage
+  // dropped with what a state says is left in it, or a state reset); empty
+  // means zero.
+  Eigen::MatrixXd jump_per_previous_state;
 };
+
+// The linear part of a phase linkage: z_start(p) - z_end(p-1) - rate T(p-1)
+// - E z_end(p-1) = jump. Shared by every transcription.
+inline double jump_state_coefficient(const PhaseSpec& ph, int i, int k) {
+  const Eigen::MatrixXd& e = ph.jump_per_previous_state;
+  return e.rows() > i && e.cols() > k ? e(i, k) : 0.0;
+}
 
 struct OcpSpec {
   std::vector<PhaseSpec> phases;
@@ -394,8 +405,11 @@ class Collocation final : public Nlp {
         for (int l = 0; l < NC; ++l) g[path_row_[p] + j * NC + l] = path_jets_[p][static_cast<std::size_t>(j)][l].v;
       if (p > 0) {
         for (int i = 0; i < NZ; ++i)
-          g[link_row_[p] + i] =
-              x[var(p, 0, i)] - x[var(p - 1, points_[p - 1] - 1, i)] - jump_rate(p, i) * x[duration_var(p - 1)];
+        {
+          double v = x[var(p, 0, i)] - x[var(p - 1, points_[p - 1] - 1, i)] - jump_rate(p, i) * x[duration_var(p - 1)];
+          for (int k = 0; k < NZ; ++k) v -= jump_state_coefficient(ph, i, k) * x[var(p - 1, points_[p - 1] - 1, k)];
+          g[link_row_[p] + i] = v;
+        }
       }
     }
     for (int l = 0; l < NT; ++l) g[terminal_row_ + l] = terminal_jets_[l].v;
@@ -450,6 +464,9 @@ class Collocation final : public Nlp {
           emit(link_row_[p] + i, var(p, 0, i), 1.0);
           emit(link_row_[p] + i, var(p - 1, points_[p - 1] - 1, i), -1.0);
           if (jump_rate(p, i) != 0.0) emit(link_row_[p] + i, duration_var(p - 1), -jump_rate(p, i));
+          for (int k = 0; k < NZ; ++k)
+            if (jump_state_coefficient(ph, i, k) != 0.0)
+              emit(link_row_[p] + i, var(p - 1, points_[p - 1] - 1, k), -jump_state_coefficient(ph, i, k));
         }
       }
     }

@@ -139,9 +139,11 @@ class MultipleShooting final : public Nlp {
       for (int j = 0; j < points_[p]; ++j)
         for (int l = 0; l < NC; ++l) g[path_row_[p] + j * NC + l] = path_jets_[p][static_cast<std::size_t>(j)][l].v;
       if (p > 0)
-        for (int i = 0; i < NZ; ++i)
-          g[link_row_[p] + i] =
-              x[var(p, 0, i)] - x[var(p - 1, points_[p - 1] - 1, i)] - jump_rate(p, i) * x[duration_var(p - 1)];
+        for (int i = 0; i < NZ; ++i) {
+          double v = x[var(p, 0, i)] - x[var(p - 1, points_[p - 1] - 1, i)] - jump_rate(p, i) * x[duration_var(p - 1)];
+          for (int k = 0; k < NZ; ++k) v -= jump_state_coefficient(ph, i, k) * x[var(p - 1, points_[p - 1] - 1, k)];
+          g[link_row_[p] + i] = v;
+        }
     }
     for (int l = 0; l < NT; ++l) g[terminal_row_ + l] = terminal_jets_[l].v;
   }
@@ -411,6 +413,9 @@ class MultipleShooting final : public Nlp {
           emit(link_row_[p] + i, var(p, 0, i), 1.0);
           emit(link_row_[p] + i, var(p - 1, points_[p - 1] - 1, i), -1.0);
           emit(link_row_[p] + i, duration_var(p - 1), -jump_rate(p, i));
+          for (int k = 0; k < NZ; ++k)
+            if (jump_state_coefficient(ph, i, k) != 0.0)
+              emit(link_row_[p] + i, var(p - 1, points_[p - 1] - 1, k), -jump_state_coefficient(ph, i, k));
         }
       }
     }

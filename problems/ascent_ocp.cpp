@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -78,6 +79,15 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   std::vector<int> free_phase(v.stages.size(), -1);
   std::vector<bool> dropped(v.stages.size(), false), burned(v.stages.size(), false);
   const double m0 = v.liftoff_mass();
+  // One air-breathing stage at most: its fuel burned is the state z[9].
+  int airbreather_stage = -1;
+  for (std::size_t s = 0; s < v.stages.size(); ++s) {
+    if (v.stages[s].engine && v.stages[s].engine->kind == core::EngineKind::air_breather) {
+      if (airbreather_stage >= 0) throw std::invalid_argument("optimize: at most one air-breathing stage is supported");
+      airbreather_stage = static_cast<int>(s);
+    }
+  }
+  const double airbreather_propellant = airbreather_stage >= 0 ? v.stages[static_cast<std::size_t>(airbreather_stage)].total_propellant() : kInf;
 
   auto base_phase = [&]() {
     optim::PhaseSpec p;
@@ -88,13 +98,16 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.z_hi.head(4) << st.max_altitude, 2.0e4, core::kPi / 2, m0;
     p.z_scale = Eigen::VectorXd(NZ);
     const double energy_ref = std::max(1e-3, m0 * 4.0e6 * 1e-9);  // GJ
-    p.z_scale << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
+    p.z_scale << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0, 1.0 / m0;
+    p.z_lo[9] = 0.0;
+    p.z_hi[9] = airbreather_propellant;
     p.u_lo = Eigen::Vector2d(-st.max_thrust_angle, st.min_wing_angle);
     p.u_hi = Eigen::Vector2d(st.max_thrust_angle, st.max_wing_angle);
     p.u_scale = Eigen::Vector2d(1.0, 1.0);
-    p.c_lo = Eigen::Vector2d(-kInf, -kInf);
-    p.c_hi = Eigen::Vector2d(st.max_dynamic_pressure, st.max_axial_accel_g);
-    p.c_scale = Eigen::Vector2d(1e-4, 0.1);
+    p.c_lo = Eigen::Vector3d(-kInf, -kInf, -kInf);
+    p.c_hi = Eigen::Vector3d(st.max_dynamic_pressure, st.max_axial_accel_g, kInf);
+    p.c_scale = Eigen::Vector3d(1e-4, 0.1, 1.0);
+    p.jump_per_previous_state = Eigen::MatrixXd::Zero(NZ, NZ);
     p.jump = Eigen::VectorXd::Zero(NZ);
     p.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
     p.duration_scale = 1e-2;
@@ -102,6 +115,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   };
 
   double pending_drop = 0.0, pending_rate = 0.0;  // mass jump into the next phase
+  bool pending_airbreather_drop = false;
   for (std::size_t p = 0; p < np; ++p) {
     const core::Phase& ph = v.phases[p];
     AscentPhase ap;
@@ -109,9 +123,14 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     double depletion = kInf;
     for (std::size_t s : ph.burning) {
       const core::Stage& stage = v.stages[s];
-      if (stage.engine->kind != core::EngineKind::rocket)
-        throw std::invalid_argument("optimize: air-breathing phases are not supported by the optimiser yet (phase '" +
-                                    ph.name + "')");
+      if (stage.engine->kind == core::EngineKind::air_breather) {
+        // Its fuel flow follows the air: the phase is free in length and
+        // the propellant bound is on the state z[9].
+        ap.airbreathers.push_back({stage.count, stage.engine->air_breather});
+        ap.body_factor = v.airbreather_body_factor;
+        burned[s] = true;
+        continue;
+      }
       if (free_phase[s] >= 0)
         throw std::invalid_argument("optimize: stage '" + stage.name + "' burns after a free-length phase");
       const double mdot = stage.count * stage.engine->rocket.mass_flow;
@@ -126,12 +145,20 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     const bool last = p + 1 == np;
     const bool state_ended = ph.end.altitude_above || ph.end.mach_above || ph.end.horizon_angle_below ||
                              ph.end.horizon_angle_above || ph.end.speed_above;
-    const bool free_length = last || (state_ended && !ph.end.duration);
+    const bool air_breathing = !ap.airbreathers.empty();
+    const bool free_length = last || air_breathing || (state_ended && !ph.end.duration);
     double fixed = ph.end.duration ? std::min(*ph.end.duration, depletion) : depletion;
     optim::PhaseSpec spec = base_phase();
+    // A phase's min_altitude is the thesis's "dropped below the transition
+    // altitude" failure, a falling crossing the re-simulation checks; it is
+    // not a bound (the hand-tuned RABCC starts its air-breathing leg below).
+    if (air_breathing) {
+      spec.u_lo[0] = spec.u_hi[0] = 0.0;  // air-breathers do not gimbal
+      spec.c_hi[2] = 1.0;                 // inlet Tt0 <= burner Tt4
+    }
     if (free_length) {
       spec.duration_lo = 0.0;
-      spec.duration_hi = depletion;
+      spec.duration_hi = std::min(depletion, mission.simulation.max_time);
       for (std::size_t s : ph.burning) free_phase[s] = static_cast<int>(p);
     } else {
       if (!(fixed < kInf)) throw std::invalid_argument("optimize: phase '" + ph.name + "' has no fixed length");
@@ -141,14 +168,21 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     }
     spec.jump[3] = -pending_drop;
     spec.jump_per_previous_duration[3] = pending_rate;
+    if (pending_airbreather_drop) {  // the fuel it burned was not dropped with it; its counter restarts
+      spec.jump_per_previous_state(3, 9) = 1.0;
+      spec.jump_per_previous_state(9, 9) = -1.0;
+    }
     ap.mass_drop_at_start = pending_drop;
     ap.mass_drop_per_previous_second = pending_rate;
     pending_drop = 0.0;
     pending_rate = 0.0;
+    pending_airbreather_drop = false;
     for (std::size_t s : ph.drop_at_end) {
       const core::Stage& stage = v.stages[s];
       pending_drop += stage.total_inert() + stage.total_propellant() - used_fixed[s];
-      if (free_phase[s] == static_cast<int>(p)) {
+      if (static_cast<int>(s) == airbreather_stage) {
+        pending_airbreather_drop = true;
+      } else if (free_phase[s] == static_cast<int>(p)) {
         pending_rate += stage.count * stage.engine->rocket.mass_flow;  // less left to drop the longer it burned
       } else if (free_phase[s] >= 0) {
         throw std::invalid_argument("optimize: stage '" + stage.name + "' is dropped after a free-length phase");
@@ -158,7 +192,10 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     spec.duration_guess = std::clamp(spec.duration_hi < kInf ? spec.duration_hi : 100.0, spec.duration_lo, spec.duration_hi);
     if (p == 0 && st.vertical_rise > 0.0) {
       if (!(spec.duration_lo > st.vertical_rise))
-        throw std::invalid_argument("optimize: vertical_rise_s must be shorter than the first phase");
+        throw std::invalid_argument(fmt::format(
+            "optimize: vertical_rise_s ({} s) must be shorter than the shortest first phase ({} s{}); set "
+            "optimize.vertical_rise_s: 0 to start from the launch state with a free launch angle",
+            st.vertical_rise, spec.duration_lo, free_length ? ", its length is free" : ""));
       optim::PhaseSpec rise = spec;
       rise.duration_lo = rise.duration_hi = rise.duration_guess = st.vertical_rise;
       rise.z_lo[2] = rise.z_hi[2] = core::kPi / 2;
@@ -185,6 +222,10 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     spec.u_lo[0] = spec.u_hi[0] = 0.0;
     spec.jump[3] = -pending_drop;
     spec.jump_per_previous_duration[3] = pending_rate;
+    if (pending_airbreather_drop) {
+      spec.jump_per_previous_state(3, 9) = 1.0;
+      spec.jump_per_previous_state(9, 9) = -1.0;
+    }
     AscentPhase coast;
     coast.name = "coast";
     coast.coast = true;
@@ -238,6 +279,12 @@ optim::GuessFunction guess_from_simulation(const Built& b, const core::Simulatio
     z[6] = r.lost_work * 1e-9;
     z[7] = 0.0;
     z[8] = 0.0;
+    z[9] = 0.0;
+    if (!b.model.phases[pi].airbreathers.empty()) {
+      // Fuel burned so far in this air-breathing leg (the only mass change).
+      const double start_mass = core::trajectory_at(sim.trajectory, std::min(b.hand_start[pi] + 1e-3, t)).mass;
+      z[9] = std::clamp(start_mass - r.mass, 0.0, b.spec.phases[pi].z_hi[9]);
+    }
     const auto& spec = b.spec.phases[pi];
     u[0] = std::clamp(r.thrust_angle, spec.u_lo[0], spec.u_hi[0]);
     u[1] = std::clamp(r.angle_of_attack, spec.u_lo[1], spec.u_hi[1]);
@@ -299,7 +346,12 @@ std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSett
     out.max_defect_error = 0.0;
     bool refine = false;
     for (std::size_t p = 0; p < b.spec.phases.size(); ++p) {
-      const std::vector<double> err = nlp.interval_errors(x, p);
+      std::vector<double> err;
+      try {
+        err = nlp.interval_errors(x, p);
+      } catch (const core::ModelDomainError&) {  // an unconverged point may leave the models' domain
+        err.assign(1, std::numeric_limits<double>::infinity());
+      }
       const double worst = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
       out.max_defect_error = std::max(out.max_defect_error, worst);
       out.intervals.push_back(b.spec.phases[p].intervals);
@@ -416,9 +468,8 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   out.final_mass = b.model.mass_in_orbit(zf.data());
   const core::Vehicle& v = mission.vehicle;
   const double m0 = v.liftoff_mass();
-  double dropped = 0.0;
-  for (std::size_t p = 1; p < previous.size(); ++p)
-    dropped += b.model.phases[p].mass_drop_at_start - b.model.phases[p].mass_drop_per_previous_second * previous[p - 1].duration;
+  double dropped = 0.0;  // the mass jumps between phases
+  for (std::size_t p = 1; p < previous.size(); ++p) dropped += previous[p - 1].z.back()[3] - previous[p].z.front()[3];
   const core::ImpulseLedger imp =
       settings.terminal == TerminalCondition::impulsive
           ? core::impulse_ledger(zf[3], zf[1], zf[2], b.model.circular_speed(zf[0]), b.model.circularisation_exhaust_speed,
@@ -502,7 +553,8 @@ nlohmann::json solution_json(const OptimizeResult& r) {
   }
   return {{"format", "ascentopt solution 1"},
           {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad", "fuel_energy_GJ",
-                      "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg"}},
+                      "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg",
+                      "airbreather_fuel_burned_kg"}},
           {"controls", {"thrust_angle_rad", "wing_angle_rad"}},
           {"phases", std::move(phases)}};
 }

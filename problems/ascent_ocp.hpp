@@ -48,6 +48,14 @@ struct AscentPhase {
     double mass_flow, exhaust_speed, accelerator_efficiency;
   };
   std::vector<Rocket> rockets;
+  // Air-breathers (eq 54): thrust and fuel flow follow the air state, so the
+  // phase's mass rate is not constant; the fuel they burn is a state (z[9]).
+  struct AirBreather {
+    int count = 1;
+    core::AirBreatherEngine engine;
+  };
+  std::vector<AirBreather> airbreathers;
+  double body_factor = 1.0;  // eq 65 while an air-breather burns
   bool coast = false;
   double duration_lo = 0, duration_hi = 0, duration_guess = 0;
   double mass_drop_at_start = 0;         // constant part of the mass jump into this phase
@@ -55,11 +63,15 @@ struct AscentPhase {
 };
 
 // Collocation model: x = (h, V, gamma, m), q = (range angle, fuel energy GJ,
-// lost work GJ, dm_KE, dm_PE), u = (thrust angle, wing angle), c = (q_dyn,
-// axial acceleration in g), psi = (h - h_orbit, V - V_circ, gamma, final
-// mass above the floor).
+// lost work GJ, dm_KE, dm_PE, air-breather fuel burned since its stage was
+// last dropped, kg), u = (thrust angle, wing angle), c = (q_dyn, axial
+// acceleration in g, inlet total temperature over the burner exit
+// temperature while an air-breather burns), psi = (h - h_orbit, V - V_circ,
+// gamma, final mass above the floor).
 struct AscentModel {
-  static constexpr int NX = 4, NQ = 5, NU = 2, NC = 2, NT = 4;
+  static constexpr int NX = 4, NQ = 6, NU = 2, NC = 3, NT = 4;
+  // The NLP bounds Tt0/Tt4 itself (path constraint c[2]).
+  static constexpr auto kExtend = core::AirBreatherEngine::PastBurnerLimit::extend;
   core::Models models;
   core::Vehicle vehicle;
   std::vector<AscentPhase> phases;
@@ -80,7 +92,7 @@ struct AscentModel {
     const T& mass = x[3];
     const core::AtmosphereState<T> atm = models.atmosphere.at(h);
     const T g = models.gravity.at(h);
-    std::array<core::EngineFlow<T>, 8> flows{};
+    std::array<core::EngineFlow<T>, 9> flows{};  // up to 8 rockets and one air-breather
     std::size_t n = 0;
     T thrust(0.0), mdot(0.0);
     for (const auto& r : ph.rockets) {
@@ -93,7 +105,20 @@ struct AscentModel {
       thrust += f.thrust;
       mdot += f.mass_flow;
     }
-    const core::AeroForces<T> aero = core::aero_forces(atm, speed, u[1], vehicle.geometry, 1.0, models.aero);
+    T airbreather_fuel(0.0);
+    for (const auto& a : ph.airbreathers) {
+      const T mach = speed / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);
+      const core::AirBreatherOutput<T> out = a.engine.evaluate(atm, speed, mach, models.aero.gamma, kExtend);
+      core::EngineFlow<T>& f = flows[n++];
+      f.rocket = false;
+      f.mass_flow = double(a.count) * out.fuel_flow;
+      f.thrust = double(a.count) * out.thrust;
+      f.heating_value = T(a.engine.fuel_heating_value);
+      thrust += f.thrust;
+      mdot += f.mass_flow;
+      airbreather_fuel += f.mass_flow;
+    }
+    const core::AeroForces<T> aero = core::aero_forces(atm, speed, u[1], vehicle.geometry, ph.body_factor, models.aero);
     const core::PlanarState<T> s{T(earth_radius) + h, T(0.0), speed, path, mass};
     const core::PlanarForces<T> f{thrust, u[0], aero.lift, aero.drag, g, -mdot};
     const core::PlanarState<T> d = core::planar_rhs(s, f, models.earth, earth_radius);
@@ -116,6 +141,7 @@ struct AscentModel {
     dq[2] = e.lost_work_rate * 1e-9;
     dq[3] = e.propellant_to_kinetic;
     dq[4] = e.propellant_to_potential;
+    dq[5] = airbreather_fuel;
   }
 
   template <class T>
@@ -123,9 +149,18 @@ struct AscentModel {
     using std::cos;
     const AscentPhase& ph = phases[static_cast<std::size_t>(phase)];
     const core::AtmosphereState<T> atm = models.atmosphere.at(x[0]);
-    const core::AeroForces<T> aero = core::aero_forces(atm, x[1], u[1], vehicle.geometry, 1.0, models.aero);
-    double thrust = 0.0;
+    const core::AeroForces<T> aero = core::aero_forces(atm, x[1], u[1], vehicle.geometry, ph.body_factor, models.aero);
+    T thrust(0.0);
     for (const auto& r : ph.rockets) thrust += r.mass_flow * r.exhaust_speed;
+    c[2] = T(0.0);
+    for (const auto& a : ph.airbreathers) {
+      const T mach = x[1] / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);
+      const core::AirBreatherOutput<T> out = a.engine.evaluate(atm, x[1], mach, models.aero.gamma, kExtend);
+      thrust += double(a.count) * out.thrust;
+      // Past Tt0 = Tt4 the burner can add no heat and eq 54 gives no thrust:
+      // the flight stays where the engine works.
+      c[2] = out.inlet_total_temperature / a.engine.burner_exit_temperature;
+    }
     c[0] = aero.dynamic_pressure;
     c[1] = (thrust * cos(u[0]) - aero.drag) / x[3] / models.constants.g0;
   }

@@ -474,4 +474,41 @@ TEST(ThesisFit, BiasesSmallIncidenceLift) {
   EXPECT_LT(fit, 0.0);
 }
 
+// The optimiser's blended variant (AeroOptions::regime_blend): C1 across
+// every wing band edge, including the eq 55 -> 56 jump at Mach 0.3 (4.8 % of
+// the lift), and the thesis model itself outside the blend windows.
+TEST(WingBlend, ContinuousSlopesAcrossBandEdgesAndExactOutside) {
+  AeroOptions blended = shock_expansion();
+  blended.regime_blend = 0.1;
+  const double a = 4.0 * kDegToRad;
+  auto lift = [&](double m) { return wing_coefficients(m, a, blended).lift; };
+  auto drag = [&](double m) { return wing_coefficients(m, a, blended).drag; };
+  // Window ends: below, at and above each edge (1.3's window lies above it).
+  for (double edge : {0.2, 0.3, 0.4, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.3, 1.5}) {
+    const double e = 1e-7, h = 1e-4;
+    // Continuous: values either side of a window end agree to the slope times
+    // the gap (~1e-7) plus round-off.
+    EXPECT_NEAR(lift(edge - e), lift(edge + e), 1e-5) << edge;
+    EXPECT_NEAR(drag(edge - e), drag(edge + e), 1e-5) << edge;
+    // Slopes either side of a window end agree (C1): one-sided differences
+    // over h = 1e-4 differ by about h times the curvature, well under 1e-2.
+    const double left = (lift(edge - e) - lift(edge - e - h)) / h;
+    const double right = (lift(edge + e + h) - lift(edge + e)) / h;
+    EXPECT_NEAR(left, right, 1e-2 * std::max(1.0, std::fabs(left))) << edge;
+  }
+  // The thesis jump is there without the blend.
+  EXPECT_GT(std::fabs(wing_coefficients(0.3 + 1e-9, a, shock_expansion()).lift -
+                      wing_coefficients(0.3 - 1e-9, a, shock_expansion()).lift),
+            0.04 * wing_coefficients(0.3 - 1e-9, a, shock_expansion()).lift);
+  // Outside the windows the blended model is the thesis model exactly.
+  for (double m : {0.1, 0.5, 0.95 - 0.1, 1.2, 2.0, 6.0}) {
+    EXPECT_EQ(lift(m), wing_coefficients(m, a, shock_expansion()).lift) << m;
+    EXPECT_EQ(drag(m), wing_coefficients(m, a, shock_expansion()).drag) << m;
+  }
+  // Zero-incidence drag rule as a ramp: zero at 0, the thesis value past 0.5 deg.
+  EXPECT_EQ(wing_coefficients(1.0, 0.0, blended).drag, 0.0);
+  EXPECT_EQ(wing_coefficients(1.0, 1.0 * kDegToRad, blended).drag, wing_coefficients(1.0, 1.0 * kDegToRad, shock_expansion()).drag);
+  EXPECT_LT(wing_coefficients(1.0, 0.1 * kDegToRad, blended).drag, 0.2);
+}
+
 }  // namespace

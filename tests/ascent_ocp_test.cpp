@@ -16,14 +16,12 @@ namespace {
 using namespace ascentopt;
 using ascentopt::testing::source_path;
 
-TEST(AscentNlp, JacobianAndHessianMatchCentralDifferences) {
-  // Every defect, path, linkage and terminal row of the Delta II NLP (3
-  // intervals per phase) at the hand-tuned guess. Steps of 1e-7 in scaled
-  // units: the launch at 1 m/s makes the flight-path rates vary on that scale;
-  // scaled error 1e-6 of the largest entry (the bound).
-  const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
-  problems::OptimizeSettings st;
-  st.intervals_per_phase = 3;
+// Every defect, path, linkage and terminal row of a mission's NLP at the
+// hand-tuned guess against central differences. Steps of 1e-7 in scaled
+// units: the launch at 1 m/s makes the flight-path rates vary on that scale;
+// scaled error 1e-6 of the largest entry (the bound).
+void check_ascent_derivatives(const std::string& config, const problems::OptimizeSettings& st) {
+  const core::Mission m = problems::load_mission(source_path("configs/" + config)).mission;
   const std::unique_ptr<problems::AscentNlp> problem = problems::build_ascent_nlp(m, st);
   optim::Collocation<problems::AscentModel>* nlp = problem->nlp.get();
   const int n = nlp->num_variables(), rows = nlp->num_constraints();
@@ -84,6 +82,24 @@ TEST(AscentNlp, JacobianAndHessianMatchCentralDifferences) {
     }
   }
   EXPECT_LT(hworst, 1e-6 * std::max(1.0, hmax)) << "largest scaled entry " << hmax;
+}
+
+TEST(AscentNlp, JacobianAndHessianMatchCentralDifferences) {
+  problems::OptimizeSettings st;  // Delta II, 3 intervals per phase
+  st.intervals_per_phase = 3;
+  check_ascent_derivatives("delta2.yaml", st);
+}
+
+TEST(AscentNlp, AirBreathingPhasesHaveExactDerivativesToo) {
+  // The RABCC: eq 54's thrust and fuel flow in the rates, the fuel-burned
+  // state and its reset at the drop, the Tt0/Tt4 path row, the wing free.
+  problems::OptimizeSettings st;
+  st.intervals_per_phase = 3;
+  st.vertical_rise = 0.0;
+  st.min_wing_angle = -5.0 * core::kDegToRad;
+  st.max_wing_angle = 20.0 * core::kDegToRad;
+  st.terminal = problems::TerminalCondition::circular;
+  check_ascent_derivatives("rabcc.yaml", st);
 }
 
 struct Optimised {
