@@ -336,6 +336,20 @@ std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSett
     optim::IpoptOptions ipopt = settings.ipopt;
     if ((it > 0 || warm) && !ipopt.numeric_options.count("mu_init")) ipopt.numeric_options["mu_init"] = 1e-5;  // warm start
     out.solver = optim::solve_with_ipopt(nlp, ipopt);
+    if (out.solver.success && out.solver.status != "success" && out.solver.x.size() == nlp.num_variables()) {
+      // Stopped at the acceptable level: restart from that point with a
+      // small barrier parameter, which usually finishes the last digits.
+      nlp.set_start(out.solver.x);
+      optim::IpoptOptions polish = ipopt;
+      polish.numeric_options["mu_init"] = 1e-9;
+      optim::SolveResult again = optim::solve_with_ipopt(nlp, polish);
+      if (again.success) {
+        again.iterations += out.solver.iterations;
+        again.wall_seconds += out.solver.wall_seconds;
+        again.eval_seconds += out.solver.eval_seconds;
+        out.solver = std::move(again);
+      }
+    }
     out.mesh_iterations = it + 1;
     x = out.solver.x;
     if (x.size() != nlp.num_variables()) break;
