@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds Release into build/, and runs the main job
-# on the default mission: simulate configs/delta2.yaml and print the summary.
+# on the default mission: compare configs/delta2.yaml (hand-tuned, NLopt-tuned
+# and Ipopt-optimal) and print the table.
 set -euo pipefail
 cd "$(dirname "$0")"
 bash scripts/install_deps.sh
