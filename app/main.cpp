@@ -113,7 +113,8 @@ int run_optimize(const std::string& config, const std::string& out_dir, const st
   for (int k : r.intervals) fmt::print(" {}", k);
   fmt::print("), max violation {:.2e}, wall {:.3f} s (evaluations {:.3f} s), max defect error {:.2e}\n",
              r.solver.max_violation, r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
-  fmt::print("final mass in orbit: optimal {:.2f} kg, hand-tuned {:.2f} kg ({:+.2f} kg)\n", r.final_mass,
+  fmt::print("final mass in orbit: optimal {:.2f} kg, {} {:.2f} kg ({:+.2f} kg)\n", r.final_mass,
+             from_tuned ? "tuned seed" : "hand-tuned",
              r.hand_tuned_final_mass, r.final_mass - r.hand_tuned_final_mass);
   double t = 0.0;
   for (std::size_t p = 0; p < r.trajectory.size(); ++p) {

@@ -101,11 +101,13 @@ TEST(Compare, OptimizeFromTunedSeedsIpoptWithTheTunedFlight) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("tune: sbplx"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("final mass in orbit: optimal"), std::string::npos);
+  EXPECT_NE(r.output.find("tuned seed"), std::string::npos) << r.output;
 }
 
 TEST(Compare, WithoutAnOptimumTheOptimalColumnIsMarkedAndJsonSaysWhy) {
-  // RABCC: the ascent NLP covers rocket phases only; the comparison still
-  // gives the hand-tuned and tuned columns.
+  // RABCC: without an optimize: section the optimiser refuses it (its first
+  // phase is free in length, shorter than the default vertical rise); the
+  // comparison still gives the hand-tuned and tuned columns.
   const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/rabcc.yaml", 30, "rabcc"));
   const problems::Comparison c = problems::compare_mission(input, problems::OptimizeSettings{});
   EXPECT_TRUE(c.tuned.reached_orbit);
