@@ -13,6 +13,7 @@
 
 #include "optim/shooting.hpp"
 #include "problems/config_reader.hpp"
+#include "problems/ipopt_config.hpp"
 
 namespace ascentopt::problems {
 
@@ -409,32 +410,7 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
                                                                                           : TerminalCondition::impulsive;
   st.mesh_tolerance = o->number("mesh_tolerance", {1e-12, 1.0, false, false, ""}, st.mesh_tolerance);
   st.mesh_iterations = o->integer("mesh_iterations", 1, 10, st.mesh_iterations);
-  if (auto ip = o->map("ipopt", false)) {
-    ip->only_keys({"tol", "max_iter", "print_level", "hessian", "options"});
-    st.ipopt.tolerance = ip->number("tol", {1e-14, 1.0, false, false, ""}, st.ipopt.tolerance);
-    st.ipopt.max_iterations = ip->integer("max_iter", 1, 100000, st.ipopt.max_iterations);
-    st.ipopt.print_level = ip->integer("print_level", 0, 12, 0);
-    st.ipopt.exact_hessian = ip->choice("hessian", {"exact", "lbfgs"}, "exact") == "exact";
-    if (auto opts = ip->map("options", false)) {
-      for (auto it = opts->node().begin(); it != opts->node().end(); ++it) {
-        const std::string key = it->first.Scalar();
-        const YAML::Node val = it->second;
-        if (!val.IsScalar()) {
-          opts->error(key, "expected a number or a string");
-          continue;
-        }
-        try {
-          const double d = val.as<double>();
-          if (std::floor(d) == d && val.Scalar().find_first_of(".eE") == std::string::npos)
-            st.ipopt.integer_options[key] = static_cast<int>(d);
-          else
-            st.ipopt.numeric_options[key] = d;
-        } catch (const YAML::Exception&) {
-          st.ipopt.string_options[key] = val.Scalar();
-        }
-      }
-    }
-  }
+  if (auto ip = o->map("ipopt", false)) read_ipopt_section(*ip, st.ipopt);
   reader.throw_if_errors();
   return st;
 }

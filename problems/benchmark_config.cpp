@@ -7,41 +7,11 @@
 #include <stdexcept>
 
 #include "problems/config_reader.hpp"
+#include "problems/ipopt_config.hpp"
 
 namespace ascentopt::problems {
 
 namespace {
-
-// The `ipopt:` map, as the mission files' optimize section has it.
-void read_ipopt(ConfigMap& ip, optim::IpoptOptions& o) {
-  ip.only_keys({"tol", "max_iter", "print_level", "hessian", "options"});
-  o.tolerance = ip.number("tol", {1e-14, 1.0, false, false, ""}, o.tolerance);
-  o.max_iterations = ip.integer("max_iter", 1, 100000, o.max_iterations);
-  o.print_level = ip.integer("print_level", 0, 12, 0);
-  o.exact_hessian = ip.choice("hessian", {"exact", "lbfgs"}, "exact") == "exact";
-  if (auto opts = ip.map("options", false)) {
-    for (auto it = opts->node().begin(); it != opts->node().end(); ++it) {
-      const std::string key = it->first.Scalar();
-      const YAML::Node val = it->second;
-      if (!val.IsScalar()) {
-        opts->error(key, "expected a number or a string");
-        continue;
-      }
-      try {
-        const double d = val.as<double>();
-        if (!std::isfinite(d)) {
-          opts->error(key, "must be finite");
-        } else if (std::floor(d) == d && std::abs(d) < 2e9 && val.Scalar().find_first_of(".eE") == std::string::npos) {
-          o.integer_options[key] = static_cast<int>(d);
-        } else {
-          o.numeric_options[key] = d;
-        }
-      } catch (const YAML::Exception&) {
-        o.string_options[key] = val.Scalar();
-      }
-    }
-  }
-}
 
 BenchmarkSettings read_optimize(ConfigMap& root, int default_intervals) {
   BenchmarkSettings st;
@@ -58,7 +28,7 @@ BenchmarkSettings read_optimize(ConfigMap& root, int default_intervals) {
   st.max_intervals = o->integer("max_intervals", 2, 4000, st.max_intervals);
   if (o->valid("intervals") && o->valid("max_intervals") && st.max_intervals < st.intervals)
     o->error("max_intervals", "must not be below intervals");
-  if (auto ip = o->map("ipopt", false)) read_ipopt(*ip, st.ipopt);
+  if (auto ip = o->map("ipopt", false)) read_ipopt_section(*ip, st.ipopt);
   return st;
 }
 
