@@ -66,6 +66,9 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   model.models.atmosphere.smooth = true;  // C1 inside the NLP
   model.models.aero.regime_blend = 0.1;
   model.vehicle = mission.vehicle;
+  // A wing held at zero incidence gives no lift and (eq 59's zero-incidence
+  // rule) no drag: leave it out rather than carry its round-off.
+  if (st.min_wing_angle == 0.0 && st.max_wing_angle == 0.0) model.vehicle.geometry.wing_area = 0.0;
   model.earth_radius = mission.models.constants.earth_radius;
   model.mu = mission.models.constants.mu();
   model.orbit_radius = model.earth_radius + mission.target.orbital_altitude;
