@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the project with AddressSanitizer + UndefinedBehaviorSanitizer in
-# build-asan/ (Debug; ASCENTOPT_ASAN_DIR overrides the folder) and runs the
+# build-asan/ (Debug at -O1; ASCENTOPT_ASAN_DIR overrides the folder) and runs the
 # whole ctest suite there.
 #   bash scripts/sanitize.sh [extra ctest arguments, e.g. -E 'Slow']
 # Exits non-zero on a build failure, a failing test or any sanitizer report:
@@ -10,7 +10,11 @@ cd "$(dirname "$0")/.."
 
 bash scripts/install_deps.sh
 build_dir=${ASCENTOPT_ASAN_DIR:-build-asan}
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DASCENTOPT_SANITIZE=ON -DASCENTOPT_BUILD_BENCH=OFF >/dev/null
+# Debug (assertions on) at -O1, as the ASan documentation advises for
+# usable speed: at -O0 the jet-based NLP tests run 60 times slower than in
+# Release and the suite would not fit CI's time budget.
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DASCENTOPT_SANITIZE=ON \
+  -DASCENTOPT_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build_dir"
 
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
