@@ -141,4 +141,23 @@ class ConfigReader {
   std::set<std::string> paths_with_issues_;
 };
 
+// What yaml-cpp throws while values are read, as a ConfigError at its mark.
+inline ConfigError yaml_read_error(const std::string& name, const YAML::Exception& e) {
+  return ConfigError(name, {{"", e.mark.line + 1, e.mark.column + 1, "cannot read the YAML: " + quoted_value(e.msg, 200)}});
+}
+
+// Makes a reader and reads it, so that callers (and the fuzzer) see
+// ConfigError and nothing else from any input.
+template <typename Make, typename Read>
+auto read_guarded(const std::string& name, Make make, Read read) {
+  try {
+    ConfigReader reader = make();
+    return read(reader);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const YAML::Exception& e) {
+    throw yaml_read_error(name, e);
+  }
+}
+
 }  // namespace ascentopt::problems

@@ -254,26 +254,15 @@ LoadedLaunch3d load(ConfigReader& reader) {
   return out;
 }
 
-template <typename MakeReader>
-LoadedLaunch3d guarded(const std::string& name, MakeReader make) {
-  try {
-    ConfigReader reader = make();
-    return load(reader);
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(name, {{"", e.mark.line + 1, e.mark.column + 1, "cannot read the YAML: " + quoted_value(e.msg, 200)}});
-  }
-}
 
 }  // namespace
 
 LoadedLaunch3d load_launch3d(const std::string& path) {
-  return guarded(path, [&] { return ConfigReader(path); });
+  return read_guarded(path, [&] { return ConfigReader(path); }, load);
 }
 
 LoadedLaunch3d load_launch3d_from_string(const std::string& text, const std::string& name) {
-  return guarded(name, [&] { return ConfigReader(ConfigReader::FromText{}, text, name); });
+  return read_guarded(name, [&] { return ConfigReader(ConfigReader::FromText{}, text, name); }, load);
 }
 
 std::string peek_kind(const std::string& path) {
@@ -285,7 +274,7 @@ std::string peek_kind(const std::string& path) {
     reader.throw_if_errors();
     return kind;
   } catch (const YAML::Exception& e) {
-    throw ConfigError(path, {{"", e.mark.line + 1, e.mark.column + 1, "cannot read the YAML: " + quoted_value(e.msg, 200)}});
+    throw yaml_read_error(path, e);
   }
 }
 

@@ -490,28 +490,15 @@ LoadedMission load(ConfigReader& reader) {
   return out;
 }
 
-// Converts what yaml-cpp might still throw while values are read, so callers
-// (and the fuzzer) see ConfigError and nothing else.
-template <typename MakeReader>
-LoadedMission guarded(const std::string& name, MakeReader make) {
-  try {
-    ConfigReader reader = make();
-    return load(reader);
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(name, {{"", e.mark.line + 1, e.mark.column + 1, "cannot read the YAML: " + quoted_value(e.msg, 200)}});
-  }
-}
 
 }  // namespace
 
 LoadedMission load_mission(const std::string& path) {
-  return guarded(path, [&] { return ConfigReader(path); });
+  return read_guarded(path, [&] { return ConfigReader(path); }, load);
 }
 
 LoadedMission load_mission_from_string(const std::string& text, const std::string& name) {
-  return guarded(name, [&] { return ConfigReader(ConfigReader::FromText{}, text, name); });
+  return read_guarded(name, [&] { return ConfigReader(ConfigReader::FromText{}, text, name); }, load);
 }
 
 }  // namespace ascentopt::problems
