@@ -100,3 +100,28 @@ tune:
     - {key: "vehicle.phases[0].end.altitude_m", lo: 12000, hi: 30000}     # R-AB transition altitude
     - {key: "vehicle.phases[1].end.mach", lo: 7, hi: 12}                 # AB-R transition Mach
     - {key: "vehicle.phases[1].wing.angle_deg", lo: 0, hi: 4}            # AB climb wing angle
+
+# The optimal ascent (ascentopt optimize / compare; docs/config.md). The
+# leg lengths are free: the optimum switches to the air-breather early (eq
+# 54's ideal ramjet gives thrust from Mach 0.7) and drops the initial rockets
+# with propellant left. The thesis's zero-incidence and regime switches are
+# sharp where this vehicle crosses them at several g, so the NLP's blends are
+# narrow and its mesh is refined where the error is.
+optimize:
+  transcription: hermite_simpson
+  intervals_per_phase: 20
+  vertical_rise_s: 0                  # launched at 150 m/s: the launch angle is free
+  min_wing_angle_deg: -5
+  max_wing_angle_deg: 20
+  max_thrust_angle_deg: 30
+  max_dynamic_pressure_pa: 400000
+  max_coast_s: 300
+  terminal: circular
+  # At Tt0 = Tt4 eq 54 still gives thrust for no fuel (the free stream's
+  # static enthalpy): a margin keeps every second of air-breathing costed.
+  max_inlet_temperature_ratio: 0.95
+  control_smoothing_kg: 10            # the subsonic wing is linear in |alpha|: singular without it
+  mach_blend: 0.02
+  mesh_refinement: bisect
+  mesh_iterations: 6
+  ipopt: {max_iter: 1000, tol: 1.0e-6, options: {acceptable_tol: 1.0e-3, acceptable_iter: 10}}

@@ -34,9 +34,10 @@ struct AeroOptions {
   // Half-width (in Mach) of C1 blends across the regime switches: the body
   // drag at Mach 4 (eq 63 to eq 64) and the wing's band edges (the jump of
   // eq 55 to eq 56 at 0.3, the kinks of the transonic interpolation at 0.7,
-  // 1.0 and 1.3); with a blend the zero-incidence drag rule becomes a ramp
-  // over the first half degree. 0 is the thesis's switches; the optimiser
-  // uses a blend so that its derivatives exist.
+  // 1.0 and 1.3); with a blend the subsonic and transonic wing drag is taken
+  // at a smoothed incidence and the zero-incidence rule is dropped (see
+  // wing_coefficients). 0 is the thesis's switches; the optimiser uses a
+  // blend so that its derivatives exist.
   double regime_blend = 0.0;
 };
 
@@ -74,8 +75,16 @@ namespace detail {
 
 // Below this |alpha| (rad) the thesis sets the wing drag to zero (Drag_Model).
 inline constexpr double kZeroIncidence = 1e-5;
-// With regime blending, wing drag rises from zero over this incidence (rad).
-inline constexpr double kIncidenceRamp = 0.5 * kPi / 180.0;
+// With regime blending, the wing drag is evaluated at a smoothed incidence
+// sqrt(alpha^2 + d^2) - d with this d (rad): smooth through zero incidence,
+// within d of |alpha| (eq 59's drag 0.008 per degree then errs by 4e-4).
+inline constexpr double kIncidenceSmoothing = 0.05 * kPi / 180.0;
+
+template <class T>
+T smoothed_incidence(const T& alpha) {
+  using std::sqrt;
+  return sqrt(alpha * alpha + kIncidenceSmoothing * kIncidenceSmoothing) - kIncidenceSmoothing;
+}
 
 inline void require_gamma(double gamma) {
   if (!(gamma > 1.0) || !std::isfinite(gamma)) {
@@ -513,20 +522,37 @@ WingCoefficients<T> wing_coefficients(const T& mach, const T& alpha_rad, const A
   const bool negative = value_of(alpha_rad) < 0.0;
   const T alpha = negative ? T(-alpha_rad) : alpha_rad;
 
-  detail::WingPolar<T> c = detail::wing_piece(piece, mach, alpha, opt);
-  if (const auto blend = detail::wing_blend_at(value_of(mach), opt.regime_blend)) {
-    const detail::WingPolar<T> lo = detail::wing_piece(blend->below, mach, alpha, opt);
-    const detail::WingPolar<T> hi = detail::wing_piece(blend->above, mach, alpha, opt);
-    const T w = smoothstep01((mach - blend->lo) / (blend->hi - blend->lo));
-    const bool detached = c.detached;
-    c = detail::lerp(lo, hi, w);
-    c.detached = detached;
-  }
+  const auto blend = detail::wing_blend_at(value_of(mach), opt.regime_blend);
+  auto polar_at = [&](const T& incidence) {
+    detail::WingPolar<T> c = detail::wing_piece(piece, mach, incidence, opt);
+    if (blend) {
+      const detail::WingPolar<T> lo = detail::wing_piece(blend->below, mach, incidence, opt);
+      const detail::WingPolar<T> hi = detail::wing_piece(blend->above, mach, incidence, opt);
+      const T w = smoothstep01((mach - blend->lo) / (blend->hi - blend->lo));
+      const bool detached = c.detached;
+      c = detail::lerp(lo, hi, w);
+      c.detached = detached;
+    }
+    return c;
+  };
+  detail::WingPolar<T> c = polar_at(alpha);
   if (opt.regime_blend > 0.0) {
-    // An even polynomial in alpha (C1 at the ramp's end, flat there): the
-    // drag stays smooth through zero incidence, where the sign of alpha flips.
-    const T x2 = (alpha / detail::kIncidenceRamp) * (alpha / detail::kIncidenceRamp);
-    if (value_of(x2) < 1.0) c.drag = c.drag * (x2 * (2.0 - x2));
+    // The optimiser's variant. Up to Mach 1 the drag is linear in |alpha|
+    // (eqs 59-61), a kink at zero: it is taken at the
+    // smoothed incidence. The zero-incidence rule is not applied: across
+    // the transonic band it would make the sonic drag (eq 61, 0.2) a step at
+    // alpha = 0 that a ramp lets the optimiser skim under, while the exact
+    // model charges the full 0.2 at any incidence a flown control has.
+    // Above Mach 1 the drag is smooth in alpha (sonic constant, shock
+    // expansion ~ alpha^2): the smoothing fades out by Mach 1.3.
+    const double fade_start = MachBands::sonic + std::min(opt.regime_blend, 0.1);
+    if (value_of(mach) < MachBands::supersonic_start) {
+      const T smoothed = polar_at(detail::smoothed_incidence(alpha)).drag;
+      const T v = value_of(mach) <= fade_start
+                      ? T(0.0)
+                      : smoothstep01((mach - fade_start) / (MachBands::supersonic_start - fade_start));
+      c.drag = (1.0 - v) * smoothed + v * c.drag;
+    }
   } else if (value_of(alpha) < detail::kZeroIncidence) {
     c.drag = T(0.0);
   }

@@ -33,6 +33,10 @@ enum class Transcription { hermite_simpson, trapezoidal, multiple_shooting };
 
 struct PhaseSpec {
   int intervals = 20;
+  // Interval breakpoints in normalised time: intervals + 1 increasing values
+  // from 0 to 1 (collocation only; mesh refinement bisects where the error
+  // is). Empty: equal intervals.
+  std::vector<double> mesh;
   double duration_lo = 0.0, duration_hi = 0.0, duration_guess = 0.0, duration_scale = 1.0;
   Eigen::VectorXd z_lo, z_hi, z_scale;  // NX + NQ
   Eigen::VectorXd u_lo, u_hi, u_scale;  // NU
@@ -45,7 +49,48 @@ struct PhaseSpec {
   // dropped with what a state says is left in it, or a state reset); empty
   // means zero.
   Eigen::MatrixXd jump_per_previous_state;
+  // Weight per control (objective units per control unit squared) of a
+  // penalty w * integral over normalised time of (du/dtau)^2, added to the
+  // minimised objective; empty or zero means none. A control whose effect is
+  // linear (a subsonic wing: lift and drag both proportional to |alpha|) or
+  // nil (a wing above the atmosphere) is otherwise singular, and the
+  // collocated problem chatters instead of converging.
+  Eigen::VectorXd control_smoothing;
 };
+
+// One term w * (x[second] - x[first])^2 of a control-smoothing penalty.
+struct SmoothingTerm {
+  int first, second;
+  double weight;
+};
+
+// The terms for the controls of consecutive points of a phase, at
+// normalised times tau[j] and variable index control_var(j, c).
+template <class ControlVar>
+void add_smoothing_terms(const PhaseSpec& ph, const std::vector<double>& tau, const ControlVar& control_var,
+                         std::vector<SmoothingTerm>& terms) {
+  for (int c = 0; c < ph.control_smoothing.size(); ++c) {
+    const double w = ph.control_smoothing[c];
+    if (!(w > 0.0)) continue;
+    for (std::size_t j = 0; j + 1 < tau.size(); ++j)
+      terms.push_back({control_var(static_cast<int>(j), c), control_var(static_cast<int>(j) + 1, c),
+                       w / (tau[j + 1] - tau[j])});
+  }
+}
+
+inline double smoothing_value(const std::vector<SmoothingTerm>& terms, const double* x) {
+  double v = 0.0;
+  for (const SmoothingTerm& t : terms) v += t.weight * (x[t.second] - x[t.first]) * (x[t.second] - x[t.first]);
+  return v;
+}
+
+inline void add_smoothing_gradient(const std::vector<SmoothingTerm>& terms, const double* x, double* grad) {
+  for (const SmoothingTerm& t : terms) {
+    const double d = 2.0 * t.weight * (x[t.second] - x[t.first]);
+    grad[t.second] += d;
+    grad[t.first] -= d;
+  }
+}
 
 // The linear part of a phase linkage: z_start(p) - z_end(p-1) - rate T(p-1)
 // - E z_end(p-1) = jump. Shared by every transcription.
@@ -98,8 +143,14 @@ class Collocation final : public Nlp {
   int points(std::size_t p) const { return points_[p]; }
   int intervals(std::size_t p) const { return spec_.phases[p].intervals; }
   double tau(std::size_t p, int j) const {
-    const int k = spec_.phases[p].intervals;
-    return hs() ? static_cast<double>(j) / (2.0 * k) : static_cast<double>(j) / k;
+    const std::vector<double>& node = node_tau_[p];
+    if (!hs()) return node[static_cast<std::size_t>(j)];
+    const auto k = static_cast<std::size_t>(j / 2);
+    return j % 2 == 0 ? node[k] : 0.5 * (node[k] + node[k + 1]);
+  }
+  // Normalised width of interval k of phase p.
+  double width(std::size_t p, int k) const {
+    return node_tau_[p][static_cast<std::size_t>(k) + 1] - node_tau_[p][static_cast<std::size_t>(k)];
   }
   int var(std::size_t p, int j, int comp) const { return phase_offset_[p] + 1 + j * S + comp; }
   int duration_var(std::size_t p) const { return phase_offset_[p]; }
@@ -152,12 +203,15 @@ class Collocation final : public Nlp {
 
   double objective(const double* x) override {
     prepare(x);
-    return sign() * end_objective_.v;
+    return sign() * end_objective_.v + smoothing_value(smoothing_, x);
   }
+  // The control-smoothing penalty alone (objective units).
+  double smoothing_penalty(const Eigen::VectorXd& x) const { return smoothing_value(smoothing_, x.data()); }
   void objective_gradient(const double* x, double* grad) override {
     prepare(x);
     std::fill(grad, grad + n_, 0.0);
     for (int a = 0; a < NZ; ++a) grad[end_var(a)] = sign() * end_objective_.g[a];
+    add_smoothing_gradient(smoothing_, x, grad);
   }
 
   void constraints(const double* x, double* g) override {
@@ -234,9 +288,9 @@ class Collocation final : public Nlp {
   // against the collocated end state, scaled per component.
   std::vector<double> interval_errors(const Eigen::VectorXd& x, std::size_t p, int substeps = 16) const {
     const PhaseSpec& ph = spec_.phases[p];
-    const double h = x[duration_var(p)] / ph.intervals;
     std::vector<double> err(static_cast<std::size_t>(ph.intervals), 0.0);
     for (int k = 0; k < ph.intervals; ++k) {
+      const double h = x[duration_var(p)] * width(p, k);
       const int j0 = hs() ? 2 * k : k, j1 = hs() ? 2 * k + 2 : k + 1;
       auto control = [&](double s) {  // s in [0, 1] across the interval
         Eigen::Matrix<double, NU, 1> u;
@@ -294,6 +348,7 @@ class Collocation final : public Nlp {
     if (spec_.transcription == Transcription::multiple_shooting)
       throw std::invalid_argument("collocation: multiple shooting is optim::MultipleShooting");
     phase_offset_.resize(np);
+    node_tau_.clear();
     points_.resize(np);
     defect_row_.resize(np);
     path_row_.resize(np);
@@ -303,6 +358,15 @@ class Collocation final : public Nlp {
     for (std::size_t p = 0; p < np; ++p) {
       const int k = spec_.phases[p].intervals;
       if (k < 1) throw std::invalid_argument("collocation: a phase needs at least one interval");
+      std::vector<double> node = spec_.phases[p].mesh;
+      if (node.empty()) {
+        for (int i = 0; i <= k; ++i) node.push_back(static_cast<double>(i) / k);
+      } else {
+        bool ok = static_cast<int>(node.size()) == k + 1 && node.front() == 0.0 && node.back() == 1.0;
+        for (std::size_t i = 1; ok && i < node.size(); ++i) ok = node[i] > node[i - 1];
+        if (!ok) throw std::invalid_argument("collocation: a phase mesh must rise from 0 to 1 in intervals + 1 points");
+      }
+      node_tau_.push_back(std::move(node));
       points_[p] = hs() ? 2 * k + 1 : k + 1;
       phase_offset_[p] = n_;
       n_ += 1 + points_[p] * S;
@@ -322,6 +386,12 @@ class Collocation final : public Nlp {
     for (std::size_t p = 0; p < np; ++p) {
       point_jets_[p].resize(static_cast<std::size_t>(points_[p]));
       path_jets_[p].resize(static_cast<std::size_t>(points_[p]));
+    }
+    smoothing_.clear();
+    for (std::size_t p = 0; p < np; ++p) {
+      std::vector<double> taus(static_cast<std::size_t>(points_[p]));
+      for (int j = 0; j < points_[p]; ++j) taus[static_cast<std::size_t>(j)] = tau(p, j);
+      add_smoothing_terms(spec_.phases[p], taus, [&](int j, int c) { return var(p, j, NZ + c); }, smoothing_);
     }
     guess_ = Eigen::VectorXd::Zero(n_);
     // Sparsity from one structural walk (values ignored), duplicates merged.
@@ -385,9 +455,9 @@ class Collocation final : public Nlp {
   void walk_constraints(const double* x, double* g) const {
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       const PhaseSpec& ph = spec_.phases[p];
-      const double h = x[duration_var(p)] / ph.intervals;
       const auto& F = point_jets_[p];
       for (int k = 0; k < ph.intervals; ++k) {
+        const double h = x[duration_var(p)] * width(p, k);
         for (int i = 0; i < NZ; ++i) {
           if (hs()) {
             const int a = 2 * k, m = 2 * k + 1, b = 2 * k + 2;
@@ -435,10 +505,11 @@ class Collocation final : public Nlp {
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       const PhaseSpec& ph = spec_.phases[p];
       const int K = ph.intervals;
-      const double h = structural_ ? 1.0 : x[duration_var(p)] / K;
       const int per = hs() ? 2 * NZ : NZ;
       const auto& F = point_jets_[p];
       for (int k = 0; k < K; ++k) {
+        const double w = width(p, k);
+        const double h = structural_ ? 1.0 : x[duration_var(p)] * w;
         defect_rows(k, [&](int row_offset, const std::array<Term, 3>& self, const std::array<Term, 3>& rates, double scale) {
           for (int i = 0; i < NZ; ++i) {
             const int row = defect_row_[p] + k * per + row_offset + i;
@@ -451,7 +522,7 @@ class Collocation final : public Nlp {
               for (int a = 0; a < NY; ++a) emit(row, input_var(p, t.point, a), -h * scale * t.coef * Fi.g[a]);
               dT += t.coef * Fi.v;
             }
-            emit(row, duration_var(p), -scale * dT / K);
+            emit(row, duration_var(p), -scale * dT * w);
           }
         });
       }
@@ -479,17 +550,19 @@ class Collocation final : public Nlp {
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       const PhaseSpec& ph = spec_.phases[p];
       const int K = ph.intervals;
-      const double h = structural_ ? 1.0 : x[duration_var(p)] / K;
+      const double duration = structural_ ? 1.0 : x[duration_var(p)];
       const int per = hs() ? 2 * NZ : NZ;
       const auto& F = point_jets_[p];
-      // mu[j][i]: the multiplier-weighted coefficient of F_i at point j.
+      // mu[j][i]: the multiplier-weighted coefficient of F_i at point j, per
+      // unit of phase duration.
       mu_.assign(static_cast<std::size_t>(points_[p]) * NZ, 0.0);
       for (int k = 0; k < K; ++k) {
+        const double w = width(p, k);
         defect_rows(k, [&](int row_offset, const std::array<Term, 3>&, const std::array<Term, 3>& rates, double scale) {
           for (int i = 0; i < NZ; ++i) {
             const double l = lambda[defect_row_[p] + k * per + row_offset + i];
             for (const Term& t : rates)
-              if (t.coef != 0.0) mu_[static_cast<std::size_t>(t.point) * NZ + i] -= scale * t.coef * l;
+              if (t.coef != 0.0) mu_[static_cast<std::size_t>(t.point) * NZ + i] -= w * scale * t.coef * l;
           }
         });
       }
@@ -499,11 +572,11 @@ class Collocation final : public Nlp {
         for (int a = 0; a < NY; ++a) {
           double cross = 0.0;
           for (int i = 0; i < NZ; ++i) cross += mu_[static_cast<std::size_t>(j) * NZ + i] * Fj[i].g[a];
-          emit(duration_var(p), input_var(p, j, a), cross / K);
+          emit(duration_var(p), input_var(p, j, a), cross);
           for (int b = 0; b <= a; ++b) {
             double v = 0.0;
             for (int i = 0; i < NZ; ++i) v += mu_[static_cast<std::size_t>(j) * NZ + i] * Fj[i].h(a, b);
-            v *= h;
+            v *= duration;
             for (int l = 0; l < NC; ++l) v += lambda[path_row_[p] + j * NC + l] * Cj[l].h(a, b);
             emit(input_var(p, j, a), input_var(p, j, b), v);
           }
@@ -517,15 +590,23 @@ class Collocation final : public Nlp {
         emit(end_var(a), end_var(b), v);
       }
     }
+    for (const SmoothingTerm& t : smoothing_) {
+      const double v = 2.0 * sigma * t.weight;
+      emit(t.first, t.first, v);
+      emit(t.second, t.second, v);
+      emit(t.second, t.first, -v);
+    }
   }
 
   const Model& model_;
   OcpSpec spec_;
   int n_ = 0, m_ = 0, terminal_row_ = 0;
   std::vector<int> phase_offset_, points_, defect_row_, path_row_, link_row_;
+  std::vector<std::vector<double>> node_tau_;  // per phase, the interval breakpoints
   Eigen::VectorXd guess_;
   SparsityPattern jac_pattern_, hess_pattern_;
   std::vector<int> jac_slot_, hess_slot_;
+  std::vector<SmoothingTerm> smoothing_;
   bool structural_ = false;
   bool have_cache_ = false;
   std::vector<double> cache_x_;

@@ -121,12 +121,13 @@ class MultipleShooting final : public Nlp {
 
   double objective(const double* x) override {
     prepare_ends(x);
-    return sign() * end_objective_.v;
+    return sign() * end_objective_.v + smoothing_value(smoothing_, x);
   }
   void objective_gradient(const double* x, double* grad) override {
     prepare_ends(x);
     std::fill(grad, grad + n_, 0.0);
     for (int a = 0; a < NZ; ++a) grad[end_var(a)] = sign() * end_objective_.g[a];
+    add_smoothing_gradient(smoothing_, x, grad);
   }
 
   void constraints(const double* x, double* g) override {
@@ -264,6 +265,7 @@ class MultipleShooting final : public Nlp {
     for (std::size_t p = 0; p < np; ++p) {
       const int k = spec_.phases[p].intervals;
       if (k < 1) throw std::invalid_argument("multiple shooting: a phase needs at least one segment");
+      if (!spec_.phases[p].mesh.empty()) throw std::invalid_argument("multiple shooting: segments are equal (no phase mesh)");
       points_[p] = k + 1;
       phase_offset_[p] = n_;
       n_ += 1 + points_[p] * S;
@@ -283,6 +285,9 @@ class MultipleShooting final : public Nlp {
     for (std::size_t p = 0; p < np; ++p) {
       segments_[p].resize(static_cast<std::size_t>(spec_.phases[p].intervals));
       path_jets_[p].resize(static_cast<std::size_t>(points_[p]));
+      std::vector<double> taus(static_cast<std::size_t>(points_[p]));
+      for (int j = 0; j < points_[p]; ++j) taus[static_cast<std::size_t>(j)] = tau(p, j);
+      add_smoothing_terms(spec_.phases[p], taus, [&](int j, int c) { return var(p, j, NZ + c); }, smoothing_);
     }
     guess_ = Eigen::VectorXd::Zero(n_);
     walk_jacobian([&](int r, int c, double) {
@@ -428,6 +433,7 @@ class MultipleShooting final : public Nlp {
   ShootingOptions options_;
   int n_ = 0, m_ = 0, terminal_row_ = 0;
   std::vector<int> phase_offset_, points_, defect_row_, path_row_, link_row_;
+  std::vector<SmoothingTerm> smoothing_;
   Eigen::VectorXd guess_;
   SparsityPattern jac_pattern_, hess_pattern_;
   bool have_cache_ = false, have_sensitivity_ = false;

@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <type_traits>
 
 #include "optim/shooting.hpp"
 #include "problems/config_reader.hpp"
@@ -64,7 +65,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   Model& model = b.model;
   model.models = mission.models;
   model.models.atmosphere.smooth = true;  // C1 inside the NLP
-  model.models.aero.regime_blend = 0.1;
+  model.models.aero.regime_blend = st.mach_blend;
   model.vehicle = mission.vehicle;
   // A wing held at zero incidence gives no lift and (eq 59's zero-incidence
   // rule) no drag: leave it out rather than carry its round-off.
@@ -115,6 +116,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.jump = Eigen::VectorXd::Zero(NZ);
     p.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
     p.duration_scale = 1e-2;
+    p.control_smoothing = Eigen::Vector2d::Constant(st.control_smoothing);
     return p;
   };
 
@@ -158,7 +160,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     // not a bound (the hand-tuned RABCC starts its air-breathing leg below).
     if (air_breathing) {
       spec.u_lo[0] = spec.u_hi[0] = 0.0;  // air-breathers do not gimbal
-      spec.c_hi[2] = 1.0;                 // inlet Tt0 <= burner Tt4
+      spec.c_hi[2] = st.max_inlet_temperature_ratio;  // inlet Tt0 <= burner Tt4
     }
     if (free_length) {
       spec.duration_lo = 0.0;
@@ -306,7 +308,6 @@ optim::GuessFunction guess_from_solution(const std::vector<optim::PhaseTrajector
   };
 }
 
-// Solve on the mesh, refine where the local error is large, re-solve warm.
 template <class NlpT>
 NlpT make_nlp(const Built& b, const OptimizeSettings&) {
   return NlpT(b.model, b.spec);
@@ -318,6 +319,37 @@ optim::MultipleShooting<Model> make_nlp<optim::MultipleShooting<Model>>(const Bu
   return optim::MultipleShooting<Model>(b.model, b.spec, o);
 }
 
+constexpr int kMaxIntervals = 320;  // per phase
+
+// Collocation mesh refinement: every interval whose local error exceeds the
+// tolerance is bisected (the worst first, up to kMaxIntervals), so a short
+// violent stretch (an air-breather through the transonic bands at several g)
+// gets fine intervals without refining the whole phase.
+void bisect_intervals(optim::PhaseSpec& ph, const std::vector<double>& err, double tolerance) {
+  std::vector<double> node = ph.mesh;
+  if (node.empty())
+    for (int k = 0; k <= ph.intervals; ++k) node.push_back(static_cast<double>(k) / ph.intervals);
+  std::vector<std::size_t> order(err.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return err[a] > err[b]; });
+  std::vector<bool> split(err.size(), false);
+  int intervals = ph.intervals;
+  for (std::size_t k : order) {
+    if (!(err[k] > tolerance) || intervals >= kMaxIntervals) break;
+    split[k] = true;
+    ++intervals;
+  }
+  std::vector<double> refined{0.0};
+  for (std::size_t k = 0; k + 1 < node.size(); ++k) {
+    if (split[k]) refined.push_back(0.5 * (node[k] + node[k + 1]));
+    refined.push_back(node[k + 1]);
+  }
+  refined.back() = 1.0;
+  ph.mesh = std::move(refined);
+  ph.intervals = intervals;
+}
+
+// Solve on the mesh, refine where the local error is large, re-solve warm.
 template <class NlpT>
 std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSettings& settings,
                                                     const core::SimulationResult& hand, const WarmStart* warm,
@@ -373,8 +405,15 @@ std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSett
       const double worst = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
       out.max_defect_error = std::max(out.max_defect_error, worst);
       out.intervals.push_back(b.spec.phases[p].intervals);
-      if (worst > settings.mesh_tolerance && b.spec.phases[p].intervals < 320) {
-        b.spec.phases[p].intervals = std::min(320, 2 * b.spec.phases[p].intervals);
+      if (worst > settings.mesh_tolerance && b.spec.phases[p].intervals < kMaxIntervals) {
+        bool bisected = false;
+        if constexpr (std::is_same_v<NlpT, Nlp>) {  // shooting segments stay equal
+          if (settings.mesh_refinement == OptimizeSettings::MeshRefinement::bisect_intervals) {
+            bisect_intervals(b.spec.phases[p], err, settings.mesh_tolerance);
+            bisected = true;
+          }
+        }
+        if (!bisected) b.spec.phases[p].intervals = std::min(kMaxIntervals, 2 * b.spec.phases[p].intervals);
         refine = true;
       }
     }
@@ -392,7 +431,7 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   auto o = root.map("optimize", false);
   if (!o) return st;
   o->only_keys({"transcription", "intervals_per_phase", "max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg",
-                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_coast_s", "vertical_rise_s", "max_altitude_m", "terminal", "mesh_tolerance", "mesh_iterations", "shooting_tolerance", "ipopt"});
+                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio", "control_smoothing_kg", "mach_blend", "terminal", "mesh_tolerance", "mesh_refinement", "mesh_iterations", "shooting_tolerance", "ipopt"});
   const std::string transcription =
       o->choice("transcription", {"hermite_simpson", "trapezoidal", "multiple_shooting"}, "hermite_simpson");
   st.transcription = transcription == "trapezoidal"         ? optim::Transcription::trapezoidal
@@ -409,9 +448,15 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   st.max_coast = o->number("max_coast_s", Range::non_negative("s"), st.max_coast);
   st.vertical_rise = o->number("vertical_rise_s", Range::non_negative("s"), st.vertical_rise);
   st.max_altitude = o->number("max_altitude_m", Range::positive("m"), st.max_altitude);
+  st.max_inlet_temperature_ratio = o->number("max_inlet_temperature_ratio", Range::positive_up_to(1.0), st.max_inlet_temperature_ratio);
+  st.control_smoothing = o->number("control_smoothing_kg", Range::non_negative("kg"), st.control_smoothing);
+  st.mach_blend = o->number("mach_blend", {1e-3, 0.1, false, false, ""}, st.mach_blend);
   st.terminal = o->choice("terminal", {"impulsive", "circular"}, "impulsive") == "circular" ? TerminalCondition::circular
                                                                                           : TerminalCondition::impulsive;
   st.mesh_tolerance = o->number("mesh_tolerance", {1e-12, 1.0, false, false, ""}, st.mesh_tolerance);
+  st.mesh_refinement = o->choice("mesh_refinement", {"double", "bisect"}, "double") == "bisect"
+                           ? OptimizeSettings::MeshRefinement::bisect_intervals
+                           : OptimizeSettings::MeshRefinement::double_phase;
   st.mesh_iterations = o->integer("mesh_iterations", 1, 10, st.mesh_iterations);
   if (auto ip = o->map("ipopt", false)) read_ipopt_section(*ip, st.ipopt);
   reader.throw_if_errors();

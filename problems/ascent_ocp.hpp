@@ -29,12 +29,30 @@ struct OptimizeSettings {
   double max_axial_accel_g = 1e20;
   double max_coast = 1000.0;           // s, the coast to the orbit after the last burn
   double max_altitude = 2.0e6;         // m, a ceiling on the whole ascent (no lofting above it)
+  // Air-breathing legs: Tt0/Tt4 at most this. At the burner limit eq 54
+  // still gives thrust (the free stream's static enthalpy) for no fuel, so a
+  // leg flown on it is a free-energy cruise whose length the optimum cannot
+  // fix; a margin keeps each second of it costing fuel.
+  double max_inlet_temperature_ratio = 1.0;
+  // kg per rad^2 of the integral of (du/dtau)^2 over each phase's normalised
+  // time, for the thrust and wing angles (optim::PhaseSpec::control_smoothing).
+  double control_smoothing = 0.0;
+  // Half-width (in Mach number) of the C1 blends across the aerodynamic
+  // regime edges inside the NLP (core::AeroOptions::regime_blend). The
+  // re-simulation flies the thesis's switches: a vehicle that crosses the
+  // transonic bands at several g feels the difference.
+  double mach_blend = 0.1;
   // A vertical rise opens the first burn: the flight-path dynamics are
   // singular at the launch speed (dgamma/dt ~ g/V), so the pitch-over starts
   // from a vertical climb at a few tens of m/s, as real ascents do.
   double vertical_rise = 10.0;         // s
   TerminalCondition terminal = TerminalCondition::impulsive;
   double mesh_tolerance = 1e-6;        // scaled local defect error
+  // Collocation refinement: double every interval of a phase whose error
+  // is too large, or bisect only the intervals that are (a short violent
+  // stretch, such as an air-breather through the transonic bands at several
+  // g). Shooting segments are always doubled.
+  enum class MeshRefinement { double_phase, bisect_intervals } mesh_refinement = MeshRefinement::double_phase;
   double shooting_tolerance = 1e-10;   // relative, the integrator of each shooting segment
   int mesh_iterations = 3;
   optim::IpoptOptions ipopt;

@@ -500,15 +500,27 @@ TEST(WingBlend, ContinuousSlopesAcrossBandEdgesAndExactOutside) {
   EXPECT_GT(std::fabs(wing_coefficients(0.3 + 1e-9, a, shock_expansion()).lift -
                       wing_coefficients(0.3 - 1e-9, a, shock_expansion()).lift),
             0.04 * wing_coefficients(0.3 - 1e-9, a, shock_expansion()).lift);
-  // Outside the windows the blended model is the thesis model exactly.
-  for (double m : {0.1, 0.5, 0.95 - 0.1, 1.2, 2.0, 6.0}) {
+  // Outside the windows the blended model is the thesis model exactly, but
+  // for the subsonic drag, which is the thesis's at the smoothed incidence.
+  for (double m : {0.1, 0.5, 0.95 - 0.1, 1.6, 2.0, 6.0}) {
     EXPECT_EQ(lift(m), wing_coefficients(m, a, shock_expansion()).lift) << m;
-    EXPECT_EQ(drag(m), wing_coefficients(m, a, shock_expansion()).drag) << m;
+    const double incidence = m < 1.1 ? detail::smoothed_incidence(a) : a;  // faded out over 1.1-1.3
+    EXPECT_EQ(drag(m), wing_coefficients(m, incidence, shock_expansion()).drag) << m;
   }
-  // Zero-incidence drag rule as a ramp: zero at 0, the thesis value past 0.5 deg.
-  EXPECT_EQ(wing_coefficients(1.0, 0.0, blended).drag, 0.0);
-  EXPECT_EQ(wing_coefficients(1.0, 1.0 * kDegToRad, blended).drag, wing_coefficients(1.0, 1.0 * kDegToRad, shock_expansion()).drag);
-  EXPECT_LT(wing_coefficients(1.0, 0.1 * kDegToRad, blended).drag, 0.2);
+  EXPECT_NEAR(detail::smoothed_incidence(a), a, detail::kIncidenceSmoothing);
+  // Through zero incidence the subsonic drag is smooth and even (eq 59's kink
+  // rounded off): zero at 0 with zero slope, and within 0.008 per degree
+  // times the smoothing of the thesis value at 1 deg.
+  const double d = 1e-6;
+  EXPECT_EQ(wing_coefficients(0.5, 0.0, blended).drag, 0.0);
+  EXPECT_NEAR(wing_coefficients(0.5, d, blended).drag - wing_coefficients(0.5, -d, blended).drag, 0.0, 1e-15);
+  EXPECT_NEAR(wing_coefficients(0.5, kDegToRad, blended).drag, wing_coefficients(0.5, kDegToRad, shock_expansion()).drag,
+              0.008 * detail::kIncidenceSmoothing / kDegToRad + 1e-15);
+  // No zero-incidence rule: the sonic drag (eq 61) is charged at any
+  // incidence, as the exact model charges it to any flown control but 0.
+  EXPECT_DOUBLE_EQ(wing_coefficients(1.0, 0.0, blended).drag, 0.2);
+  EXPECT_EQ(wing_coefficients(1.0, 0.0, shock_expansion()).drag, 0.0);
+  EXPECT_DOUBLE_EQ(wing_coefficients(1.0, 1e-4, shock_expansion()).drag, 0.2);
 }
 
 }  // namespace

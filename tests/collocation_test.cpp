@@ -41,6 +41,17 @@ void check_derivatives(Nlp& nlp, unsigned seed) {
     nlp.constraints(xm.data(), gm.data());
     Jfd.col(i) = (gp - gm) / (2 * step);
   }
+  // The objective gradient against differences of the objective.
+  Eigen::VectorXd grad(n), grad_fd(n);
+  nlp.objective_gradient(x.data(), grad.data());
+  for (int i = 0; i < n; ++i) {
+    const double step = 1e-6 * (1.0 + std::abs(x[i]));
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += step;
+    xm[i] -= step;
+    grad_fd[i] = (nlp.objective(xp.data()) - nlp.objective(xm.data())) / (2 * step);
+  }
+  EXPECT_LT((grad - grad_fd).cwiseAbs().maxCoeff() / std::max(1.0, grad_fd.cwiseAbs().maxCoeff()), 1e-6);
   const double jscale = std::max(1.0, Jfd.cwiseAbs().maxCoeff());
   EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff() / jscale, 1e-6);
   // Every entry the differences see is in the declared sparsity.
@@ -100,6 +111,50 @@ TEST(CollocationDerivatives, OrbitRaising) {
   optim::Collocation<problems::OrbitRaisingModel> nlp(model, problems::orbit_raising_spec(5, optim::Transcription::hermite_simpson));
   nlp.set_guess({3.32}, problems::orbit_raising_guess);
   check_derivatives(nlp, 5);
+}
+
+TEST(CollocationDerivatives, UnequalMeshAndControlSmoothing) {
+  // Interval widths enter every defect row and the duration derivatives;
+  // the smoothing penalty adds couplings between neighbouring controls.
+  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+    problems::GoddardModel model;
+    optim::OcpSpec spec = problems::goddard_spec(5, tr);
+    spec.phases[0].mesh = {0.0, 0.1, 0.15, 0.5, 0.8, 1.0};
+    spec.phases[0].control_smoothing = Eigen::VectorXd::Constant(1, 0.3);
+    optim::Collocation<problems::GoddardModel> nlp(model, spec);
+    const bool hs = tr == optim::Transcription::hermite_simpson;
+    EXPECT_DOUBLE_EQ(nlp.tau(0, 2), hs ? 0.1 : 0.15);  // HS: node, midpoint, node, ...
+    if (hs) {
+      EXPECT_DOUBLE_EQ(nlp.tau(0, 3), 0.125);
+    }
+    nlp.set_guess({0.2}, problems::goddard_guess);
+    check_derivatives(nlp, 7);
+  }
+}
+
+TEST(CollocationMesh, RejectsAMeshThatDoesNotSpanThePhase) {
+  problems::GoddardModel model;
+  for (const std::vector<double>& mesh : {std::vector<double>{0.0, 0.5, 1.0}, std::vector<double>{0.0, 0.5, 0.4, 0.9, 1.0},
+                                          std::vector<double>{0.1, 0.3, 0.5, 0.7, 1.0}}) {
+    optim::OcpSpec spec = problems::goddard_spec(4, optim::Transcription::hermite_simpson);
+    spec.phases[0].mesh = mesh;
+    EXPECT_THROW((optim::Collocation<problems::GoddardModel>(model, spec)), std::invalid_argument);
+  }
+}
+
+TEST(Benchmarks, OrbitRaisingOnAGradedMesh) {
+  // The same optimum (1.5252777, 1e-5) from 60 intervals graded towards the
+  // end, where the thrust swings round: unequal intervals are exact, not an
+  // approximation of the uniform mesh.
+  problems::OrbitRaisingModel model;
+  optim::OcpSpec spec = problems::orbit_raising_spec(60, optim::Transcription::hermite_simpson);
+  for (int k = 0; k <= 60; ++k) spec.phases[0].mesh.push_back(std::sin(0.5 * 3.14159265358979 * k / 60.0));
+  spec.phases[0].mesh.back() = 1.0;
+  optim::Collocation<problems::OrbitRaisingModel> nlp(model, spec);
+  nlp.set_guess({3.32}, problems::orbit_raising_guess);
+  const optim::SolveResult r = optim::solve_with_ipopt(nlp, optim::IpoptOptions{});
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_NEAR(-r.objective, 1.5252777, 1e-5);
 }
 
 TEST(Benchmarks, GoddardMaximumAltitude) {
