@@ -109,9 +109,9 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.u_lo = Eigen::Vector2d(-st.max_thrust_angle, st.min_wing_angle);
     p.u_hi = Eigen::Vector2d(st.max_thrust_angle, st.max_wing_angle);
     p.u_scale = Eigen::Vector2d(1.0, 1.0);
-    p.c_lo = Eigen::Vector3d(-kInf, -kInf, -kInf);
-    p.c_hi = Eigen::Vector3d(st.max_dynamic_pressure, st.max_axial_accel_g, kInf);
-    p.c_scale = Eigen::Vector3d(1e-4, 0.1, 1.0);
+    p.c_lo = Eigen::Vector4d(-kInf, -kInf, -kInf, -st.max_q_alpha);
+    p.c_hi = Eigen::Vector4d(st.max_dynamic_pressure, st.max_axial_accel_g, kInf, st.max_q_alpha);
+    p.c_scale = Eigen::Vector4d(1e-4, 0.1, 1.0, 1e-4);
     p.jump_per_previous_state = Eigen::MatrixXd::Zero(NZ, NZ);
     p.jump = Eigen::VectorXd::Zero(NZ);
     p.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
@@ -431,7 +431,7 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   auto o = root.map("optimize", false);
   if (!o) return st;
   o->only_keys({"transcription", "intervals_per_phase", "max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg",
-                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio", "control_smoothing_kg", "mach_blend", "terminal", "mesh_tolerance", "mesh_refinement", "mesh_iterations", "shooting_tolerance", "ipopt"});
+                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_q_alpha_pa_deg", "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio", "control_smoothing_kg", "mach_blend", "terminal", "mesh_tolerance", "mesh_refinement", "mesh_iterations", "shooting_tolerance", "ipopt"});
   const std::string transcription =
       o->choice("transcription", {"hermite_simpson", "trapezoidal", "multiple_shooting"}, "hermite_simpson");
   st.transcription = transcription == "trapezoidal"         ? optim::Transcription::trapezoidal
@@ -445,6 +445,8 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   if (st.max_wing_angle < st.min_wing_angle) o->error("max_wing_angle_deg", "must not be below min_wing_angle_deg");
   st.max_dynamic_pressure = o->number("max_dynamic_pressure_pa", Range::positive("Pa"), kInf);
   st.max_axial_accel_g = o->number("max_axial_accel_g", Range::positive("g"), kInf);
+  if (const double qa = o->number("max_q_alpha_pa_deg", Range::positive("Pa deg"), kInf); qa < kInf)
+    st.max_q_alpha = qa * core::kDegToRad;
   st.max_coast = o->number("max_coast_s", Range::non_negative("s"), st.max_coast);
   st.vertical_rise = o->number("vertical_rise_s", Range::non_negative("s"), st.vertical_rise);
   st.max_altitude = o->number("max_altitude_m", Range::positive("m"), st.max_altitude);

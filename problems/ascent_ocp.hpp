@@ -27,6 +27,7 @@ struct OptimizeSettings {
   double min_wing_angle = 0.0, max_wing_angle = 0.0;  // rad; [0, 0] keeps the wing at zero incidence
   double max_dynamic_pressure = 1e20;  // Pa
   double max_axial_accel_g = 1e20;
+  double max_q_alpha = 1e20;           // Pa rad, |q alpha| (AscentModel::path c[3])
   double max_coast = 1000.0;           // s, the coast to the orbit after the last burn
   double max_altitude = 2.0e6;         // m, a ceiling on the whole ascent (no lofting above it)
   // Air-breathing legs: Tt0/Tt4 at most this. At the burner limit eq 54
@@ -84,10 +85,12 @@ struct AscentPhase {
 // lost work GJ, dm_KE, dm_PE, air-breather fuel burned since its stage was
 // last dropped, kg), u = (thrust angle, wing angle), c = (q_dyn, axial
 // acceleration in g, inlet total temperature over the burner exit
-// temperature while an air-breather burns), psi = (h - h_orbit, V - V_circ,
+// temperature while an air-breather burns, q times the angle of attack:
+// the wing angle on a winged vehicle, else the thrust angle, the body being
+// aligned with its engines), psi = (h - h_orbit, V - V_circ,
 // gamma, final mass above the floor).
 struct AscentModel {
-  static constexpr int NX = 4, NQ = 6, NU = 2, NC = 3, NT = 4;
+  static constexpr int NX = 4, NQ = 6, NU = 2, NC = 4, NT = 4;
   // The NLP bounds Tt0/Tt4 itself (path constraint c[2]).
   static constexpr auto kExtend = core::AirBreatherEngine::PastBurnerLimit::extend;
   core::Models models;
@@ -181,6 +184,7 @@ struct AscentModel {
     }
     c[0] = aero.dynamic_pressure;
     c[1] = (thrust * cos(u[0]) - aero.drag) / x[3] / models.constants.g0;
+    c[3] = aero.dynamic_pressure * (vehicle.geometry.wing_area > 0.0 ? u[1] : u[0]);
   }
 
   template <class T>

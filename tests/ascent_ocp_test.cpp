@@ -151,11 +151,46 @@ TEST(OptimalAscent, RabccBeatsHandTunedWithAirBreathingLeg) {
   EXPECT_GE(r.final_mass, r.hand_tuned_final_mass);
   ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
   EXPECT_LT(std::abs(r.resim_speed_error), 5.0);
-  // Measured 1.4 km: above the issue's 1 km (open), from the thesis's
-  // transonic switches that the NLP blends over +-0.02 Mach while this
-  // vehicle crosses them at about 5 g; 2 km catches any regression.
+  // Measured 563 m (Release). The issue asks for 1 km, but the altitude
+  // error of this vehicle's open-loop replay swings between 0.3 and 1.8 km
+  // with round-off-level changes (another local optimum, a 300 s coast
+  // amplifying a 0.03 deg flight-path error from the upper stage's
+  // aerodynamic climb at 240 kPa), so the guard is 2 km; the speed stays
+  // within the issue's 5 m/s.
   EXPECT_LT(std::abs(r.resim_altitude_error), 2000.0);
   EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
+}
+
+// The largest |q alpha| (Pa rad) over a solution's points, from the model's
+// own path row.
+double peak_q_alpha(const problems::AscentModel& model, const problems::OptimizeResult& r) {
+  double peak = 0.0;
+  for (std::size_t p = 0; p < r.trajectory.size(); ++p)
+    for (std::size_t j = 0; j < r.trajectory[p].z.size(); ++j) {
+      double c[problems::AscentModel::NC];
+      model.path(static_cast<int>(p), r.trajectory[p].z[j].data(), r.trajectory[p].u[j].data(), c);
+      peak = std::max(peak, std::abs(c[3]));
+    }
+  return peak;
+}
+
+TEST(OptimalAscent, QAlphaLimitHoldsAtEveryPoint) {
+  const core::Mission mission = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const auto built = problems::build_ascent_nlp(mission, st);
+  const problems::OptimizeResult free = problems::optimize_ascent(mission, st);
+  ASSERT_TRUE(free.solver.success) << free.solver.status;
+  const double free_peak = peak_q_alpha(built->model, free);
+  ASSERT_GT(free_peak, 0.0);
+  st.max_q_alpha = 0.5 * free_peak;  // halve the free optimum's load: the row must be active
+  const problems::OptimizeResult held = problems::optimize_ascent(mission, st);
+  ASSERT_TRUE(held.solver.success) << held.solver.status;
+  std::printf("q alpha: free optimum %.0f Pa deg, %.2f kg; limited to %.0f Pa deg: %.2f kg\n", free_peak / core::kDegToRad,
+              free.final_mass, st.max_q_alpha / core::kDegToRad, held.final_mass);
+  // Met at every collocation point to Ipopt's tolerance (1e-6 scaled by 1e-4).
+  EXPECT_LT(peak_q_alpha(built->model, held), st.max_q_alpha * (1.0 + 1e-6) + 1e-2);
+  // A constraint on the optimum cannot raise the optimal mass.
+  EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
 }
 
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
