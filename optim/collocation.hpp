@@ -56,7 +56,18 @@ struct PhaseSpec {
   // nil (a wing above the atmosphere) is otherwise singular, and the
   // collocated problem chatters instead of converging.
   Eigen::VectorXd control_smoothing;
+  // Per control, a bound on |du/dt| (control units per second) between
+  // consecutive points, as two rows linear in the controls and the phase
+  // duration: u[j+1] - u[j] -/+ rate * dtau * T <=/>= 0. Empty or
+  // non-finite entries: none. Collocation only.
+  Eigen::VectorXd u_rate_max;
 };
+
+inline bool has_rate_bounds(const PhaseSpec& ph) {
+  for (int c = 0; c < ph.u_rate_max.size(); ++c)
+    if (std::isfinite(ph.u_rate_max[c])) return true;
+  return false;
+}
 
 // One term w * (x[second] - x[first])^2 of a control-smoothing penalty.
 struct SmoothingTerm {
@@ -197,6 +208,10 @@ class Collocation final : public Nlp {
       gl[terminal_row_ + l] = spec_.terminal_lo[l];
       gu[terminal_row_ + l] = spec_.terminal_hi[l];
     }
+    for (const RateRow& r : rate_rows_) {
+      gl[r.row] = r.upper ? -1e20 : 0.0;
+      gu[r.row] = r.upper ? 0.0 : 1e20;
+    }
   }
 
   Eigen::VectorXd initial_guess() const override { return guess_; }
@@ -260,6 +275,7 @@ class Collocation final : public Nlp {
         for (int i = 0; i < NZ; ++i) s[link_row_[p] + i] = ph.z_scale[i];
     }
     for (int l = 0; l < NT; ++l) s[terminal_row_ + l] = spec_.terminal_scale[l];
+    for (const RateRow& r : rate_rows_) s[r.row] = r.scale;
     return s;
   }
   double objective_scaling() const override { return spec_.objective_scale; }
@@ -381,6 +397,21 @@ class Collocation final : public Nlp {
     }
     terminal_row_ = m_;
     m_ += NT;
+    rate_rows_.clear();
+    for (std::size_t p = 0; p < np; ++p) {
+      const PhaseSpec& ph = spec_.phases[p];
+      for (int c = 0; c < ph.u_rate_max.size() && c < NU; ++c) {
+        const double r = ph.u_rate_max[c];
+        if (!std::isfinite(r)) continue;
+        if (!(r >= 0.0)) throw std::invalid_argument("collocation: a control rate bound must be >= 0");
+        for (int j = 0; j + 1 < points_[p]; ++j) {
+          const double dtau = tau(p, j + 1) - tau(p, j);
+          for (const bool upper : {true, false})
+            rate_rows_.push_back({m_++, var(p, j, NZ + c), var(p, j + 1, NZ + c), duration_var(p),
+                                  (upper ? -1.0 : 1.0) * r * dtau, upper, ph.u_scale[c]});
+        }
+      }
+    }
     point_jets_.resize(np);
     path_jets_.resize(np);
     for (std::size_t p = 0; p < np; ++p) {
@@ -483,6 +514,7 @@ class Collocation final : public Nlp {
       }
     }
     for (int l = 0; l < NT; ++l) g[terminal_row_ + l] = terminal_jets_[l].v;
+    for (const RateRow& r : rate_rows_) g[r.row] = x[r.second] - x[r.first] + r.duration_coef * x[r.duration];
   }
 
   template <class Emit>
@@ -543,6 +575,11 @@ class Collocation final : public Nlp {
     }
     for (int l = 0; l < NT; ++l)
       for (int a = 0; a < NZ; ++a) emit(terminal_row_ + l, end_var(a), terminal_jets_[l].g[a]);
+    for (const RateRow& r : rate_rows_) {
+      emit(r.row, r.second, 1.0);
+      emit(r.row, r.first, -1.0);
+      emit(r.row, r.duration, r.duration_coef);
+    }
   }
 
   template <class Sink>
@@ -607,6 +644,13 @@ class Collocation final : public Nlp {
   SparsityPattern jac_pattern_, hess_pattern_;
   std::vector<int> jac_slot_, hess_slot_;
   std::vector<SmoothingTerm> smoothing_;
+  struct RateRow {
+    int row, first, second, duration;
+    double duration_coef;  // -/+ rate * dtau
+    bool upper;            // <= 0, else >= 0
+    double scale;
+  };
+  std::vector<RateRow> rate_rows_;
   bool structural_ = false;
   bool have_cache_ = false;
   std::vector<double> cache_x_;

@@ -266,6 +266,7 @@ class MultipleShooting final : public Nlp {
       const int k = spec_.phases[p].intervals;
       if (k < 1) throw std::invalid_argument("multiple shooting: a phase needs at least one segment");
       if (!spec_.phases[p].mesh.empty()) throw std::invalid_argument("multiple shooting: segments are equal (no phase mesh)");
+      if (has_rate_bounds(spec_.phases[p])) throw std::invalid_argument("multiple shooting: no control rate bounds");
       points_[p] = k + 1;
       phase_offset_[p] = n_;
       n_ += 1 + points_[p] * S;

@@ -117,6 +117,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
     p.duration_scale = 1e-2;
     p.control_smoothing = Eigen::Vector2d::Constant(st.control_smoothing);
+    p.u_rate_max = Eigen::Vector2d(st.max_thrust_angle_rate, st.max_wing_rate);
     return p;
   };
 
@@ -431,7 +432,7 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   auto o = root.map("optimize", false);
   if (!o) return st;
   o->only_keys({"transcription", "intervals_per_phase", "max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg",
-                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_q_alpha_pa_deg", "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio", "control_smoothing_kg", "mach_blend", "terminal", "mesh_tolerance", "mesh_refinement", "mesh_iterations", "shooting_tolerance", "ipopt"});
+                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_q_alpha_pa_deg", "max_thrust_angle_rate_deg_s", "max_wing_rate_deg_s", "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio", "control_smoothing_kg", "mach_blend", "terminal", "mesh_tolerance", "mesh_refinement", "mesh_iterations", "shooting_tolerance", "ipopt"});
   const std::string transcription =
       o->choice("transcription", {"hermite_simpson", "trapezoidal", "multiple_shooting"}, "hermite_simpson");
   st.transcription = transcription == "trapezoidal"         ? optim::Transcription::trapezoidal
@@ -447,6 +448,13 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   st.max_axial_accel_g = o->number("max_axial_accel_g", Range::positive("g"), kInf);
   if (const double qa = o->number("max_q_alpha_pa_deg", Range::positive("Pa deg"), kInf); qa < kInf)
     st.max_q_alpha = qa * core::kDegToRad;
+  for (auto [key, rate] : {std::pair{"max_thrust_angle_rate_deg_s", &st.max_thrust_angle_rate},
+                           std::pair{"max_wing_rate_deg_s", &st.max_wing_rate}}) {
+    if (!o->has(key)) continue;
+    *rate = o->number(key, Range::positive("deg/s"), 0.0) * core::kDegToRad;
+    if (st.transcription == optim::Transcription::multiple_shooting)
+      o->error(key, "control rate bounds need a collocation transcription (hermite_simpson or trapezoidal)");
+  }
   st.max_coast = o->number("max_coast_s", Range::non_negative("s"), st.max_coast);
   st.vertical_rise = o->number("vertical_rise_s", Range::non_negative("s"), st.vertical_rise);
   st.max_altitude = o->number("max_altitude_m", Range::positive("m"), st.max_altitude);

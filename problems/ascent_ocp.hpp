@@ -3,6 +3,7 @@
 // multi-phase collocation model (maximise the final mass in orbit), built
 // from the same templated core models the simulator flies, in their smooth
 // variants (C1 atmosphere, blended body-drag regime switch).
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -28,6 +29,9 @@ struct OptimizeSettings {
   double max_dynamic_pressure = 1e20;  // Pa
   double max_axial_accel_g = 1e20;
   double max_q_alpha = 1e20;           // Pa rad, |q alpha| (AscentModel::path c[3])
+  // rad/s; infinite: none (collocation only, optim::PhaseSpec::u_rate_max)
+  double max_thrust_angle_rate = std::numeric_limits<double>::infinity();
+  double max_wing_rate = std::numeric_limits<double>::infinity();
   double max_coast = 1000.0;           // s, the coast to the orbit after the last burn
   double max_altitude = 2.0e6;         // m, a ceiling on the whole ascent (no lofting above it)
   // Air-breathing legs: Tt0/Tt4 at most this. At the burner limit eq 54

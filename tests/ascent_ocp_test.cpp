@@ -193,6 +193,28 @@ TEST(OptimalAscent, QAlphaLimitHoldsAtEveryPoint) {
   EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
 }
 
+TEST(OptimalAscent, ThrustAngleRateBoundHoldsBetweenEveryPair) {
+  const core::Mission mission = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const problems::OptimizeResult free = problems::optimize_ascent(mission, st);
+  ASSERT_TRUE(free.solver.success) << free.solver.status;
+  auto peak_rate = [](const problems::OptimizeResult& r) {
+    double peak = 0.0;
+    for (const auto& ph : r.trajectory)
+      for (std::size_t j = 0; j + 1 < ph.tau.size(); ++j)
+        peak = std::max(peak, std::abs(ph.u[j + 1][0] - ph.u[j][0]) / ((ph.tau[j + 1] - ph.tau[j]) * ph.duration));
+    return peak;
+  };
+  const double free_rate = peak_rate(free);
+  st.max_thrust_angle_rate = 0.5 * free_rate;
+  const problems::OptimizeResult held = problems::optimize_ascent(mission, st);
+  ASSERT_TRUE(held.solver.success) << held.solver.status;
+  std::printf("thrust-angle rate: free optimum %.3f deg/s, %.2f kg; limited to %.3f deg/s: %.2f kg\n",
+              free_rate / core::kDegToRad, free.final_mass, st.max_thrust_angle_rate / core::kDegToRad, held.final_mass);
+  EXPECT_LT(peak_rate(held), st.max_thrust_angle_rate * (1.0 + 1e-6) + 1e-9);
+  EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
+}
+
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
   // Two transcriptions of the same problem: final masses within 0.1 % (the
   // issue's bound for comparing transcriptions).
@@ -263,6 +285,30 @@ TEST(WarmStart, AnotherMissionsOrAMalformedSolutionIsAConfigError) {
   const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
   EXPECT_THROW(problems::optimize_ascent(m, problems::load_optimize_settings(source_path("configs/delta2.yaml")), &other),
                problems::ConfigError);
+}
+
+TEST(OptimizeSettings, NewKeysAreRangeCheckedWithTheirKeyPath) {
+  const std::string dir = ::testing::TempDir() + "/ascentopt_optimize_keys";
+  std::filesystem::create_directories(dir);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"transcription: multiple_shooting\n  max_wing_rate_deg_s: 2", "optimize.max_wing_rate_deg_s"},
+      {"max_thrust_angle_rate_deg_s: -1", "optimize.max_thrust_angle_rate_deg_s"},
+      {"max_q_alpha_pa_deg: 0", "optimize.max_q_alpha_pa_deg"},
+      {"max_inlet_temperature_ratio: 1.5", "optimize.max_inlet_temperature_ratio"},
+      {"control_smoothing_kg: -3", "optimize.control_smoothing_kg"},
+      {"mach_blend: 0.5", "optimize.mach_blend"},
+      {"mesh_refinement: halve", "optimize.mesh_refinement"},
+  };
+  for (const auto& [body, key] : cases) {
+    const std::string path = dir + "/bad.yaml";
+    std::ofstream(path) << "optimize:\n  " << body << "\n";
+    try {
+      problems::load_optimize_settings(path);
+      ADD_FAILURE() << body << " was accepted";
+    } catch (const problems::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -113,7 +113,7 @@ TEST(CollocationDerivatives, OrbitRaising) {
   check_derivatives(nlp, 5);
 }
 
-TEST(CollocationDerivatives, UnequalMeshAndControlSmoothing) {
+TEST(CollocationDerivatives, UnequalMeshControlSmoothingAndRateBounds) {
   // Interval widths enter every defect row and the duration derivatives;
   // the smoothing penalty adds couplings between neighbouring controls.
   for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
@@ -121,6 +121,7 @@ TEST(CollocationDerivatives, UnequalMeshAndControlSmoothing) {
     optim::OcpSpec spec = problems::goddard_spec(5, tr);
     spec.phases[0].mesh = {0.0, 0.1, 0.15, 0.5, 0.8, 1.0};
     spec.phases[0].control_smoothing = Eigen::VectorXd::Constant(1, 0.3);
+    spec.phases[0].u_rate_max = Eigen::VectorXd::Constant(1, 5.0);  // rows linear in u and T
     optim::Collocation<problems::GoddardModel> nlp(model, spec);
     const bool hs = tr == optim::Transcription::hermite_simpson;
     EXPECT_DOUBLE_EQ(nlp.tau(0, 2), hs ? 0.1 : 0.15);  // HS: node, midpoint, node, ...
