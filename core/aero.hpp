@@ -538,13 +538,13 @@ WingCoefficients<T> wing_coefficients(const T& mach, const T& alpha_rad, const A
   detail::WingPolar<T> c = polar_at(alpha);
   if (opt.regime_blend > 0.0) {
     // The optimiser's variant. Up to Mach 1 the drag is linear in |alpha|
-    // (eqs 59-61), a kink at zero: it is taken at the
-    // smoothed incidence. The zero-incidence rule is not applied: across
-    // the transonic band it would make the sonic drag (eq 61, 0.2) a step at
-    // alpha = 0 that a ramp lets the optimiser skim under, while the exact
-    // model charges the full 0.2 at any incidence a flown control has.
-    // Above Mach 1 the drag is smooth in alpha (sonic constant, shock
-    // expansion ~ alpha^2): the smoothing fades out by Mach 1.3.
+    // (eqs 59-61), a kink at zero: it is taken at the smoothed incidence.
+    // The zero-incidence rule is not applied: across the transonic band it
+    // would make the sonic drag (eq 61, 0.2) a step at alpha = 0 that a ramp
+    // lets the optimiser skim under, while the exact model charges the full
+    // 0.2 at any incidence a flown control has. Above Mach 1 the drag is
+    // smooth in alpha (sonic constant, shock expansion ~ alpha^2): the
+    // smoothing fades out by Mach 1.3.
     const double fade_start = MachBands::sonic + std::min(opt.regime_blend, 0.1);
     if (value_of(mach) < MachBands::supersonic_start) {
       const T smoothed = polar_at(detail::smoothed_incidence(alpha)).drag;

@@ -220,8 +220,6 @@ class Collocation final : public Nlp {
     prepare(x);
     return sign() * end_objective_.v + smoothing_value(smoothing_, x);
   }
-  // The control-smoothing penalty alone (objective units).
-  double smoothing_penalty(const Eigen::VectorXd& x) const { return smoothing_value(smoothing_, x.data()); }
   void objective_gradient(const double* x, double* grad) override {
     prepare(x);
     std::fill(grad, grad + n_, 0.0);

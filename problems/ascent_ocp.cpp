@@ -407,14 +407,11 @@ std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSett
       out.max_defect_error = std::max(out.max_defect_error, worst);
       out.intervals.push_back(b.spec.phases[p].intervals);
       if (worst > settings.mesh_tolerance && b.spec.phases[p].intervals < kMaxIntervals) {
-        bool bisected = false;
-        if constexpr (std::is_same_v<NlpT, Nlp>) {  // shooting segments stay equal
-          if (settings.mesh_refinement == OptimizeSettings::MeshRefinement::bisect_intervals) {
-            bisect_intervals(b.spec.phases[p], err, settings.mesh_tolerance);
-            bisected = true;
-          }
-        }
-        if (!bisected) b.spec.phases[p].intervals = std::min(kMaxIntervals, 2 * b.spec.phases[p].intervals);
+        constexpr bool collocation = std::is_same_v<NlpT, Nlp>;  // shooting segments stay equal
+        if (collocation && settings.mesh_refinement == OptimizeSettings::MeshRefinement::bisect_intervals)
+          bisect_intervals(b.spec.phases[p], err, settings.mesh_tolerance);
+        else
+          b.spec.phases[p].intervals = std::min(kMaxIntervals, 2 * b.spec.phases[p].intervals);
         refine = true;
       }
     }
