@@ -115,7 +115,11 @@ optimize:
   max_wing_angle_deg: 20
   max_thrust_angle_deg: 30
   max_dynamic_pressure_pa: 400000
-  max_coast_s: 300
+  # The coast to the orbit is a flat direction of the optimum (the final
+  # rocket is near circular speed at burn-out); at a 300 s bound it turned
+  # a 0.05 deg replay error in the flight-path angle into 3-17 km at the
+  # orbit. 30 s costs 13 kg.
+  max_coast_s: 30
   terminal: circular
   # At Tt0 = Tt4 eq 54 still gives thrust for no fuel (the free stream's
   # static enthalpy): a margin keeps every second of air-breathing costed.
@@ -123,5 +127,5 @@ optimize:
   control_smoothing_kg: 10            # the subsonic wing is linear in |alpha|: singular without it
   mach_blend: 0.02
   mesh_refinement: bisect
-  mesh_iterations: 6
+  mesh_iterations: 10                 # stops once every interval meets mesh_tolerance
   ipopt: {max_iter: 1000, tol: 1.0e-6, options: {acceptable_tol: 1.0e-3, acceptable_iter: 10}}

@@ -64,17 +64,22 @@ struct SimulationSettings {
 };
 
 // Open-loop controls replacing the hand-tuned guidance (an optimiser's
-// solution flown through the exact models): thrust and wing angles
-// interpolated linearly in time, each vehicle phase ending at its scheduled
-// duration, and the circularisation impulse at end_time.
+// solution flown through the exact models): thrust and wing angles and the
+// throttle interpolated linearly in time, each vehicle phase ending at its
+// scheduled duration, and the circularisation impulse at end_time.
 struct ControlSchedule {
   std::vector<double> time, thrust_angle, wing_angle;  // rad
+  // Fraction of the rated mass flow for the throttleable rockets
+  // (RocketEngine::min_throttle < 1), held within each engine's range;
+  // empty: full thrust. Fixed-thrust engines ignore it.
+  std::vector<double> throttle;
   std::vector<double> phase_durations;                 // one per vehicle phase
   double end_time = 0.0;
   double launch_angle = 0.0;                           // rad, replaces the guidance's
 
   double thrust_angle_at(double t) const { return interpolate(thrust_angle, t); }
   double wing_angle_at(double t) const { return interpolate(wing_angle, t); }
+  double throttle_at(double t) const { return throttle.empty() ? 1.0 : interpolate(throttle, t); }
 
  private:
   double interpolate(const std::vector<double>& v, double t) const {

@@ -13,13 +13,19 @@ struct RocketEngine {
   double exhaust_speed = 0.0;  // C, m/s (Isp * g0)
   double mass_flow = 0.0;      // kg/s, per engine
   double accelerator_efficiency = 1.0;  // rae: share of C^2/2 counted as fuel energy
+  // The lowest throttle setting, as a fraction of the rated mass flow; 1 is
+  // the thesis's fixed-thrust rocket. Throttling scales the mass flow and
+  // the thrust together (the exhaust speed, hence eq 53's ratio, is kept).
+  double min_throttle = 1.0;
 
   void validate() const {
     if (!(exhaust_speed > 0.0)) throw std::invalid_argument("rocket exhaust speed must be > 0");
     if (!(mass_flow > 0.0)) throw std::invalid_argument("rocket mass flow must be > 0");
     if (!(accelerator_efficiency > 0.0 && accelerator_efficiency <= 1.0))
       throw std::invalid_argument("rocket accelerator efficiency must be in (0, 1]");
+    if (!(min_throttle > 0.0 && min_throttle <= 1.0)) throw std::invalid_argument("rocket min throttle must be in (0, 1]");
   }
+  bool throttleable() const { return min_throttle < 1.0; }
   double thrust() const { return mass_flow * exhaust_speed; }  // eq 53
   // The thesis books a rocket's propellant energy as rae * C^2 / 2.
   double heating_value() const { return accelerator_efficiency * exhaust_speed * exhaust_speed / 2.0; }

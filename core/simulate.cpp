@@ -189,14 +189,18 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   d.mach = speed / models_.atmosphere.speed_of_sound(atm.temperature, gamma);
 
   d.burner_limit = 1.0;
+  const ControlSchedule* schedule = mission_.schedule ? &*mission_.schedule : nullptr;
   if (powered(mode)) {
     for (std::size_t s : vehicle_.phases[mode.phase].burning) {
       const Stage& stage = vehicle_.stages[s];
       const Engine& engine = *stage.engine;
       EngineFlow<double> flow;
       if (engine.kind == EngineKind::rocket) {
-        flow.mass_flow = stage.count * engine.rocket.mass_flow;
-        flow.thrust = stage.count * engine.rocket.thrust();
+        const double throttle = schedule && engine.rocket.throttleable()
+                                    ? std::clamp(schedule->throttle_at(t), engine.rocket.min_throttle, 1.0)
+                                    : 1.0;
+        flow.mass_flow = throttle * stage.count * engine.rocket.mass_flow;
+        flow.thrust = throttle * stage.count * engine.rocket.thrust();
         flow.heating_value = engine.rocket.heating_value();
         flow.exhaust_speed = engine.rocket.exhaust_speed;
         flow.accelerator_efficiency = engine.rocket.accelerator_efficiency;
@@ -220,7 +224,6 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
     }
   }
   const double body_factor = d.air_breathing ? vehicle_.airbreather_body_factor : 1.0;
-  const ControlSchedule* schedule = mission_.schedule ? &*mission_.schedule : nullptr;
   d.wing_angle = schedule ? schedule->wing_angle_at(t) : y[kWing];
   const auto aero = aero_forces(atm, speed, d.wing_angle, vehicle_.geometry, body_factor, models_.aero);
   d.lift = aero.lift;

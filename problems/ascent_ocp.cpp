@@ -30,7 +30,13 @@ struct Built {
   optim::OcpSpec spec;
   std::vector<double> hand_start, hand_end;  // hand-tuned phase windows for the guess
   bool rise_phase = false;                   // NLP phase 0 is the vertical rise of vehicle phase 0
+  // The variable-flow states at each NLP phase's start in the hand-tuned
+  // flight, for the guess.
+  std::vector<std::array<double, Model::kVariableFlowSlots>> slot_at_start;
 };
+
+constexpr int kSlots = Model::kVariableFlowSlots;
+constexpr int kSlot0 = Model::kFirstSlotState;
 
 // Phase windows of the hand-tuned run, from its "<phase> start/end" events.
 void hand_tuned_windows(const core::Mission& m, const core::SimulationResult& sim, Built& b) {
@@ -60,6 +66,8 @@ void hand_tuned_windows(const core::Mission& m, const core::SimulationResult& si
   }
 }
 
+void hand_tuned_slot_starts(Built& b, const core::SimulationResult& sim);
+
 Built build(const core::Mission& mission, const OptimizeSettings& st, const core::SimulationResult& hand) {
   Built b;
   Model& model = b.model;
@@ -84,15 +92,33 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   std::vector<int> free_phase(v.stages.size(), -1);
   std::vector<bool> dropped(v.stages.size(), false), burned(v.stages.size(), false);
   const double m0 = v.liftoff_mass();
-  // One air-breathing stage at most: its fuel burned is the state z[9].
-  int airbreather_stage = -1;
-  for (std::size_t s = 0; s < v.stages.size(); ++s) {
-    if (v.stages[s].engine && v.stages[s].engine->kind == core::EngineKind::air_breather) {
-      if (airbreather_stage >= 0) throw std::invalid_argument("optimize: at most one air-breathing stage is supported");
-      airbreather_stage = static_cast<int>(s);
+  // Variable-flow stages (an air-breather, whose fuel flow follows the air,
+  // and throttleable rockets) book their propellant on a state each, so
+  // the phases they burn in need not have a fixed length.
+  std::vector<int> slot(v.stages.size(), -1);
+  std::array<double, kSlots> slot_propellant{};
+  int slots = 0;
+  {
+    bool airbreather = false;
+    for (std::size_t s = 0; s < v.stages.size(); ++s) {
+      const auto& engine = v.stages[s].engine;
+      const bool burns = std::any_of(v.phases.begin(), v.phases.end(), [s](const core::Phase& ph) {
+        return std::find(ph.burning.begin(), ph.burning.end(), s) != ph.burning.end();
+      });
+      if (!engine || !burns) continue;
+      const bool air = engine->kind == core::EngineKind::air_breather;
+      if (!air && !engine->rocket.throttleable()) continue;
+      if (air && airbreather) throw std::invalid_argument("optimize: at most one air-breathing stage is supported");
+      airbreather = airbreather || air;
+      if (slots == kSlots)
+        throw std::invalid_argument(fmt::format(
+            "optimize: at most {} burning stages may have a variable flow (an air-breather or a rocket with "
+            "min_throttle < 1); stage '{}' is one more",
+            kSlots, v.stages[s].name));
+      slot_propellant[static_cast<std::size_t>(slots)] = v.stages[s].total_propellant();
+      slot[s] = slots++;
     }
   }
-  const double airbreather_propellant = airbreather_stage >= 0 ? v.stages[static_cast<std::size_t>(airbreather_stage)].total_propellant() : kInf;
 
   auto base_phase = [&]() {
     optim::PhaseSpec p;
@@ -103,12 +129,19 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.z_hi.head(4) << st.max_altitude, 2.0e4, core::kPi / 2, m0;
     p.z_scale = Eigen::VectorXd(NZ);
     const double energy_ref = std::max(1e-3, m0 * 4.0e6 * 1e-9);  // GJ
-    p.z_scale << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0, 1.0 / m0;
-    p.z_lo[9] = 0.0;
-    p.z_hi[9] = airbreather_propellant;
-    p.u_lo = Eigen::Vector2d(-st.max_thrust_angle, st.min_wing_angle);
-    p.u_hi = Eigen::Vector2d(st.max_thrust_angle, st.max_wing_angle);
-    p.u_scale = Eigen::Vector2d(1.0, 1.0);
+    p.z_scale.head(kSlot0) << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
+    // An unused slot stays at zero through its defects alone: bounds fixing
+    // it would leave those rows without a free variable, a rank-deficient
+    // Jacobian that slows Ipopt badly.
+    for (int k = 0; k < kSlots; ++k) {
+      p.z_lo[kSlot0 + k] = 0.0;
+      p.z_hi[kSlot0 + k] = k < slots ? slot_propellant[static_cast<std::size_t>(k)] : kInf;
+      p.z_scale[kSlot0 + k] = 1.0 / m0;
+    }
+    // The throttle is held at full thrust unless a throttleable rocket burns.
+    p.u_lo = Eigen::Vector3d(-st.max_thrust_angle, st.min_wing_angle, 1.0);
+    p.u_hi = Eigen::Vector3d(st.max_thrust_angle, st.max_wing_angle, 1.0);
+    p.u_scale = Eigen::Vector3d(1.0, 1.0, 1.0);
     p.c_lo = Eigen::Vector4d(-kInf, -kInf, -kInf, -st.max_q_alpha);
     p.c_hi = Eigen::Vector4d(st.max_dynamic_pressure, st.max_axial_accel_g, kInf, st.max_q_alpha);
     p.c_scale = Eigen::Vector4d(1e-4, 0.1, 1.0, 1e-4);
@@ -116,44 +149,69 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.jump = Eigen::VectorXd::Zero(NZ);
     p.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
     p.duration_scale = 1e-2;
-    p.control_smoothing = Eigen::Vector2d::Constant(st.control_smoothing);
-    p.u_rate_max = Eigen::Vector2d(st.max_thrust_angle_rate, st.max_wing_rate);
+    p.control_smoothing = Eigen::Vector3d::Constant(st.control_smoothing);
+    p.u_rate_max = Eigen::Vector3d(st.max_thrust_angle_rate, st.max_wing_rate, std::numeric_limits<double>::infinity());
     return p;
   };
 
   double pending_drop = 0.0, pending_rate = 0.0;  // mass jump into the next phase
-  bool pending_airbreather_drop = false;
+  std::vector<int> pending_slot_drops;             // variable-flow stages dropped: their burned propellant stays
+  auto apply_pending = [&](optim::PhaseSpec& spec, AscentPhase& ap) {
+    spec.jump[3] = -pending_drop;
+    spec.jump_per_previous_duration[3] = pending_rate;
+    for (int k : pending_slot_drops) {  // its state restarts from zero
+      spec.jump_per_previous_state(3, kSlot0 + k) = 1.0;
+      spec.jump_per_previous_state(kSlot0 + k, kSlot0 + k) = -1.0;
+    }
+    ap.mass_drop_at_start = pending_drop;
+    ap.mass_drop_per_previous_second = pending_rate;
+    pending_drop = 0.0;
+    pending_rate = 0.0;
+    pending_slot_drops.clear();
+  };
   for (std::size_t p = 0; p < np; ++p) {
     const core::Phase& ph = v.phases[p];
     AscentPhase ap;
     ap.name = ph.name;
-    double depletion = kInf;
+    double depletion = kInf;            // the fixed-thrust rockets' propellant at their rated flow
+    double throttled_endurance = kInf;  // the throttleable rockets' at their lowest throttle
+    double min_throttle = 0.0;          // one throttle for the phase: within every throttled engine's range
+    bool fixed_thrust = false, throttled = false;
     for (std::size_t s : ph.burning) {
       const core::Stage& stage = v.stages[s];
+      burned[s] = true;
       if (stage.engine->kind == core::EngineKind::air_breather) {
         // Its fuel flow follows the air: the phase is free in length and
-        // the propellant bound is on the state z[9].
-        ap.airbreathers.push_back({stage.count, stage.engine->air_breather});
+        // the propellant bound is on its variable-flow state.
+        ap.airbreathers.push_back({stage.count, stage.engine->air_breather, slot[s]});
         ap.body_factor = v.airbreather_body_factor;
-        burned[s] = true;
+        continue;
+      }
+      const core::RocketEngine& rocket = stage.engine->rocket;
+      const double mdot = stage.count * rocket.mass_flow;
+      if (ap.rockets.size() == 8) throw std::invalid_argument("optimize: at most 8 stages may burn together");
+      ap.rockets.push_back({mdot, rocket.exhaust_speed, rocket.accelerator_efficiency, slot[s] >= 0, slot[s]});
+      if (slot[s] >= 0) {
+        throttled = true;
+        min_throttle = std::max(min_throttle, rocket.min_throttle);
+        throttled_endurance = std::min(throttled_endurance, stage.total_propellant() / (rocket.min_throttle * mdot));
         continue;
       }
       if (free_phase[s] >= 0)
         throw std::invalid_argument("optimize: stage '" + stage.name + "' burns after a free-length phase");
-      const double mdot = stage.count * stage.engine->rocket.mass_flow;
-      if (ap.rockets.size() == 8) throw std::invalid_argument("optimize: at most 8 stages may burn together");
-      ap.rockets.push_back({mdot, stage.engine->rocket.exhaust_speed, stage.engine->rocket.accelerator_efficiency});
+      fixed_thrust = true;
       depletion = std::min(depletion, (stage.total_propellant() - used_fixed[s]) / mdot);
-      burned[s] = true;
     }
     // Solid boosters and timed legs keep the hand-tuned length; the last burn
     // (the upper stage) may shut down early; other legs ended by a state
-    // condition (altitude, Mach, angle, speed) are free within the propellant.
+    // condition (altitude, Mach, angle, speed), and depletion-ended legs of
+    // throttleable rockets alone, are free within the propellant.
     const bool last = p + 1 == np;
     const bool state_ended = ph.end.altitude_above || ph.end.mach_above || ph.end.horizon_angle_below ||
                              ph.end.horizon_angle_above || ph.end.speed_above;
     const bool air_breathing = !ap.airbreathers.empty();
-    const bool free_length = last || air_breathing || (state_ended && !ph.end.duration);
+    const bool free_length = last || air_breathing || (state_ended && !ph.end.duration) ||
+                             (throttled && !fixed_thrust && !ph.end.duration);
     double fixed = ph.end.duration ? std::min(*ph.end.duration, depletion) : depletion;
     optim::PhaseSpec spec = base_phase();
     // A phase's min_altitude is the thesis's "dropped below the transition
@@ -163,32 +221,24 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       spec.u_lo[0] = spec.u_hi[0] = 0.0;  // air-breathers do not gimbal
       spec.c_hi[2] = st.max_inlet_temperature_ratio;  // inlet Tt0 <= burner Tt4
     }
+    if (throttled) spec.u_lo[2] = min_throttle;
     if (free_length) {
       spec.duration_lo = 0.0;
-      spec.duration_hi = std::min(depletion, mission.simulation.max_time);
-      for (std::size_t s : ph.burning) free_phase[s] = static_cast<int>(p);
+      spec.duration_hi = std::min({depletion, throttled_endurance, mission.simulation.max_time});
+      for (std::size_t s : ph.burning)
+        if (slot[s] < 0) free_phase[s] = static_cast<int>(p);
     } else {
       if (!(fixed < kInf)) throw std::invalid_argument("optimize: phase '" + ph.name + "' has no fixed length");
       spec.duration_lo = spec.duration_hi = fixed;
       for (std::size_t s : ph.burning)
-        used_fixed[s] += fixed * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
+        if (slot[s] < 0) used_fixed[s] += fixed * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
     }
-    spec.jump[3] = -pending_drop;
-    spec.jump_per_previous_duration[3] = pending_rate;
-    if (pending_airbreather_drop) {  // the fuel it burned was not dropped with it; its counter restarts
-      spec.jump_per_previous_state(3, 9) = 1.0;
-      spec.jump_per_previous_state(9, 9) = -1.0;
-    }
-    ap.mass_drop_at_start = pending_drop;
-    ap.mass_drop_per_previous_second = pending_rate;
-    pending_drop = 0.0;
-    pending_rate = 0.0;
-    pending_airbreather_drop = false;
+    apply_pending(spec, ap);
     for (std::size_t s : ph.drop_at_end) {
       const core::Stage& stage = v.stages[s];
       pending_drop += stage.total_inert() + stage.total_propellant() - used_fixed[s];
-      if (static_cast<int>(s) == airbreather_stage) {
-        pending_airbreather_drop = true;
+      if (slot[s] >= 0) {
+        pending_slot_drops.push_back(slot[s]);
       } else if (free_phase[s] == static_cast<int>(p)) {
         pending_rate += stage.count * stage.engine->rocket.mass_flow;  // less left to drop the longer it burned
       } else if (free_phase[s] >= 0) {
@@ -198,18 +248,22 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     }
     spec.duration_guess = std::clamp(spec.duration_hi < kInf ? spec.duration_hi : 100.0, spec.duration_lo, spec.duration_hi);
     if (p == 0 && st.vertical_rise > 0.0) {
-      if (!(spec.duration_lo > st.vertical_rise))
+      if (!(spec.duration_hi > st.vertical_rise))
         throw std::invalid_argument(fmt::format(
-            "optimize: vertical_rise_s ({} s) must be shorter than the shortest first phase ({} s{}); set "
+            "optimize: vertical_rise_s ({} s) must be shorter than the first phase (at most {} s); set "
             "optimize.vertical_rise_s: 0 to start from the launch state with a free launch angle",
-            st.vertical_rise, spec.duration_lo, free_length ? ", its length is free" : ""));
+            st.vertical_rise, spec.duration_hi));
       optim::PhaseSpec rise = spec;
       rise.duration_lo = rise.duration_hi = rise.duration_guess = st.vertical_rise;
       rise.z_lo[2] = rise.z_hi[2] = core::kPi / 2;
       rise.u_lo[0] = rise.u_hi[0] = 0.0;
       rise.u_lo[1] = rise.u_hi[1] = 0.0;
+      // Full thrust off the pad: a throttle-down there only adds gravity
+      // loss, and a free throttle against the rise's pinned flight-path
+      // angle leaves Ipopt taking 1e4-sized steps it cannot use.
+      rise.u_lo[2] = rise.u_hi[2] = 1.0;
       rise.intervals = std::max(2, st.intervals_per_phase / 4);
-      spec.duration_lo -= st.vertical_rise;
+      spec.duration_lo = std::max(0.0, spec.duration_lo - st.vertical_rise);  // a free first phase lasts at least the rise
       spec.duration_hi -= st.vertical_rise;
       spec.duration_guess = spec.duration_lo;
       AscentPhase rise_phase = ap;
@@ -227,17 +281,10 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     spec.duration_lo = 0.0;
     spec.duration_hi = st.max_coast;
     spec.u_lo[0] = spec.u_hi[0] = 0.0;
-    spec.jump[3] = -pending_drop;
-    spec.jump_per_previous_duration[3] = pending_rate;
-    if (pending_airbreather_drop) {
-      spec.jump_per_previous_state(3, 9) = 1.0;
-      spec.jump_per_previous_state(9, 9) = -1.0;
-    }
     AscentPhase coast;
     coast.name = "coast";
     coast.coast = true;
-    coast.mass_drop_at_start = pending_drop;
-    coast.mass_drop_per_previous_second = pending_rate;
+    apply_pending(spec, coast);
     b.spec.phases.push_back(spec);
     model.phases.push_back(coast);
   }
@@ -264,12 +311,44 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   spec.maximize = true;
   spec.objective_scale = 1.0 / std::max(1.0, hand.reached_orbit ? hand.final_mass : 0.02 * m0);
   hand_tuned_windows(mission, hand, b);
+  hand_tuned_slot_starts(b, hand);
   // Guess durations: the hand-tuned windows, within the bounds.
   for (std::size_t p = 0; p < spec.phases.size(); ++p) {
     auto& ph = spec.phases[p];
     ph.duration_guess = std::clamp(b.hand_end[p] - b.hand_start[p], ph.duration_lo, ph.duration_hi);
   }
   return b;
+}
+
+// Propellant a variable-flow slot burned in NLP phase p of the hand-tuned
+// flight up to time t: its rockets at full throttle, and for an
+// air-breather the mass the phase lost beyond the rockets' flow.
+double hand_tuned_slot_burn(const Built& b, const core::SimulationResult& sim, std::size_t p, int k, double t) {
+  const AscentPhase& ph = b.model.phases[p];
+  const double dt = std::clamp(t, b.hand_start[p], b.hand_end[p]) - b.hand_start[p];
+  double burned = 0.0, rocket_flow = 0.0;
+  for (const auto& r : ph.rockets) {
+    rocket_flow += r.mass_flow;
+    if (r.slot == k) burned += r.mass_flow * dt;
+  }
+  for (const auto& a : ph.airbreathers) {
+    if (a.slot != k) continue;
+    // The mass just after the phase's start: a drop happens at the start.
+    const double start_mass = core::trajectory_at(sim.trajectory, std::min(b.hand_start[p] + 1e-3, b.hand_start[p] + dt)).mass;
+    burned += std::max(0.0, start_mass - core::trajectory_at(sim.trajectory, b.hand_start[p] + dt).mass - rocket_flow * dt);
+  }
+  return burned;
+}
+
+void hand_tuned_slot_starts(Built& b, const core::SimulationResult& sim) {
+  std::array<double, kSlots> value{};
+  b.slot_at_start.clear();
+  for (std::size_t p = 0; p < b.model.phases.size(); ++p) {
+    for (int k = 0; k < kSlots; ++k)
+      if (b.spec.phases[p].jump_per_previous_state(kSlot0 + k, kSlot0 + k) == -1.0) value[static_cast<std::size_t>(k)] = 0.0;
+    b.slot_at_start.push_back(value);
+    for (int k = 0; k < kSlots; ++k) value[static_cast<std::size_t>(k)] += hand_tuned_slot_burn(b, sim, p, k, b.hand_end[p]);
+  }
 }
 
 optim::GuessFunction guess_from_simulation(const Built& b, const core::SimulationResult& sim, double re) {
@@ -286,15 +365,13 @@ optim::GuessFunction guess_from_simulation(const Built& b, const core::Simulatio
     z[6] = r.lost_work * 1e-9;
     z[7] = 0.0;
     z[8] = 0.0;
-    z[9] = 0.0;
-    if (!b.model.phases[pi].airbreathers.empty()) {
-      // Fuel burned so far in this air-breathing leg (the only mass change).
-      const double start_mass = core::trajectory_at(sim.trajectory, std::min(b.hand_start[pi] + 1e-3, t)).mass;
-      z[9] = std::clamp(start_mass - r.mass, 0.0, b.spec.phases[pi].z_hi[9]);
-    }
     const auto& spec = b.spec.phases[pi];
+    for (int k = 0; k < kSlots; ++k)
+      z[kSlot0 + k] = std::clamp(b.slot_at_start[pi][static_cast<std::size_t>(k)] + hand_tuned_slot_burn(b, sim, pi, k, t),
+                                 0.0, spec.z_hi[kSlot0 + k]);
     u[0] = std::clamp(r.thrust_angle, spec.u_lo[0], spec.u_hi[0]);
     u[1] = std::clamp(r.angle_of_attack, spec.u_lo[1], spec.u_hi[1]);
+    u[2] = spec.u_hi[2];  // the hand-tuned flight is at full thrust
   };
 }
 
@@ -533,12 +610,13 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   core::Mission resim = mission;
   core::ControlSchedule sc;
   const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
-  auto add_sample = [&sc](double t, double eps, double alpha) {
+  auto add_sample = [&sc](double t, const double* u) {
     // A phase boundary may carry a control step: keep both sides.
     if (!sc.time.empty() && t <= sc.time.back()) t = sc.time.back() + 1e-6;
     sc.time.push_back(t);
-    sc.thrust_angle.push_back(eps);
-    sc.wing_angle.push_back(alpha);
+    sc.thrust_angle.push_back(u[0]);
+    sc.wing_angle.push_back(u[1]);
+    sc.throttle.push_back(u[2]);
   };
   for (const auto& ph : previous) {
     // Sample the controls as the transcription interpolates them (quadratic
@@ -549,17 +627,17 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
       const std::size_t j1 = j0 + step;
       for (int n = 0; n < kSamples; ++n) {
         const double sfrac = static_cast<double>(n) / kSamples;
-        double u[2];
-        for (int i = 0; i < 2; ++i) {
+        double u[Model::NU];
+        for (int i = 0; i < Model::NU; ++i) {
           const double a = ph.u[j0][i], b = ph.u[j1][i];
           u[i] = hs ? a * (1 - sfrac) * (1 - 2 * sfrac) + 4 * ph.u[j0 + 1][i] * sfrac * (1 - sfrac) + b * sfrac * (2 * sfrac - 1)
                     : a + sfrac * (b - a);
         }
         const double tau = ph.tau[j0] + sfrac * (ph.tau[j1] - ph.tau[j0]);
-        add_sample(ph.start_time + tau * ph.duration, u[0], u[1]);
+        add_sample(ph.start_time + tau * ph.duration, u);
       }
     }
-    add_sample(ph.start_time + ph.duration, ph.u.back()[0], ph.u.back()[1]);
+    add_sample(ph.start_time + ph.duration, ph.u.back().data());
   }
   for (std::size_t p = 0; p + 1 < previous.size(); ++p) sc.phase_durations.push_back(previous[p].duration);
   if (b.rise_phase) {  // the rise is part of the first vehicle phase
@@ -596,11 +674,11 @@ nlohmann::json solution_json(const OptimizeResult& r) {
                       {"states", std::move(z)},
                       {"controls", std::move(u)}});
   }
-  return {{"format", "ascentopt solution 1"},
+  return {{"format", "ascentopt solution 2"},
           {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad", "fuel_energy_GJ",
                       "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg",
-                      "airbreather_fuel_burned_kg"}},
-          {"controls", {"thrust_angle_rad", "wing_angle_rad"}},
+                      "variable_flow_stage_0_burned_kg", "variable_flow_stage_1_burned_kg"}},
+          {"controls", {"thrust_angle_rad", "wing_angle_rad", "throttle"}},
           {"phases", std::move(phases)}};
 }
 
@@ -618,8 +696,12 @@ WarmStart load_warm_start(const std::string& dir) {
   } catch (const nlohmann::json::exception& e) {
     fail("", std::string("not valid JSON: ") + e.what());
   }
-  if (!j.is_object() || j.value("format", "") != "ascentopt solution 1")
-    fail("format", "expected \"ascentopt solution 1\"");
+  // Format 1 (before throttling) had one variable-flow state, the
+  // air-breather's, and no throttle: it reads as full thrust.
+  const std::string format = j.is_object() ? j.value("format", "") : "";
+  if (format != "ascentopt solution 2" && format != "ascentopt solution 1")
+    fail("format", "expected \"ascentopt solution 2\" (or 1)");
+  const bool format1 = format == "ascentopt solution 1";
   if (!j.contains("phases") || !j["phases"].is_array() || j["phases"].empty()) fail("phases", "expected a non-empty list");
   for (std::size_t p = 0; p < j["phases"].size(); ++p) {
     const nlohmann::json& ph = j["phases"][p];
@@ -651,8 +733,18 @@ WarmStart load_warm_start(const std::string& dir) {
       }
       return out;
     };
-    tr.z = rows("states", NZ);
-    tr.u = rows("controls", Model::NU);
+    tr.z = rows("states", format1 ? NZ - 1 : NZ);
+    tr.u = rows("controls", format1 ? Model::NU - 1 : Model::NU);
+    if (format1) {
+      for (auto& z : tr.z) {
+        z.conservativeResize(NZ);
+        z[NZ - 1] = 0.0;
+      }
+      for (auto& u : tr.u) {
+        u.conservativeResize(Model::NU);
+        u[Model::NU - 1] = 1.0;
+      }
+    }
     if (!ph.contains("tau") || !ph["tau"].is_array()) fail(at + ".tau", "expected a list");
     for (const auto& t : ph["tau"]) {
       if (!t.is_number() || !(t.get<double>() >= 0.0 && t.get<double>() <= 1.0)) fail(at + ".tau", "expected numbers in [0, 1]");

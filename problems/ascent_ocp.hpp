@@ -69,13 +69,20 @@ struct AscentPhase {
   std::string name;
   struct Rocket {
     double mass_flow, exhaust_speed, accelerator_efficiency;
+    // A throttleable stage flies at the phase's throttle u[2] and books its
+    // propellant on the variable-flow state z[9 + slot]; a fixed-thrust
+    // one burns at mass_flow (its propellant follows from the durations).
+    bool throttled = false;
+    int slot = -1;
   };
   std::vector<Rocket> rockets;
   // Air-breathers (eq 54): thrust and fuel flow follow the air state, so the
-  // phase's mass rate is not constant; the fuel they burn is a state (z[9]).
+  // phase's mass rate is not constant; the fuel they burn is a
+  // variable-flow state too.
   struct AirBreather {
     int count = 1;
     core::AirBreatherEngine engine;
+    int slot = 0;
   };
   std::vector<AirBreather> airbreathers;
   double body_factor = 1.0;  // eq 65 while an air-breather burns
@@ -86,15 +93,20 @@ struct AscentPhase {
 };
 
 // Collocation model: x = (h, V, gamma, m), q = (range angle, fuel energy GJ,
-// lost work GJ, dm_KE, dm_PE, air-breather fuel burned since its stage was
-// last dropped, kg), u = (thrust angle, wing angle), c = (q_dyn, axial
+// lost work GJ, dm_KE, dm_PE, and per variable-flow stage (an air-breather
+// or a throttleable rocket, kVariableFlowSlots at most) the propellant it
+// burned since its stage was last dropped, kg), u = (thrust angle, wing
+// angle, throttle: the fraction of the rated mass flow of the phase's
+// throttleable rockets, 1 where none burns), c = (q_dyn, axial
 // acceleration in g, inlet total temperature over the burner exit
 // temperature while an air-breather burns, q times the angle of attack:
 // the wing angle on a winged vehicle, else the thrust angle, the body being
 // aligned with its engines), psi = (h - h_orbit, V - V_circ,
 // gamma, final mass above the floor).
 struct AscentModel {
-  static constexpr int NX = 4, NQ = 6, NU = 2, NC = 4, NT = 4;
+  static constexpr int kVariableFlowSlots = 2;
+  static constexpr int kFirstSlotState = 9;  // z index of slot 0
+  static constexpr int NX = 4, NQ = 5 + kVariableFlowSlots, NU = 3, NC = 4, NT = 4;
   // The NLP bounds Tt0/Tt4 itself (path constraint c[2]).
   static constexpr auto kExtend = core::AirBreatherEngine::PastBurnerLimit::extend;
   core::Models models;
@@ -120,17 +132,20 @@ struct AscentModel {
     std::array<core::EngineFlow<T>, 9> flows{};  // up to 8 rockets and one air-breather
     std::size_t n = 0;
     T thrust(0.0), mdot(0.0);
+    std::array<T, kVariableFlowSlots> slot_flow;
+    slot_flow.fill(T(0.0));
     for (const auto& r : ph.rockets) {
       core::EngineFlow<T>& f = flows[n++];
-      f.mass_flow = T(r.mass_flow);
-      f.thrust = T(r.mass_flow * r.exhaust_speed);
+      const T throttle = r.throttled ? u[2] : T(1.0);
+      f.mass_flow = r.mass_flow * throttle;
+      f.thrust = (r.mass_flow * r.exhaust_speed) * throttle;
+      if (r.throttled) slot_flow[static_cast<std::size_t>(r.slot)] += f.mass_flow;
       f.exhaust_speed = T(r.exhaust_speed);
       f.heating_value = T(r.accelerator_efficiency * r.exhaust_speed * r.exhaust_speed / 2.0);
       f.accelerator_efficiency = r.accelerator_efficiency;
       thrust += f.thrust;
       mdot += f.mass_flow;
     }
-    T airbreather_fuel(0.0);
     for (const auto& a : ph.airbreathers) {
       const T mach = speed / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);
       const core::AirBreatherOutput<T> out = a.engine.evaluate(atm, speed, mach, models.aero.gamma, kExtend);
@@ -141,7 +156,7 @@ struct AscentModel {
       f.heating_value = T(a.engine.fuel_heating_value);
       thrust += f.thrust;
       mdot += f.mass_flow;
-      airbreather_fuel += f.mass_flow;
+      slot_flow[static_cast<std::size_t>(a.slot)] += f.mass_flow;
     }
     const core::AeroForces<T> aero = core::aero_forces(atm, speed, u[1], vehicle.geometry, ph.body_factor, models.aero);
     const core::PlanarState<T> s{T(earth_radius) + h, T(0.0), speed, path, mass};
@@ -166,7 +181,7 @@ struct AscentModel {
     dq[2] = e.lost_work_rate * 1e-9;
     dq[3] = e.propellant_to_kinetic;
     dq[4] = e.propellant_to_potential;
-    dq[5] = airbreather_fuel;
+    for (int k = 0; k < kVariableFlowSlots; ++k) dq[5 + k] = slot_flow[static_cast<std::size_t>(k)];
   }
 
   template <class T>
@@ -176,7 +191,7 @@ struct AscentModel {
     const core::AtmosphereState<T> atm = models.atmosphere.at(x[0]);
     const core::AeroForces<T> aero = core::aero_forces(atm, x[1], u[1], vehicle.geometry, ph.body_factor, models.aero);
     T thrust(0.0);
-    for (const auto& r : ph.rockets) thrust += r.mass_flow * r.exhaust_speed;
+    for (const auto& r : ph.rockets) thrust += (r.mass_flow * r.exhaust_speed) * (r.throttled ? u[2] : T(1.0));
     c[2] = T(0.0);
     for (const auto& a : ph.airbreathers) {
       const T mach = x[1] / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);

@@ -20,8 +20,7 @@ using ascentopt::testing::source_path;
 // hand-tuned guess against central differences. Steps of 1e-7 in scaled
 // units: the launch at 1 m/s makes the flight-path rates vary on that scale;
 // scaled error 1e-6 of the largest entry (the issue's bound).
-void check_ascent_derivatives(const std::string& config, const problems::OptimizeSettings& st) {
-  const core::Mission m = problems::load_mission(source_path("configs/" + config)).mission;
+void check_ascent_derivatives(const core::Mission& m, const problems::OptimizeSettings& st) {
   const std::unique_ptr<problems::AscentNlp> problem = problems::build_ascent_nlp(m, st);
   optim::Collocation<problems::AscentModel>* nlp = problem->nlp.get();
   const int n = nlp->num_variables(), rows = nlp->num_constraints();
@@ -84,10 +83,40 @@ void check_ascent_derivatives(const std::string& config, const problems::Optimiz
   EXPECT_LT(hworst, 1e-6 * std::max(1.0, hmax)) << "largest scaled entry " << hmax;
 }
 
+void check_ascent_derivatives(const std::string& config, const problems::OptimizeSettings& st) {
+  check_ascent_derivatives(problems::load_mission(source_path("configs/" + config)).mission, st);
+}
+
+// Delta II with the AJ10-118K as the last stage, circularising itself
+// (the Star-48B's mass counted with the payload, so the mass in orbit is
+// the AJ10's propellant left: the objective does not saturate), and the
+// RS-27A throttleable down to min_throttle.
+core::Mission throttled_delta2(double min_throttle) {
+  core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  core::Vehicle& v = m.vehicle;
+  EXPECT_EQ(v.stages.back().name, "star48b");
+  v.payload_mass += v.stages.back().total_propellant() + v.stages.back().total_inert();
+  v.stages.pop_back();
+  v.circularisation_stage = 3;
+  v.phases.back().drop_at_end.clear();
+  v.stages[2].engine->rocket.min_throttle = min_throttle;
+  return m;
+}
+
 TEST(AscentNlp, JacobianAndHessianMatchCentralDifferences) {
   problems::OptimizeSettings st;  // Delta II, 3 intervals per phase
   st.intervals_per_phase = 3;
   check_ascent_derivatives("delta2.yaml", st);
+}
+
+TEST(AscentNlp, ThrottledPhasesHaveExactDerivativesToo) {
+  // The throttle control in the rates and the axial-acceleration row, the
+  // RS-27A's propellant state across three phases and its add-back at the
+  // drop, the free RS-27A phase.
+  problems::OptimizeSettings st;
+  st.intervals_per_phase = 3;
+  st.terminal = problems::TerminalCondition::circular;
+  check_ascent_derivatives(throttled_delta2(0.4), st);
 }
 
 TEST(AscentNlp, AirBreathingPhasesHaveExactDerivativesToo) {
@@ -151,13 +180,11 @@ TEST(OptimalAscent, RabccBeatsHandTunedWithAirBreathingLeg) {
   EXPECT_GE(r.final_mass, r.hand_tuned_final_mass);
   ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
   EXPECT_LT(std::abs(r.resim_speed_error), 5.0);
-  // Measured 563 m (Release). The issue asks for 1 km, but the altitude
-  // error of this vehicle's open-loop replay swings between 0.3 and 1.8 km
-  // with round-off-level changes (another local optimum, a 300 s coast
-  // amplifying a 0.03 deg flight-path error from the upper stage's
-  // aerodynamic climb at 240 kPa), so the guard is 2 km; the speed stays
-  // within the issue's 5 m/s.
-  EXPECT_LT(std::abs(r.resim_altitude_error), 2000.0);
+  // The issue's bounds hold once the mesh has converged (measured 156 m,
+  // -0.79 m/s). With intervals still above the tolerance the replay error
+  // read 0.8-10 km, and with the coast's old 300 s bound 3-17 km.
+  EXPECT_LT(r.max_defect_error, 1e-6);
+  EXPECT_LT(std::abs(r.resim_altitude_error), 1000.0);
   EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
 }
 
@@ -213,6 +240,62 @@ TEST(OptimalAscent, ThrustAngleRateBoundHoldsBetweenEveryPair) {
               free_rate / core::kDegToRad, free.final_mass, st.max_thrust_angle_rate / core::kDegToRad, held.final_mass);
   EXPECT_LT(peak_rate(held), st.max_thrust_angle_rate * (1.0 + 1e-6) + 1e-9);
   EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
+}
+
+// A 4 g axial limit the fixed-thrust vehicle cannot meet (the RS-27A alone
+// at burn-out: thrust * cos(30 deg) over its mass is above 4 g, and the
+// drag at 115 km is nil), met by throttling the RS-27A (range 40-100 %).
+TEST(OptimalAscent, ThrottlingMeetsAnAxialLimitFixedThrustCannot) {
+  constexpr double kLimit = 4.0;  // g
+  const core::Mission fixed = throttled_delta2(1.0);
+  const core::Mission throttled = throttled_delta2(0.4);
+  const core::Vehicle& v = fixed.vehicle;
+  const double burnout_mass = v.payload_mass + v.stages[3].total_propellant() + v.stages[3].total_inert() +
+                              v.stages[2].total_inert();
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  ASSERT_GT(v.stages[2].engine->rocket.thrust() * std::cos(st.max_thrust_angle) / burnout_mass / fixed.models.constants.g0,
+            kLimit + 0.5);
+
+  const problems::OptimizeResult fixed_opt = problems::optimize_ascent(fixed, st);
+  const problems::OptimizeResult free = problems::optimize_ascent(throttled, st);
+  st.max_axial_accel_g = kLimit;
+  const problems::OptimizeResult held = problems::optimize_ascent(throttled, st);
+  for (const auto* r : {&fixed_opt, &free, &held}) ASSERT_TRUE(r->solver.success) << r->solver.status;
+  std::printf("throttle: fixed thrust %.2f kg, throttled %.2f kg, throttled with %.0f g %.2f kg; re-simulation dh %.1f m dV "
+              "%.3f m/s dm %.2f kg\n",
+              fixed_opt.final_mass, free.final_mass, kLimit, held.final_mass, held.resim_altitude_error,
+              held.resim_speed_error, held.resim_mass_difference);
+  // Full throttle is feasible for the throttled vehicle, and a limit cannot
+  // raise the optimum (1e-3 kg: Ipopt's tolerance on the objective).
+  EXPECT_GE(free.final_mass, fixed_opt.final_mass - 1e-3);
+  EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
+
+  // Met at every collocation point (1e-6 scaled by 0.1 g), by throttling.
+  const auto built = problems::build_ascent_nlp(throttled, st);
+  double peak_g = 0.0, lowest_throttle = 1.0;
+  for (std::size_t p = 0; p < held.trajectory.size(); ++p)
+    for (std::size_t j = 0; j < held.trajectory[p].z.size(); ++j) {
+      double c[problems::AscentModel::NC];
+      built->model.path(static_cast<int>(p), held.trajectory[p].z[j].data(), held.trajectory[p].u[j].data(), c);
+      peak_g = std::max(peak_g, c[1]);
+      lowest_throttle = std::min(lowest_throttle, held.trajectory[p].u[j][2]);
+    }
+  EXPECT_LT(peak_g, kLimit + 1e-5);
+  EXPECT_LT(lowest_throttle, 0.9);
+  EXPECT_GE(lowest_throttle, 0.4 - 1e-9);
+
+  // The throttled controls flown with the exact models: the issue's bounds,
+  // and the RS-27A's propellant booked right (a slip in the state or the
+  // drop would show as hundreds of kilograms). The flown peak may exceed the
+  // limit between points and through the exact models' differences: 1 %.
+  ASSERT_TRUE(held.resimulation.reached_orbit) << held.resimulation.failure_message;
+  EXPECT_LT(std::abs(held.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(held.resim_speed_error), 5.0);
+  EXPECT_LT(std::abs(held.resim_mass_difference), 5.0);
+  double flown_peak = 0.0;
+  for (const auto& row : held.resimulation.trajectory) flown_peak = std::max(flown_peak, row.axial_accel_g);
+  std::printf("flown peak axial acceleration %.4f g\n", flown_peak);
+  EXPECT_LT(flown_peak, kLimit * 1.01);
 }
 
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {

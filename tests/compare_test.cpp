@@ -105,22 +105,22 @@ TEST(Compare, OptimizeFromTunedSeedsIpoptWithTheTunedFlight) {
 }
 
 TEST(Compare, WithoutAnOptimumTheOptimalColumnIsMarkedAndJsonSaysWhy) {
-  // RABCC: without an optimize: section the optimiser refuses it (its first
-  // phase is free in length, shorter than the default vertical rise); the
-  // comparison still gives the hand-tuned and tuned columns.
+  // RABCC with a vertical rise longer than its first phase can last: the
+  // optimiser refuses it; the comparison still gives the hand-tuned and
+  // tuned columns.
   const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/rabcc.yaml", 30, "rabcc"));
-  const problems::Comparison c = problems::compare_mission(input, problems::OptimizeSettings{});
+  problems::OptimizeSettings refused;
+  refused.vertical_rise = 1e4;
+  const problems::Comparison c = problems::compare_mission(input, refused);
   EXPECT_TRUE(c.tuned.reached_orbit);
   EXPECT_GE(c.tuned.final_mass, c.hand_tuned.final_mass);
-  if (!c.optimum_error.empty()) {
-    EXPECT_FALSE(c.optimal.reached_orbit);
-    const nlohmann::json j = problems::comparison_json(c);
-    EXPECT_TRUE(j["optimal"]["final_mass_kg"].is_null());
-    EXPECT_EQ(j["optimal"]["error"].get<std::string>(), c.optimum_error);
-    EXPECT_NE(problems::comparison_table(c).find("Ipopt-optimal"), std::string::npos);
-  } else {
-    EXPECT_GE(c.optimal.final_mass, c.tuned.final_mass - kNlpMassTolerance);
-  }
+  ASSERT_FALSE(c.optimum_error.empty());
+  EXPECT_NE(c.optimum_error.find("vertical_rise_s"), std::string::npos) << c.optimum_error;
+  EXPECT_FALSE(c.optimal.reached_orbit);
+  const nlohmann::json j = problems::comparison_json(c);
+  EXPECT_TRUE(j["optimal"]["final_mass_kg"].is_null());
+  EXPECT_EQ(j["optimal"]["error"].get<std::string>(), c.optimum_error);
+  EXPECT_NE(problems::comparison_table(c).find("Ipopt-optimal"), std::string::npos);
 }
 
 TEST(Compare, CompareWithoutATuneSectionIsExitTwo) {

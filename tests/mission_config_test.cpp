@@ -129,6 +129,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"missing_target", "  orbital_altitude_m: 189000.0\n", "", "target.orbital_altitude_m", "missing required key"},
         BadCase{"duplicate_stage", "    - name: gem_air ", "    - name: gem_ground ", "vehicle.stages[1].name", "duplicate stage name"},
         BadCase{"method_typo", "method: adaptive", "method: rk45", "simulation.method", "expected one of"},
+        BadCase{"throttle_zero", "engine: {type: rocket, isp_s: 319.2, thrust_n: 43580}",
+                "engine: {type: rocket, isp_s: 319.2, thrust_n: 43580, min_throttle: 0}",
+                "vehicle.stages[3].engine.min_throttle", "out of range"},
+        BadCase{"throttle_above_one", "engine: {type: rocket, isp_s: 319.2, thrust_n: 43580}",
+                "engine: {type: rocket, isp_s: 319.2, thrust_n: 43580, min_throttle: 1.2}",
+                "vehicle.stages[3].engine.min_throttle", "out of range"},
         BadCase{"phase_not_list", "      drop: [gem_ground]", "      drop: {a: 1}", "vehicle.phases[0].drop", "expected a list"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 

@@ -103,6 +103,15 @@ TEST(RocketEngine, ValidateRejectsNonPhysicalInputs) {
   EXPECT_THROW(make(3000.0, 10.0, 0.0).validate(), std::invalid_argument);
   EXPECT_THROW(make(3000.0, 10.0, 1.0001).validate(), std::invalid_argument);
   EXPECT_THROW(make(3000.0, 10.0, nan).validate(), std::invalid_argument);
+  RocketEngine throttled = make(3000.0, 10.0, 1.0);
+  EXPECT_FALSE(throttled.throttleable());  // the thesis's rockets: fixed thrust
+  throttled.min_throttle = 0.4;
+  EXPECT_NO_THROW(throttled.validate());
+  EXPECT_TRUE(throttled.throttleable());
+  for (double bad : {0.0, -0.1, 1.0001, nan}) {
+    throttled.min_throttle = bad;
+    EXPECT_THROW(throttled.validate(), std::invalid_argument) << bad;
+  }
 }
 
 // ---------------------------------------------------------- air-breather --

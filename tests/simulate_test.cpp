@@ -296,6 +296,61 @@ TEST(EnergyLedger, ClosureFallsWithTheTolerance) {
   EXPECT_LT(previous, 1e-8);
 }
 
+// A throttled schedule (the optimiser's replay): a throttleable rocket burns
+// throttle * its rated flow (thrust with it, eq 53 at a fixed C), held within
+// its range; fixed-thrust engines ignore the throttle. Against the same
+// schedule at full thrust the RS-27A (made throttleable, 50 %) must be
+// lighter by exactly (1 - throttle) * mdot * its burn time when it is
+// dropped; the GEMs' part is the same in both runs.
+TEST(Schedule, ThrottleScalesOnlyTheThrottleableRocketsFlow) {
+  core::Mission base = load("delta2.yaml");
+  const core::SimulationResult hand = core::simulate(base);
+  ASSERT_TRUE(hand.reached_orbit);
+  base.vehicle.stages[2].engine->rocket.min_throttle = 0.5;
+  core::ControlSchedule sc;
+  for (const char* name : {"ground-lit GEMs + RS-27A", "air-lit GEMs + RS-27A", "RS-27A", "AJ10-118K"}) {
+    const core::MissionEvent* start = find_event(hand, std::string(name) + " start");
+    const core::MissionEvent* end = find_event(hand, std::string(name) + " end");
+    ASSERT_NE(end, nullptr) << name;
+    sc.phase_durations.push_back(end->time - (start ? start->time : 0.0));
+  }
+  const double burn = sc.phase_durations[0] + sc.phase_durations[1] + sc.phase_durations[2];  // the RS-27A's
+  sc.end_time = burn + sc.phase_durations[3] + 1.0;
+  sc.launch_angle = core::kPi / 2;  // straight up: a lower thrust must not fall over
+  sc.time = {0.0, sc.end_time};
+  sc.thrust_angle = {0.0, 0.0};
+  sc.wing_angle = {0.0, 0.0};
+  auto fly = [&](double throttle) {
+    core::Mission m = base;
+    core::ControlSchedule s = sc;
+    if (throttle < 1.0) s.throttle = {throttle, throttle};
+    m.schedule = s;
+    m.simulation.max_time = sc.end_time + 10.0;
+    return core::simulate(m);
+  };
+  const double mdot = base.vehicle.stages[2].engine->rocket.mass_flow;
+  const core::SimulationResult full = fly(1.0);
+  const core::MissionEvent* full_end = find_event(full, "RS-27A end");
+  ASSERT_NE(full_end, nullptr);
+  for (auto [commanded, flown] : {std::pair{0.7, 0.7}, std::pair{0.3, 0.5}}) {  // 0.3 is below the range
+    const core::SimulationResult r = fly(commanded);
+    const core::MissionEvent* end = find_event(r, "RS-27A end");
+    ASSERT_NE(end, nullptr) << commanded << ": " << r.failure_message;
+    // 1e-9 relative: the event times are located to ~1e-10 s.
+    EXPECT_NEAR(end->mass - full_end->mass, (1.0 - flown) * mdot * burn, 1e-9 * full_end->mass) << commanded;
+    EXPECT_NEAR(r.dropped_propellant - full.dropped_propellant, (1.0 - flown) * mdot * burn, 1e-6) << commanded;
+    // Eq 14 closes with the throttled flows as it does at full thrust.
+    EXPECT_LT(r.energy.closure_rel, 1e-8) << commanded;
+  }
+  // The AJ10-118K is fixed-thrust: its phase burns the same mass in both.
+  const core::MissionEvent* a = find_event(fly(0.7), "AJ10-118K start");
+  const core::MissionEvent* b = find_event(fly(0.7), "AJ10-118K end");
+  const core::MissionEvent* fa = find_event(full, "AJ10-118K start");
+  const core::MissionEvent* fb = find_event(full, "AJ10-118K end");
+  ASSERT_TRUE(a && b && fa && fb);
+  EXPECT_NEAR(a->mass - b->mass, fa->mass - fb->mass, 1e-6);
+}
+
 TEST(Failures, ModelDomainErrorEndsTheRunKeepingThePartialTrajectory) {
   // Issue 7: a model evaluated outside its domain raises a typed error with
   // the time; the run ends as a failure (exit 1 in the CLI) and keeps what
