@@ -348,6 +348,24 @@ TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
   ASSERT_TRUE(again.solver.success) << again.solver.status;
   // The same optimum (to Ipopt's tolerance on the scaled objective).
   EXPECT_NEAR(again.final_mass, cold.result.final_mass, 1e-3);
+
+  // A format-1 file (written before throttling: ten states, two controls)
+  // reads as full thrust with the second variable-flow state at zero.
+  nlohmann::json old = problems::solution_json(cold.result);
+  old["format"] = "ascentopt solution 1";
+  for (auto& ph : old["phases"]) {
+    for (auto& z : ph["states"]) z.erase(z.size() - 1);
+    for (auto& u : ph["controls"]) u.erase(u.size() - 1);
+  }
+  std::ofstream(dir + "/solution.json") << old.dump();
+  const problems::WarmStart legacy = problems::load_warm_start(dir);
+  ASSERT_EQ(legacy.phases.size(), warm.phases.size());
+  for (std::size_t p = 0; p < legacy.phases.size(); ++p)
+    for (std::size_t j = 0; j < legacy.phases[p].u.size(); ++j) {
+      EXPECT_EQ(legacy.phases[p].u[j][2], 1.0);
+      EXPECT_EQ(legacy.phases[p].z[j][problems::AscentModel::NX + problems::AscentModel::NQ - 1], 0.0);
+      EXPECT_EQ(legacy.phases[p].z[j][3], warm.phases[p].z[j][3]);
+    }
 }
 
 TEST(WarmStart, AnotherMissionsOrAMalformedSolutionIsAConfigError) {
