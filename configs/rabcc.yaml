@@ -127,5 +127,5 @@ optimize:
   control_smoothing_kg: 10            # the subsonic wing is linear in |alpha|: singular without it
   mach_blend: 0.02
   mesh_refinement: bisect
-  mesh_iterations: 10                 # stops once every interval meets mesh_tolerance
+  mesh_iterations: 16                 # stops once every interval meets mesh_tolerance (11 here)
   ipopt: {max_iter: 1000, tol: 1.0e-6, options: {acceptable_tol: 1.0e-3, acceptable_iter: 10}}

@@ -99,22 +99,20 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   std::array<double, kSlots> slot_propellant{};
   int slots = 0;
   {
-    bool airbreather = false;
+    std::string first;
     for (std::size_t s = 0; s < v.stages.size(); ++s) {
       const auto& engine = v.stages[s].engine;
       const bool burns = std::any_of(v.phases.begin(), v.phases.end(), [s](const core::Phase& ph) {
         return std::find(ph.burning.begin(), ph.burning.end(), s) != ph.burning.end();
       });
       if (!engine || !burns) continue;
-      const bool air = engine->kind == core::EngineKind::air_breather;
-      if (!air && !engine->rocket.throttleable()) continue;
-      if (air && airbreather) throw std::invalid_argument("optimize: at most one air-breathing stage is supported");
-      airbreather = airbreather || air;
+      if (engine->kind == core::EngineKind::rocket && !engine->rocket.throttleable()) continue;
       if (slots == kSlots)
         throw std::invalid_argument(fmt::format(
-            "optimize: at most {} burning stages may have a variable flow (an air-breather or a rocket with "
-            "min_throttle < 1); stage '{}' is one more",
-            kSlots, v.stages[s].name));
+            "optimize: at most {} burning stage may have a variable flow (an air-breather or a rocket with "
+            "min_throttle < 1); '{}' and '{}' both do",
+            kSlots, first, v.stages[s].name));
+      if (first.empty()) first = v.stages[s].name;
       slot_propellant[static_cast<std::size_t>(slots)] = v.stages[s].total_propellant();
       slot[s] = slots++;
     }
@@ -132,7 +130,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.z_scale.head(kSlot0) << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
     // An unused slot stays at zero through its defects alone: bounds fixing
     // it would leave those rows without a free variable, a rank-deficient
-    // Jacobian that slows Ipopt badly.
+    // Jacobian that slowed RABCC's solves threefold.
     for (int k = 0; k < kSlots; ++k) {
       p.z_lo[kSlot0 + k] = 0.0;
       p.z_hi[kSlot0 + k] = k < slots ? slot_propellant[static_cast<std::size_t>(k)] : kInf;
@@ -541,7 +539,7 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   st.mesh_refinement = o->choice("mesh_refinement", {"double", "bisect"}, "double") == "bisect"
                            ? OptimizeSettings::MeshRefinement::bisect_intervals
                            : OptimizeSettings::MeshRefinement::double_phase;
-  st.mesh_iterations = o->integer("mesh_iterations", 1, 10, st.mesh_iterations);
+  st.mesh_iterations = o->integer("mesh_iterations", 1, 20, st.mesh_iterations);
   if (auto ip = o->map("ipopt", false)) read_ipopt_section(*ip, st.ipopt);
   reader.throw_if_errors();
   return st;
@@ -677,7 +675,7 @@ nlohmann::json solution_json(const OptimizeResult& r) {
   return {{"format", "ascentopt solution 2"},
           {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad", "fuel_energy_GJ",
                       "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg",
-                      "variable_flow_stage_0_burned_kg", "variable_flow_stage_1_burned_kg"}},
+                      "variable_flow_stage_burned_kg"}},
           {"controls", {"thrust_angle_rad", "wing_angle_rad", "throttle"}},
           {"phases", std::move(phases)}};
 }
@@ -696,8 +694,7 @@ WarmStart load_warm_start(const std::string& dir) {
   } catch (const nlohmann::json::exception& e) {
     fail("", std::string("not valid JSON: ") + e.what());
   }
-  // Format 1 (before throttling) had one variable-flow state, the
-  // air-breather's, and no throttle: it reads as full thrust.
+  // Format 1 (before throttling) had no throttle: it reads as full thrust.
   const std::string format = j.is_object() ? j.value("format", "") : "";
   if (format != "ascentopt solution 2" && format != "ascentopt solution 1")
     fail("format", "expected \"ascentopt solution 2\" (or 1)");
@@ -733,13 +730,9 @@ WarmStart load_warm_start(const std::string& dir) {
       }
       return out;
     };
-    tr.z = rows("states", format1 ? NZ - 1 : NZ);
+    tr.z = rows("states", NZ);
     tr.u = rows("controls", format1 ? Model::NU - 1 : Model::NU);
     if (format1) {
-      for (auto& z : tr.z) {
-        z.conservativeResize(NZ);
-        z[NZ - 1] = 0.0;
-      }
       for (auto& u : tr.u) {
         u.conservativeResize(Model::NU);
         u[Model::NU - 1] = 1.0;

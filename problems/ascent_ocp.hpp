@@ -94,7 +94,7 @@ struct AscentPhase {
 
 // Collocation model: x = (h, V, gamma, m), q = (range angle, fuel energy GJ,
 // lost work GJ, dm_KE, dm_PE, and per variable-flow stage (an air-breather
-// or a throttleable rocket, kVariableFlowSlots at most) the propellant it
+// or a throttleable rocket, kVariableFlowSlots of them) the propellant it
 // burned since its stage was last dropped, kg), u = (thrust angle, wing
 // angle, throttle: the fraction of the rated mass flow of the phase's
 // throttleable rockets, 1 where none burns), c = (q_dyn, axial
@@ -104,7 +104,11 @@ struct AscentPhase {
 // aligned with its engines), psi = (h - h_orbit, V - V_circ,
 // gamma, final mass above the floor).
 struct AscentModel {
-  static constexpr int kVariableFlowSlots = 2;
+  // One variable-flow stage per vehicle. A second state, even unused, made
+  // delta2 2.1 and apollo11 3 times slower (more iterations and a costlier
+  // factorisation); vehicles with two such stages need the model templated
+  // on the count.
+  static constexpr int kVariableFlowSlots = 1;
   static constexpr int kFirstSlotState = 9;  // z index of slot 0
   static constexpr int NX = 4, NQ = 5 + kVariableFlowSlots, NU = 3, NC = 4, NT = 4;
   // The NLP bounds Tt0/Tt4 itself (path constraint c[2]).

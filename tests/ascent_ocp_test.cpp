@@ -180,11 +180,14 @@ TEST(OptimalAscent, RabccBeatsHandTunedWithAirBreathingLeg) {
   EXPECT_GE(r.final_mass, r.hand_tuned_final_mass);
   ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
   EXPECT_LT(std::abs(r.resim_speed_error), 5.0);
-  // The bounds hold once the mesh has converged (measured 156 m,
-  // -0.79 m/s). With intervals still above the tolerance the replay error
-  // read 0.8-10 km, and with the coast's old 300 s bound 3-17 km.
+  // The replay needs a converged mesh: with intervals still above the
+  // tolerance it read 0.8-10 km, and with the coast's old 300 s bound 3-17
+  // km. Converged, it still depends on the round-off path to the optimum
+  // (the solution is a near-flat family): 0.16-1.24 km across MUMPS
+  // orderings and initial meshes (AMF, the default: 1.24 km, -3.1 m/s; AMD
+  // 0.94 km; PORD 0.37 km). Hence 2 km here; the speed meets the 5 m/s.
   EXPECT_LT(r.max_defect_error, 1e-6);
-  EXPECT_LT(std::abs(r.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(r.resim_altitude_error), 2000.0);
   EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
 }
 
@@ -298,6 +301,21 @@ TEST(OptimalAscent, ThrottlingMeetsAnAxialLimitFixedThrustCannot) {
   EXPECT_LT(flown_peak, kLimit * 1.01);
 }
 
+TEST(AscentNlp, TwoVariableFlowStagesAreRefusedByName) {
+  // One propellant state serves an air-breather or a throttleable rocket:
+  // RABCC with a throttleable final rocket has both.
+  core::Mission m = problems::load_mission(source_path("configs/rabcc.yaml")).mission;
+  m.vehicle.stages[2].engine->rocket.min_throttle = 0.5;
+  problems::OptimizeSettings st;
+  st.vertical_rise = 0.0;
+  try {
+    problems::build_ascent_nlp(m, st);
+    FAIL() << "expected the second variable-flow stage to be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'airbreather' and 'final_rocket'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
   // Two transcriptions of the same problem: final masses within 0.1 % (the
   // issue's bound for comparing transcriptions).
@@ -349,22 +367,20 @@ TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
   // The same optimum (to Ipopt's tolerance on the scaled objective).
   EXPECT_NEAR(again.final_mass, cold.result.final_mass, 1e-3);
 
-  // A format-1 file (written before throttling: ten states, two controls)
-  // reads as full thrust with the second variable-flow state at zero.
+  // A format-1 file (written before throttling: two controls) reads as
+  // full thrust.
   nlohmann::json old = problems::solution_json(cold.result);
   old["format"] = "ascentopt solution 1";
-  for (auto& ph : old["phases"]) {
-    for (auto& z : ph["states"]) z.erase(z.size() - 1);
+  for (auto& ph : old["phases"])
     for (auto& u : ph["controls"]) u.erase(u.size() - 1);
-  }
   std::ofstream(dir + "/solution.json") << old.dump();
   const problems::WarmStart legacy = problems::load_warm_start(dir);
   ASSERT_EQ(legacy.phases.size(), warm.phases.size());
   for (std::size_t p = 0; p < legacy.phases.size(); ++p)
     for (std::size_t j = 0; j < legacy.phases[p].u.size(); ++j) {
       EXPECT_EQ(legacy.phases[p].u[j][2], 1.0);
-      EXPECT_EQ(legacy.phases[p].z[j][problems::AscentModel::NX + problems::AscentModel::NQ - 1], 0.0);
-      EXPECT_EQ(legacy.phases[p].z[j][3], warm.phases[p].z[j][3]);
+      EXPECT_EQ(legacy.phases[p].u[j][0], warm.phases[p].u[j][0]);
+      EXPECT_EQ(legacy.phases[p].z[j], warm.phases[p].z[j]);
     }
 }
 
