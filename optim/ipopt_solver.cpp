@@ -197,10 +197,12 @@ SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options) {
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
   app->Options()->SetStringValue("mu_strategy", "adaptive");
-  // MUMPS's automatic choice of fill-reducing ordering picks SCOTCH for the
-  // larger meshes, whose random seeding made the same solve take different
-  // round-off paths from run to run (RABCC's optimum varied by kilometres in
-  // its replay). AMF is deterministic; the YAML's options may override it.
+  // With MUMPS's automatic choice of fill-reducing ordering the same RABCC
+  // solve took different round-off paths from run to run (its replay error
+  // varied by kilometres; the choice may fall on SCOTCH, which seeds its
+  // generator); a fixed AMF ordering gives the same answer every run and
+  // the same iterations as before on delta2. The YAML's options may
+  // override it.
   app->Options()->SetIntegerValue("mumps_pivot_order", 2);
   if (!options.exact_hessian || !nlp.has_exact_hessian()) app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   for (const auto& [k, v] : options.string_options) app->Options()->SetStringValue(k, v);

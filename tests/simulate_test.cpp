@@ -343,8 +343,9 @@ TEST(Schedule, ThrottleScalesOnlyTheThrottleableRocketsFlow) {
     EXPECT_LT(r.energy.closure_rel, 1e-8) << commanded;
   }
   // The AJ10-118K is fixed-thrust: its phase burns the same mass in both.
-  const core::MissionEvent* a = find_event(fly(0.7), "AJ10-118K start");
-  const core::MissionEvent* b = find_event(fly(0.7), "AJ10-118K end");
+  const core::SimulationResult throttled = fly(0.7);
+  const core::MissionEvent* a = find_event(throttled, "AJ10-118K start");
+  const core::MissionEvent* b = find_event(throttled, "AJ10-118K end");
   const core::MissionEvent* fa = find_event(full, "AJ10-118K start");
   const core::MissionEvent* fb = find_event(full, "AJ10-118K end");
   ASSERT_TRUE(a && b && fa && fb);
