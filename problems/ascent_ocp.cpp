@@ -188,7 +188,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       const core::RocketEngine& rocket = stage.engine->rocket;
       const double mdot = stage.count * rocket.mass_flow;
       if (ap.rockets.size() == 8) throw std::invalid_argument("optimize: at most 8 stages may burn together");
-      ap.rockets.push_back({mdot, rocket.exhaust_speed, rocket.accelerator_efficiency, slot[s] >= 0, slot[s]});
+      ap.rockets.push_back({mdot, rocket.exhaust_speed, rocket.accelerator_efficiency, slot[s]});
       if (slot[s] >= 0) {
         throttled = true;
         min_throttle = std::max(min_throttle, rocket.min_throttle);

@@ -69,11 +69,14 @@ struct AscentPhase {
   std::string name;
   struct Rocket {
     double mass_flow, exhaust_speed, accelerator_efficiency;
-    // A throttleable stage flies at the phase's throttle u[2] and books its
-    // propellant on the variable-flow state z[9 + slot]; a fixed-thrust
-    // one burns at mass_flow (its propellant follows from the durations).
-    bool throttled = false;
+    // A throttleable stage (slot >= 0) flies at the phase's throttle u[2]
+    // and books its propellant on the variable-flow state z[9 + slot]; a
+    // fixed-thrust one burns at mass_flow (its propellant follows from the
+    // durations).
     int slot = -1;
+    bool throttled() const { return slot >= 0; }
+    template <class T>
+    T throttle(const T* u) const { return throttled() ? u[2] : T(1.0); }
   };
   std::vector<Rocket> rockets;
   // Air-breathers (eq 54): thrust and fuel flow follow the air state, so the
@@ -140,10 +143,10 @@ struct AscentModel {
     slot_flow.fill(T(0.0));
     for (const auto& r : ph.rockets) {
       core::EngineFlow<T>& f = flows[n++];
-      const T throttle = r.throttled ? u[2] : T(1.0);
+      const T throttle = r.throttle(u);
       f.mass_flow = r.mass_flow * throttle;
       f.thrust = (r.mass_flow * r.exhaust_speed) * throttle;
-      if (r.throttled) slot_flow[static_cast<std::size_t>(r.slot)] += f.mass_flow;
+      if (r.throttled()) slot_flow[static_cast<std::size_t>(r.slot)] += f.mass_flow;
       f.exhaust_speed = T(r.exhaust_speed);
       f.heating_value = T(r.accelerator_efficiency * r.exhaust_speed * r.exhaust_speed / 2.0);
       f.accelerator_efficiency = r.accelerator_efficiency;
@@ -195,7 +198,7 @@ struct AscentModel {
     const core::AtmosphereState<T> atm = models.atmosphere.at(x[0]);
     const core::AeroForces<T> aero = core::aero_forces(atm, x[1], u[1], vehicle.geometry, ph.body_factor, models.aero);
     T thrust(0.0);
-    for (const auto& r : ph.rockets) thrust += (r.mass_flow * r.exhaust_speed) * (r.throttled ? u[2] : T(1.0));
+    for (const auto& r : ph.rockets) thrust += (r.mass_flow * r.exhaust_speed) * r.throttle(u);
     c[2] = T(0.0);
     for (const auto& a : ph.airbreathers) {
       const T mach = x[1] / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);
