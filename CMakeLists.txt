@@ -29,9 +29,6 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_path(NLOPT_INCLUDE_DIR nlopt.hpp REQUIRED)
 find_library(NLOPT_CXX_LIBRARY NAMES nlopt_cxx nlopt REQUIRED)
 
-# The read-only project material (thesis data) sits beside the repository.
-get_filename_component(ASCENTOPT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
-
 add_library(ascentopt_core
   core/integrator.cpp
   core/energy.cpp
@@ -76,7 +73,6 @@ if(ASCENTOPT_BUILD_TESTS)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ascentopt_problems GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
-      ASCENTOPT_SHARED_DIR="${ASCENTOPT_SHARED_DIR}"
       ASCENTOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       ASCENTOPT_BINARY="$<TARGET_FILE:ascentopt>")
     add_dependencies(${name} ascentopt)

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -75,6 +76,24 @@ int run_simulate(const std::string& config, const std::string& out_dir) {
 
 // Ctrl-C: the solver stops at its next iteration; the best point is written.
 void on_interrupt(int) { optim::request_solver_stop(); }
+
+// Fault injection for the tests of the interrupt path: with
+// ASCENTOPT_INTERRUPT_AT_ITERATION=N the process sends itself SIGINT when an
+// Ipopt solve reaches iteration N, so a test interrupts at a known point of
+// the solve rather than after a timer.
+int interrupt_at_iteration = -1;
+void raise_interrupt_at_iteration(int iteration) {
+  if (iteration == interrupt_at_iteration) std::raise(SIGINT);
+}
+void install_interrupt_injection() {
+  const char* value = std::getenv("ASCENTOPT_INTERRUPT_AT_ITERATION");
+  if (!value || !*value) return;
+  char* end = nullptr;
+  const long n = std::strtol(value, &end, 10);
+  if (*end != '\0' || n < 0 || n > 1000000) return;
+  interrupt_at_iteration = static_cast<int>(n);
+  optim::set_iteration_observer(raise_interrupt_at_iteration);
+}
 
 // `kind: launch3d`: the 3-D rotating-Earth launch (docs/launch3d.md).
 int run_launch3d(const std::string& config, const std::string& out_dir) {
@@ -210,6 +229,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
+  install_interrupt_injection();
   try {
     if (*simulate) return run_simulate(config, out_dir);
     if (*optimize) return run_optimize(opt_config, opt_out, opt_warm, opt_from_tuned);

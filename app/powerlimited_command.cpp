@@ -101,7 +101,7 @@ void print_summary(const problems::PowerLimitedMission& m, const problems::Power
 }  // namespace
 
 void register_powerlimited(CLI::App& app, PowerLimitedCommand& command) {
-  command.subcommand = app.add_subcommand("powerlimited", "Power-limited mission analysis (seeds/001, eqs 1-6)");
+  command.subcommand = app.add_subcommand("powerlimited", "Power-limited mission analysis (the note \"Mission Analysis Models for Power-Limited Systems\", eqs 1-6)");
   command.subcommand->add_option("config", command.config, "Power-limited mission YAML")->required();
   command.subcommand->add_option("--out", command.out_dir, "Output directory");
 }

@@ -1,6 +1,7 @@
 #pragma once
 // `ascentopt powerlimited CONFIG [--out DIR]`: the power-limited
-// (electric-propulsion) mission models of seeds/001 (issue 8).
+// (electric-propulsion) mission models of the note "Mission Analysis Models
+// for Power-Limited Systems" (eqs 1-6).
 #include <CLI/CLI.hpp>
 #include <string>
 

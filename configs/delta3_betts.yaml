@@ -1,6 +1,6 @@
 # Betts' Delta III launch vehicle ascent (J. T. Betts, Practical Methods for
 # Optimal Control and Estimation Using Nonlinear Programming, 2nd ed., 2010,
-# example 6.15), as stated in shared/reference/benchmarks.md: a 3-D point
+# example 6.15): a 3-D point
 # mass in Earth-centred inertial coordinates over a spherical, rotating Earth
 # with an exponential atmosphere, four phases, maximise the mass delivered to
 # the target orbit (true anomaly free). Reported optimum 7529.712 kg, t_f

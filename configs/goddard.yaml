@@ -1,5 +1,5 @@
-# Goddard rocket, maximum altitude (COPS problem 10, dimensionless;
-# ../shared/reference/benchmarks.md):
+# Goddard rocket, maximum altitude (COPS problem 10, Dolan, More and Munson,
+# "Benchmarking optimization software with COPS 3.0", 2004; dimensionless):
 #   h' = v, v' = (T - D)/m - 1/h^2, m' = -T/c, D = 310 v^2 exp(-500 (h - 1)),
 #   0 <= T <= 3.5, h(0) = 1, v(0) = 0, m(0) = 1, m(t_f) = 0.6, t_f free.
 # Maximise h(t_f); the thrust is bang-singular-bang.

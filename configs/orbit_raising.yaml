@@ -1,5 +1,5 @@
-# Maximum-radius orbit transfer (Bryson and Ho; dimensionless, mu = 1;
-# ../shared/reference/benchmarks.md): start on the circular orbit r = 1,
+# Maximum-radius orbit transfer (Bryson and Ho, Applied Optimal Control,
+# 1975; dimensionless, mu = 1): start on the circular orbit r = 1,
 # thrust 0.1405 at the angle phi, mass rate 0.0749, t_f = 3.32; maximise the
 # final radius on a circular orbit (u = 0, v = sqrt(1/r)).
 # Run: ascentopt optimize configs/orbit_raising.yaml --out out/orbit_raising

@@ -1,4 +1,5 @@
-# Power-limited mission, note eqs 2, 3 and 6 (seeds/001): mixed thrust. The
+# Power-limited mission, note eqs 2, 3 and 6 ("Mission Analysis
+# Models for Power-Limited Systems"): mixed thrust. The
 # electric stage spirals from LEO to a circular orbit at r_1 = 42164 km, a
 # chemical stage then gives the impulse dV that leaves Earth with the
 # hyperbolic excess speed V_inf, and the electric stage flies the

@@ -1,4 +1,5 @@
-# Power-limited mission, note eq 4 (seeds/001): single-stage electric with
+# Power-limited mission, note eq 4 ("Mission Analysis Models
+# for Power-Limited Systems"): single-stage electric with
 # propellant tanks (rho = propellant / (propellant + tank)), tie-in structure
 # (sigma) and thrusters (specific mass alpha_F, kg per W of input power):
 #   mu_L = 1 - (1 + sigma)/rho [1 - (1 + gamma^2/(eta mu_W))^-1]

@@ -1,4 +1,5 @@
-# Power-limited mission, note eq 5 (seeds/001): a given powerplant (mass
+# Power-limited mission, note eq 5 ("Mission Analysis Models
+# for Power-Limited Systems"): a given powerplant (mass
 # m_W and power P fixed, so alpha_W = m_W / P) on the mixed-thrust profile
 # of power_limited_eq2.yaml; the quantity maximised is
 #   m_L/m_W = [(m_W/m_0 + gamma_D^2/eta)/mu_Delta + (gamma_H^2 + gamma_C^2)/eta]^-1 - 1.

@@ -13,8 +13,8 @@
 # ram/scramjet accelerated climb to Mach 10 (the air-breathing vehicle then
 # separates and returns), and the final JP-7/H2O2 rocket to the burnout
 # altitude, which also gives the circularisation impulse.
-# Engine and transition constants: the thesis deck's air-breather defaults
-# (thesis_data.yaml, delta_ii_input_deck.airbreather_defaults). The thesis's
+# Engine and transition constants: the air-breather defaults of the thesis's
+# Appendix D Delta II deck. The thesis's
 # RABCC deck itself is lost from the scan; geometry and launch are hand-tuned.
 name: RABCC constant-altitude leg (thesis Table 5.7)
 

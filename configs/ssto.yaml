@@ -1,5 +1,5 @@
 # Single-stage-to-orbit, minimum time, flat Earth (Longuski et al. 2014,
-# pp. 222-226; ../shared/reference/benchmarks.md). States x, y, vx, vy, m;
+# pp. 222-226). States x, y, vx, vy, m;
 # control: the pitch angle theta in [-90, 90] deg; constant gravity; drag per
 # component as the reference statement has it: D_x = 0.5 C_D S rho vx^2,
 # D_y = 0.5 C_D S rho vy^2, rho = 1.225 exp(-y/8440).

@@ -60,8 +60,8 @@ struct AtmosphereLayer {
   double base_density;      // rho1, kg/m^3
 };
 
-// The thesis constants exactly (Atmospheric_Model; thesis_data.yaml
-// atmosphere_7_region). Layer 1 uses Tsl, Psl, Rhosl.
+// The thesis constants exactly (Appendix A Atmospheric_Model; the tests
+// check them against tests/data/thesis_data.yaml atmosphere_7_region). Layer 1 uses Tsl, Psl, Rhosl.
 inline const std::array<AtmosphereLayer, 7>& thesis_seven_region_layers() {
   static constexpr std::array<AtmosphereLayer, 7> kLayers{{
       {0.0, 11000.0, -6.5e-3, 288.16, 101325.0, 1.225},

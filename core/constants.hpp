@@ -1,5 +1,6 @@
 #pragma once
-// The thesis code's constants (Appendix A; shared/reference/thesis_data.yaml).
+// The thesis code's constants (Winter 2008, Appendix A; the tests check them
+// against tests/data/thesis_data.yaml).
 namespace ascentopt::core {
 
 struct PhysicalConstants {

@@ -1,7 +1,7 @@
 #pragma once
 // A 3-D point mass in Earth-centred inertial (ECI) coordinates over a
 // spherical Earth turning at omega_e about the z axis (Betts, Practical
-// Methods for Optimal Control, 2nd ed., ex. 6.15; shared/reference/benchmarks.md):
+// Methods for Optimal Control, 2nd ed., ex. 6.15):
 //
 //   dr/dt = v
 //   dv/dt = -mu r / |r|^3 + (T / m) u + D / m,    |u| = 1 (thrust direction)

@@ -1,4 +1,4 @@
-# libFuzzer target for the mission loader (issue 7). Needs clang; built by
+# libFuzzer target for the mission loader. Needs clang; built by
 # scripts/fuzz.sh into build-fuzz/:
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DASCENTOPT_FUZZ=ON \
 #     -DASCENTOPT_BUILD_TESTS=OFF -DASCENTOPT_BUILD_BENCH=OFF

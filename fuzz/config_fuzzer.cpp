@@ -1,5 +1,5 @@
 // libFuzzer target: problems::load_mission_from_string on arbitrary bytes.
-// The contract under test (issue 7): any input gives a mission or a
+// The contract under test (docs/config.md, errors): any input gives a mission or a
 // ConfigError, never a crash, a hang or another exception, and every
 // reported issue is one clean printable line. Anything else aborts, which
 // libFuzzer records as a crash (build-fuzz/artifacts/); fixed inputs are

@@ -14,6 +14,7 @@ namespace ascentopt::optim {
 namespace {
 
 std::atomic<bool> stop_requested{false};
+std::atomic<IterationObserver> iteration_observer{nullptr};
 
 using Clock = std::chrono::steady_clock;
 
@@ -119,6 +120,7 @@ class Adapter : public Ipopt::TNLP {
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     result_.iterations = iter;
+    if (const IterationObserver observe = iteration_observer.load()) observe(iter);
     return !stop_requested.load();
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
@@ -185,6 +187,7 @@ std::string status_words(Ipopt::ApplicationReturnStatus s) {
 
 void request_solver_stop() { stop_requested.store(true); }
 void clear_solver_stop() { stop_requested.store(false); }
+void set_iteration_observer(IterationObserver observer) { iteration_observer.store(observer); }
 
 SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options) {
   SolveResult result;

@@ -39,4 +39,10 @@ SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options);
 void request_solver_stop();
 void clear_solver_stop();
 
+// Called at the start of every Ipopt iteration with its number (before the
+// stop request is read), or never when null: the app's fault injection for
+// the interrupt path raises SIGINT from here.
+using IterationObserver = void (*)(int iteration);
+void set_iteration_observer(IterationObserver observer);
+
 }  // namespace ascentopt::optim

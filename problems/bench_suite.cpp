@@ -150,7 +150,7 @@ BenchCase mission_case(const std::string& name, const std::string& file) {
 }
 
 // Betts' Delta III (configs/delta3_betts.yaml, problems::optimize_launch3d
-// from its own cold start); issue 5: 7529.712 kg within 0.01 kg.
+// from its own cold start): Betts' 7529.712 kg within 0.01 kg, his digits.
 BenchCase delta3_case() {
   return {"Delta III", [](const BenchOptions& opt) {
             const LoadedLaunch3d loaded = load_launch3d(opt.configs_dir + "/delta3_betts.yaml");
@@ -158,7 +158,7 @@ BenchCase delta3_case() {
             row.name = "Delta III";
             row.objective_name = "m_f kg";
             row.reference_kind = "published";
-            row.reference = 7529.712;  // Betts, ex. 6.15 (benchmarks.md)
+            row.reference = 7529.712;  // Betts, ex. 6.15
             row.tolerance = 0.01;
             repeat(
                 row, opt,
@@ -234,8 +234,8 @@ BenchRow row_from_json(const nlohmann::json& j) {
 std::vector<BenchCase> bench_cases() {
   return {
       delta3_case(),
-      // Tolerances: issue 4's (Goddard 1e-4 of 1.01283 on HS 200 intervals,
-      // orbit raising 1e-5 of 1.5252777); SSTO's t_f is published as "about
+      // Tolerances: the published digits (Goddard 1e-4 of 1.01283 on HS 200
+      // intervals, orbit raising 1e-5 of 1.5252777); SSTO's t_f is published as "about
       // 143 s", so 1 s, its precision.
       benchmark_case("Goddard", "goddard.yaml", 1e-4),
       benchmark_case("orbit raising", "orbit_raising.yaml", 1e-5),

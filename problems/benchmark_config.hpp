@@ -1,6 +1,6 @@
 #pragma once
 // Benchmark optimal-control problems as YAML files (`kind: goddard`,
-// `orbit_raising`, `ssto`; ../shared/reference/benchmarks.md): the problem's
+// `orbit_raising`, `ssto`; sources in docs/bench.md): the problem's
 // constants, an `optimize:` section (transcription, intervals, mesh
 // refinement, Ipopt options), the solve with mesh refinement, and the result
 // files (summary.json with `objective` and the `solver` block, trajectory.csv).

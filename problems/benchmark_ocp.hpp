@@ -1,5 +1,5 @@
 #pragma once
-// Published optimal-control benchmarks (../shared/reference/benchmarks.md) as
+// Published optimal-control benchmarks (docs/bench.md names the sources) as
 // collocation models: the Goddard rocket (COPS 10), Bryson and Ho's
 // maximum-radius orbit transfer (both dimensionless) and Longuski's flat-Earth
 // single-stage-to-orbit minimum-time ascent (SI units).

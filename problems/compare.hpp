@@ -1,7 +1,7 @@
 #pragma once
 // Hand-tuned (the file as written), NLopt-tuned (problems/tune.hpp) and
 // Ipopt-optimal (problems/ascent_ocp.hpp, seeded with the tuned flight) on one
-// mission: one table, comparison.json and overlay plots (issue 6).
+// mission: one table, comparison.json and overlay plots.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>

@@ -126,14 +126,18 @@ std::string trajectory_csv(const core::SimulationResult& r) {
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
+  std::error_code ec;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write " + tmp);
     out << content;
     out.flush();
-    if (!out) throw std::runtime_error("failed writing " + tmp);
+    if (!out) {
+      out.close();
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("failed writing " + tmp);
+    }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);

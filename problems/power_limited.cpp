@@ -1,4 +1,5 @@
-// Power-limited mission models (seeds/001, eqs 1-6): validation, the model
+// Power-limited mission models ("Mission Analysis Models for Power-Limited
+// Systems", eqs 1-6): validation, the model
 // evaluation for each flight mode, the NLopt search, alpha_W,max, the Fig. 2
 // sweep, result files and the YAML loader. The equations themselves are the
 // templates in power_limited.hpp.

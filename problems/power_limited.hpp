@@ -1,6 +1,6 @@
 #pragma once
 // Power-limited (electric-propulsion) mission analysis models: the note
-// "Mission Analysis Models for Power-Limited Systems" (seeds/001, eqs 1-6).
+// "Mission Analysis Models for Power-Limited Systems" (eqs 1-6).
 // A spacecraft with a powerplant of specific mass alpha_W (kg per W of
 // electric power) is sized by its net mass fraction mu_L; the search
 // variables are chosen by a bounded derivative-free search (NLopt) that

@@ -1,5 +1,5 @@
 #pragma once
-// Derivative-free outer tuning (issue 6): the scalar constants of a mission
+// Derivative-free outer tuning: the scalar constants of a mission
 // file named in its `tune:` section (the launch angle, the burnout altitude,
 // guidance constants, phase end conditions, the propellant split between two
 // stages) are searched by NLopt to maximise the final mass in orbit of the

@@ -1,4 +1,4 @@
-// The optimal ascent (issue 4): exact derivatives of the ascent NLP, the
+// The optimal ascent: exact derivatives of the ascent NLP, the
 // optimum against the hand-tuned flight, and the optimal controls flown
 // through the exact thesis models.
 #include "problems/ascent_ocp.hpp"
@@ -19,7 +19,8 @@ using ascentopt::testing::source_path;
 // Every defect, path, linkage and terminal row of a mission's NLP at the
 // hand-tuned guess against central differences. Steps of 1e-7 in scaled
 // units: the launch at 1 m/s makes the flight-path rates vary on that scale;
-// scaled error 1e-6 of the largest entry (the issue's bound).
+// scaled error 1e-6 of the largest entry (a wrong term shows at 1e-3 or more;
+// the differences' own error is below 1e-8).
 void check_ascent_derivatives(const core::Mission& m, const problems::OptimizeSettings& st) {
   const std::unique_ptr<problems::AscentNlp> problem = problems::build_ascent_nlp(m, st);
   optim::Collocation<problems::AscentModel>* nlp = problem->nlp.get();
@@ -157,8 +158,8 @@ TEST(OptimalAscent, DeltaIIBeatsHandTunedAndFliesTheExactModels) {
   ASSERT_TRUE(r.solver.success) << r.solver.status;
   EXPECT_LT(r.solver.max_violation, 1e-6);
   EXPECT_GE(r.final_mass, r.hand_tuned_final_mass);
-  // Issue bounds on re-simulating the optimal controls with the exact thesis
-  // models (7-region atmosphere with its jumps, the Mach-4 body-drag switch).
+  // Bounds on re-simulating the optimal controls with the exact thesis
+  // models (1 km and 5 m/s: what a guidance designer could fly) (7-region atmosphere with its jumps, the Mach-4 body-drag switch).
   EXPECT_LT(std::abs(r.resim_altitude_error), 1000.0);
   EXPECT_LT(std::abs(r.resim_speed_error), 5.0);
   ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
@@ -185,7 +186,7 @@ TEST(OptimalAscent, RabccBeatsHandTunedWithAirBreathingLeg) {
   // km. Converged, it still depends on the round-off path to the optimum
   // (the solution is a near-flat family): 0.16-1.24 km across MUMPS
   // orderings and initial meshes (AMF, the default: 1.24 km, -3.1 m/s; AMD
-  // 0.94 km; PORD 0.37 km). Hence 2 km here; the speed meets the issue's 5 m/s.
+  // 0.94 km; PORD 0.37 km). Hence 2 km here; the speed meets the 5 m/s bound.
   EXPECT_LT(r.max_defect_error, 1e-6);
   EXPECT_LT(std::abs(r.resim_altitude_error), 2000.0);
   EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
@@ -287,7 +288,7 @@ TEST(OptimalAscent, ThrottlingMeetsAnAxialLimitFixedThrustCannot) {
   EXPECT_LT(lowest_throttle, 0.9);
   EXPECT_GE(lowest_throttle, 0.4 - 1e-9);
 
-  // The throttled controls flown with the exact models: the issue's bounds,
+  // The throttled controls flown with the exact models: the 1 km / 5 m/s bounds,
   // and the RS-27A's propellant booked right (a slip in the state or the
   // drop would show as hundreds of kilograms). The flown peak may exceed the
   // limit between points and through the exact models' differences: 1 %.
@@ -317,8 +318,8 @@ TEST(AscentNlp, TwoVariableFlowStagesAreRefusedByName) {
 }
 
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
-  // Two transcriptions of the same problem: final masses within 0.1 % (the
-  // issue's bound for comparing transcriptions).
+  // Two transcriptions of the same problem: final masses within 0.1 % (each
+  // carries its own discretisation error, about 1 kg on this mesh).
   const Optimised hs = optimise("delta2.yaml");
   const Optimised tr = optimise("delta2.yaml", optim::Transcription::trapezoidal);
   ASSERT_TRUE(hs.result.solver.success);
@@ -327,7 +328,7 @@ TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
 }
 
 TEST(OptimalAscent, MultipleShootingAgreesWithCollocation) {
-  // The issue's bound: collocation and multiple shooting within 0.1 % of the
+  // Collocation and multiple shooting within 0.1 % of the
   // final mass on delta2. Shooting flies each segment with the adaptive
   // integrator, so its re-simulation differs only by the exact models.
   const Optimised hs = optimise("delta2.yaml");
@@ -354,7 +355,7 @@ TEST(OptimalAscent, Apollo11BeatsHandTuned) {
 TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
   const Optimised cold = optimise("delta2.yaml");
   ASSERT_TRUE(cold.result.solver.success);
-  const std::string dir = ::testing::TempDir() + "/ascentopt_warm";
+  const std::string dir = ascentopt::testing::scratch_path("warm").string();
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/solution.json") << problems::solution_json(cold.result).dump();
   const problems::WarmStart warm = problems::load_warm_start(dir);
@@ -385,7 +386,7 @@ TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
 }
 
 TEST(WarmStart, AnotherMissionsOrAMalformedSolutionIsAConfigError) {
-  const std::string dir = ::testing::TempDir() + "/ascentopt_warm_bad";
+  const std::string dir = ascentopt::testing::scratch_path("warm_bad").string();
   std::filesystem::create_directories(dir);
   EXPECT_THROW(problems::load_warm_start(dir + "/missing"), problems::ConfigError);
   std::ofstream(dir + "/solution.json") << "{\"format\": \"ascentopt solution 1\", \"phases\": [{\"name\": \"a\"}]}";
@@ -405,7 +406,7 @@ TEST(WarmStart, AnotherMissionsOrAMalformedSolutionIsAConfigError) {
 }
 
 TEST(OptimizeSettings, NewKeysAreRangeCheckedWithTheirKeyPath) {
-  const std::string dir = ::testing::TempDir() + "/ascentopt_optimize_keys";
+  const std::string dir = ascentopt::testing::scratch_path("optimize_keys").string();
   std::filesystem::create_directories(dir);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"transcription: multiple_shooting\n  max_wing_rate_deg_s: 2", "optimize.max_wing_rate_deg_s"},

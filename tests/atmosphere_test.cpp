@@ -1,6 +1,6 @@
 // Tests for core/atmosphere.hpp: the thesis atmosphere models (Winter 2008,
 // section 4.2.2 eqs 47-52, Appendix A Atmospheric_Model), reference
-// constants from shared/reference/thesis_data.yaml.
+// constants from tests/data/thesis_data.yaml (Appendix A, section 4.2.2).
 #include "core/atmosphere.hpp"
 
 #include <gtest/gtest.h>
@@ -11,9 +11,7 @@
 #include <string>
 #include <vector>
 
-#ifndef ASCENTOPT_SHARED_DIR
-#define ASCENTOPT_SHARED_DIR "../shared"
-#endif
+#include "test_paths.hpp"
 
 namespace {
 
@@ -40,8 +38,7 @@ struct RefData {
 
 const RefData& ref() {
   static const RefData data = [] {
-    const YAML::Node root =
-        YAML::LoadFile(std::string(ASCENTOPT_SHARED_DIR) + "/reference/thesis_data.yaml");
+    const YAML::Node root = YAML::LoadFile(ascentopt::testing::test_data_path("thesis_data.yaml"));
     RefData d;
     for (const auto& n : root["atmosphere_7_region"]) {
       RefLayer L{};

@@ -1,4 +1,4 @@
-// Bad mission files, table-driven (issue 7): mutations of the shipped
+// Bad mission files, table-driven: mutations of the shipped
 // configs/delta2.yaml and configs/rabcc.yaml plus hand-written malformed
 // files. Each must fail with a ConfigError whose issue list holds the
 // expected key path (with a line where the file has one) and message text;
@@ -410,7 +410,7 @@ TEST(BadConfigs, UnusualButValidYamlLoads) {
 }
 
 TEST(BadConfigs, FileAndStringEntryPointsAgree) {
-  const std::string path = (std::filesystem::temp_directory_path() / "ascentopt_bad_configs_dup.yaml").string();
+  const std::string path = ascentopt::testing::scratch_path("dup.yaml").string();
   const std::string text = "name: a\nname: b\n";
   std::ofstream(path) << text;
   std::string from_file, from_string;
@@ -457,7 +457,8 @@ TEST(FuzzRegressions, ReplayWithoutCrash) {
   int replayed = 0;
   for (const char* dir : {"fuzz/regressions", "fuzz/corpus"}) {
     const std::filesystem::path root = source_path(dir);
-    if (!std::filesystem::is_directory(root)) continue;
+    ASSERT_TRUE(std::filesystem::is_directory(root)) << root;
+    const int before = replayed;
     for (const auto& entry : std::filesystem::directory_iterator(root)) {
       if (!entry.is_regular_file() || entry.path().filename().string().front() == '.') continue;
       SCOPED_TRACE(entry.path().string());
@@ -471,6 +472,7 @@ TEST(FuzzRegressions, ReplayWithoutCrash) {
       }
       ++replayed;
     }
+    EXPECT_GE(replayed - before, 1) << "no input replayed from " << root;  // a replay of nothing proves nothing
   }
   std::cout << "fuzz inputs replayed: " << replayed << "\n";
 }

@@ -20,7 +20,7 @@ using ascentopt::testing::run;
 using ascentopt::testing::source_path;
 
 TEST(BenchSuite, QuickRunPassesEveryCase) {
-  const std::string json = (std::filesystem::temp_directory_path() / "ascentopt_bench_quick.json").string();
+  const std::string json = ascentopt::testing::scratch_path("bench_quick.json").string();
   std::filesystem::remove(json);
   const auto r = run("bench --quick --configs " + source_path("configs") + " --json " + json);
   std::printf("%s", r.output.c_str());
@@ -41,7 +41,8 @@ TEST(BenchSuite, QuickRunPassesEveryCase) {
     EXPECT_GT(c["iterations"].get<int>(), 0) << c.dump();
     EXPECT_GT(c["peak_rss_kb"].get<long>(), 0) << c.dump();
     if (c["reference_kind"] == "published") {
-      // The published optima within the case's tolerance (issue 4 and 5's).
+      // The published optima within the case's tolerance (docs/bench.md: the
+      // published digits).
       EXPECT_LE(std::abs(c["objective"].get<double>() - c["reference"].get<double>()), c["tolerance"].get<double>())
           << c.dump();
     } else {

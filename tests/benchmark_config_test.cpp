@@ -1,6 +1,6 @@
 // Benchmark files (problems/benchmark_config.hpp) through the CLI:
 // `ascentopt optimize` on configs/goddard.yaml, orbit_raising.yaml and
-// ssto.yaml against the published optima (../shared/reference/benchmarks.md),
+// ssto.yaml against the published optima (COPS 10, Bryson and Ho, Longuski et al.),
 // the result files, and bad files (exit 2 naming the key path and line).
 #include "problems/benchmark_config.hpp"
 
@@ -21,8 +21,7 @@ using ascentopt::testing::run;
 using ascentopt::testing::source_path;
 
 std::string temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("ascentopt_benchmark_config_" + name);
-  std::filesystem::remove_all(d);
+  const auto d = ascentopt::testing::scratch_path(name);
   std::filesystem::create_directories(d);
   return d.string();
 }
@@ -39,7 +38,8 @@ std::string write_file(const std::string& dir, const std::string& name, const st
 }
 
 TEST(BenchmarkCli, GoddardMaximumAltitude) {
-  // Issue 4: h_f within 1e-4 of 1.01283 (Hermite-Simpson, 200 intervals).
+  // h_f within 1e-4 of the published 1.01283 (Hermite-Simpson, 200 intervals:
+  // its discretisation error, 1e-5, is well inside).
   const std::string out = temp_dir("goddard");
   const auto r = run("optimize " + source_path("configs/goddard.yaml") + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -70,7 +70,7 @@ TEST(BenchmarkCli, GoddardMaximumAltitude) {
 }
 
 TEST(BenchmarkCli, OrbitRaisingMaximumRadius) {
-  // Issue 4: r_f within 1e-5 of 1.5252777 (Bryson and Ho).
+  // r_f within 1e-5 of 1.5252777 (Bryson and Ho), about the published digits.
   const std::string out = temp_dir("orbit_raising");
   const auto r = run("optimize " + source_path("configs/orbit_raising.yaml") + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -80,7 +80,7 @@ TEST(BenchmarkCli, OrbitRaisingMaximumRadius) {
 }
 
 TEST(BenchmarkCli, SstoMinimumTime) {
-  // benchmarks.md: t_f about 143 s (1 s: the published precision); the
+  // Longuski et al.: t_f about 143 s (1 s: the published precision); the
   // config refines 50 -> 200 intervals.
   const std::string out = temp_dir("ssto");
   const auto r = run("optimize " + source_path("configs/ssto.yaml") + " --out " + out);

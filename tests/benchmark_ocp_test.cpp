@@ -1,5 +1,6 @@
-// Longuski's flat-Earth single-stage-to-orbit minimum-time ascent
-// (../shared/reference/benchmarks.md): the vacuum variant's exact solution is
+// Longuski's flat-Earth single-stage-to-orbit minimum-time ascent (Longuski,
+// Guzman and Prussing, Optimal Control with Aerospace Applications, 2014,
+// pp. 222-226): the vacuum variant's exact solution is
 // the linear-tangent law tan(theta) = a + b t; with the reference statement's
 // per-component drag the optimum is t_f about 143 s.
 #include "problems/benchmark_ocp.hpp"
@@ -60,8 +61,8 @@ SstoSolution solve_ssto(const problems::SstoParameters& p, int intervals) {
 
 // The NLP's exact Jacobian and Hessian of the Lagrangian (Jets) against
 // central differences at a perturbed guess, in the scaled variables (the
-// states span 1e-1 to 1e5): relative 1e-6 of the largest entry (issue 4's
-// bound; the truncation error of the 1e-6 relative step is ~1e-10).
+// states span 1e-1 to 1e5): relative 1e-6 of the largest entry (the
+// truncation error of the 1e-6 relative step is ~1e-10).
 TEST(Ssto, DerivativesMatchCentralDifferences) {
   for (bool vacuum : {false, true}) {
     problems::SstoParameters p;
@@ -193,7 +194,7 @@ TEST(Ssto, DragVariantTakesAbout143Seconds) {
   const LinearTangentFit f = fit_linear_tangent(s);
   std::printf("SSTO with drag: t_f = %.4f s, %d iterations, linear-tangent residual %.3f rad\n", s.t.back(),
               s.result.iterations, f.worst);
-  // benchmarks.md gives "about 143 s" (peer tests hold 5 %, 7 s); measured
+  // Longuski et al. give "about 143 s" (peer tests hold 5 %, 7 s); measured
   // 143.56 s here (143.58 s at 200 intervals). 1 s is the precision of the
   // published figure.
   EXPECT_NEAR(s.t.back(), 143.0, 1.0);

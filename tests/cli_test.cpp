@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
+#include <algorithm>
 #include <sys/wait.h>
 
 #include "test_paths.hpp"
@@ -20,8 +22,7 @@ using ascentopt::testing::CommandResult;
 using ascentopt::testing::run;
 
 std::string temp_dir(const std::string& tag) {
-  const auto dir = std::filesystem::temp_directory_path() / ("ascentopt_cli_" + tag);
-  std::filesystem::remove_all(dir);
+  const auto dir = ascentopt::testing::scratch_path(tag);
   return dir.string();
 }
 
@@ -81,29 +82,45 @@ TEST(Cli, LimitsPrintsTheSstoMinimumAndWritesTheBreakdown) {
 }
 
 TEST(Cli, InterruptedOptimizeKeepsTheBestPointAndWholeFiles) {
-  // Issue 7: Ctrl-C during optimize stops at the next iteration and writes the
-  // best point; the files are whole (written to a temporary and renamed).
+  // Ctrl-C during optimize stops the solve at its next iteration, writes the
+  // best point and exits 1; the files are whole (written to a temporary and
+  // renamed). The interrupt is the real SIGINT and handler, sent by the
+  // process itself at Ipopt iteration 5 (ASCENTOPT_INTERRUPT_AT_ITERATION),
+  // so the test does not depend on the machine's speed.
   const std::string dir = temp_dir("sigint");
   std::filesystem::create_directories(dir);
-  std::ifstream in(source_path("configs/delta2.yaml"));
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  text.replace(text.find("intervals_per_phase: 20"), 23, "intervals_per_phase: 400");
-  std::ofstream(dir + "/big.yaml") << text;
-  const std::string cmd = "timeout --preserve-status -s INT 3 " + binary_path() + " optimize " + dir + "/big.yaml --out " +
-                          dir + "/out > " + dir + "/log.txt 2>&1";
+  const std::string cmd = "ASCENTOPT_INTERRUPT_AT_ITERATION=5 " + binary_path() + " optimize " +
+                          source_path("configs/delta2.yaml") + " --out " + dir + "/out > " + dir + "/log.txt 2>&1";
   const int status = std::system(cmd.c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream log(dir + "/log.txt");
   const std::string output((std::istreambuf_iterator<char>(log)), {});
-  ASSERT_TRUE(code == 0 || code == 1) << output;
+  ASSERT_EQ(code, 1) << output;
+  EXPECT_NE(output.find("user requested stop"), std::string::npos) << output;
   std::ifstream s(dir + "/out/summary.json");
   const nlohmann::json j = nlohmann::json::parse(s);  // throws on a truncated file
-  if (code == 1) {
-    EXPECT_EQ(j["solver"]["status"].get<std::string>(), "user requested stop") << output;
+  EXPECT_EQ(j["solver"]["status"].get<std::string>(), "user requested stop");
+  EXPECT_EQ(j["solver"]["iterations"].get<int>(), 5);
+  std::ifstream solution_file(dir + "/out/solution.json");
+  const nlohmann::json solution = nlohmann::json::parse(solution_file);
+  EXPECT_FALSE(solution["phases"].empty());
+  // trajectory.csv whole: a header, rows of the header's width, a final newline.
+  std::ifstream csv_file(dir + "/out/trajectory.csv");
+  const std::string csv((std::istreambuf_iterator<char>(csv_file)), {});
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  std::istringstream lines(csv);
+  std::string header, line;
+  std::getline(lines, header);
+  const auto columns = std::count(header.begin(), header.end(), ',');
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << "row " << rows;
+    ++rows;
   }
-  EXPECT_TRUE(std::filesystem::exists(dir + "/out/trajectory.csv"));
-  EXPECT_FALSE(std::filesystem::exists(dir + "/out/summary.json.tmp"));
-  std::filesystem::remove_all(dir);
+  EXPECT_GT(rows, 10);
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/out"))
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
 }
 
 TEST(Cli, MissionFailureExitsOneWithAdvice) {

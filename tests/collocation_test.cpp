@@ -1,6 +1,6 @@
 // The collocation NLP: exact derivatives against finite differences, and the
-// published optima of the Goddard rocket and the orbit-raising problem
-// (../shared/reference/benchmarks.md).
+// published optima of the Goddard rocket (COPS 10) and the orbit-raising
+// problem (Bryson and Ho).
 #include "optim/collocation.hpp"
 
 #include <gtest/gtest.h>
@@ -16,8 +16,8 @@ namespace {
 using namespace ascentopt;
 
 // Central differences of the constraints and of the Lagrangian gradient at a
-// perturbed guess; relative error 1e-6 of the largest entry (the issue's
-// bound; truncation of a 1e-6 step is ~1e-10 on these smooth models).
+// perturbed guess; relative error 1e-6 of the largest entry (a wrong term
+// shows far above it; truncation of a 1e-6 step is ~1e-10 on these smooth models).
 template <class Nlp>
 void check_derivatives(Nlp& nlp, unsigned seed) {
   const int n = nlp.num_variables(), m = nlp.num_constraints();
@@ -159,8 +159,8 @@ TEST(Benchmarks, OrbitRaisingOnAGradedMesh) {
 }
 
 TEST(Benchmarks, GoddardMaximumAltitude) {
-  // benchmarks.md: optimum about 1.01283 (finer meshes 1.012836); the issue
-  // asks for 1e-4 with Hermite-Simpson on 200 intervals.
+  // COPS 10: optimum about 1.01283 (finer meshes 1.012836); 1e-4, the
+  // published digits, with Hermite-Simpson on 200 intervals.
   problems::GoddardModel model;
   optim::Collocation<problems::GoddardModel> nlp(model, problems::goddard_spec(200, optim::Transcription::hermite_simpson));
   nlp.set_guess({0.2}, problems::goddard_guess);
@@ -174,7 +174,7 @@ TEST(Benchmarks, GoddardMaximumAltitude) {
 }
 
 TEST(Benchmarks, OrbitRaisingMaximumRadius) {
-  // benchmarks.md: r(t_f) = 1.5252777 (Bryson and Ho); the issue asks 1e-5.
+  // Bryson and Ho: r(t_f) = 1.5252777; within 1e-5.
   problems::OrbitRaisingModel model;
   optim::Collocation<problems::OrbitRaisingModel> nlp(model, problems::orbit_raising_spec(100, optim::Transcription::hermite_simpson));
   nlp.set_guess({3.32}, problems::orbit_raising_guess);

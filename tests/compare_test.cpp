@@ -35,7 +35,7 @@ std::string reduced_config(const std::string& config, int evaluations, const std
   text.replace(at, eol - at, "max_evaluations: " + std::to_string(evaluations));
   const std::size_t mesh = text.find("  mesh_iterations: 3");
   if (mesh != std::string::npos) text.replace(mesh, 20, "  mesh_iterations: 1");
-  const auto path = std::filesystem::temp_directory_path() / ("ascentopt_compare_" + tag + ".yaml");
+  const auto path = ascentopt::testing::scratch_path(tag + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -47,7 +47,7 @@ constexpr double kNlpMassTolerance = 2.0;
 
 TEST(Compare, DeltaIIEndToEndThroughTheCli) {
   const std::string cfg = reduced_config("configs/delta2.yaml", 60, "delta2");
-  const auto out = std::filesystem::temp_directory_path() / "ascentopt_compare_delta2_out";
+  const auto out = ascentopt::testing::scratch_path("delta2_out");
   std::filesystem::remove_all(out);
   const auto r = run("compare " + cfg + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -68,7 +68,7 @@ TEST(Compare, DeltaIIEndToEndThroughTheCli) {
   EXPECT_GE(tuned, hand);
   EXPECT_GE(optimal, tuned - kNlpMassTolerance);
   // The hand-tuned column is the file as written: simulate gives the same final mass.
-  const auto sim_out = std::filesystem::temp_directory_path() / "ascentopt_compare_delta2_sim";
+  const auto sim_out = ascentopt::testing::scratch_path("delta2_sim");
   ASSERT_EQ(run("simulate " + source_path("configs/delta2.yaml") + " --out " + sim_out.string()).code, 0);
   const nlohmann::json s = nlohmann::json::parse(read((sim_out / "summary.json").string()));
   EXPECT_DOUBLE_EQ(s["final_mass_kg"].get<double>(), hand);

@@ -16,7 +16,7 @@ using namespace ascentopt;
 using core::kDegToRad;
 using V3 = core::Vec3T<double>;
 
-// Betts' Earth (shared/reference/benchmarks.md).
+// Betts' Earth (Practical Methods for Optimal Control, 2nd ed., ex. 6.15).
 core::PointMass3d betts() {
   core::PointMass3d b;
   b.earth.mu = 3.986012e14;
@@ -31,7 +31,7 @@ core::PointMass3d betts() {
 double norm(const V3& a) { return std::sqrt(core::dot3(a, a)); }
 
 TEST(Dynamics3d, LaunchSiteMovesWithTheEarth) {
-  // benchmarks.md: v0 = omega x r0, about 408.7 m/s at 28.5 deg; exactly
+  // Betts: v0 = omega x r0, about 408.7 m/s at 28.5 deg; exactly
   // omega R cos(latitude) = 408.76 m/s, horizontal and due east.
   const core::PointMass3d b = betts();
   const core::CartesianState s = b.earth.site(28.5 * kDegToRad, 0.0);

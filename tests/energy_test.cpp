@@ -15,9 +15,9 @@
 
 namespace {
 using namespace ascentopt::core;
-using ascentopt::testing::shared_path;
+using ascentopt::testing::test_data_path;
 
-YAML::Node thesis() { return YAML::LoadFile(shared_path("reference/thesis_data.yaml")); }
+YAML::Node thesis() { return YAML::LoadFile(test_data_path("thesis_data.yaml")); }
 
 TEST(SstoLimit, MinimumPropellantFractionsOfSection34) {
   // Eqs 28-30 with lambda_P,LOSS = 0: thesis_data.yaml ssto_limit gives four

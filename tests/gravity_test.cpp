@@ -1,6 +1,6 @@
 // Tests for core/gravity.hpp: thesis eq 46, g = g0 (Re/(Re+h))^2, and the
 // constant model (Appendix A Gravity_Model, gmodel = 0 / 1). Constants from
-// shared/reference/thesis_data.yaml (constants_thesis).
+// tests/data/thesis_data.yaml (constants_thesis, the thesis's Appendix A).
 #include "core/gravity.hpp"
 
 #include <gtest/gtest.h>
@@ -10,9 +10,7 @@
 #include <limits>
 #include <string>
 
-#ifndef ASCENTOPT_SHARED_DIR
-#define ASCENTOPT_SHARED_DIR "../shared"
-#endif
+#include "test_paths.hpp"
 
 namespace {
 
@@ -25,8 +23,7 @@ struct Constants {
 
 const Constants& constants() {
   static const Constants c = [] {
-    const YAML::Node root =
-        YAML::LoadFile(std::string(ASCENTOPT_SHARED_DIR) + "/reference/thesis_data.yaml");
+    const YAML::Node root = YAML::LoadFile(ascentopt::testing::test_data_path("thesis_data.yaml"));
     const YAML::Node n = root["constants_thesis"];
     return Constants{n["g0"].as<double>(), n["R_earth"].as<double>()};
   }();

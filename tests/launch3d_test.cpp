@@ -1,5 +1,5 @@
 // Betts' Delta III (Practical Methods for Optimal Control, 2nd ed., ex.
-// 6.15; shared/reference/benchmarks.md) through the 3-D launch NLP: the
+// 6.15) through the 3-D launch NLP: the
 // published optimum from the tool's own cold start, exact derivatives
 // against central differences, the energy ledger, and the config loader.
 #include "problems/launch3d_ocp.hpp"
@@ -28,9 +28,9 @@ std::string read_text(const std::string& path) {
 }
 
 TEST(Launch3d, DeltaIIIReachesBettsOptimum) {
-  // benchmarks.md: m(t_f) = 7529.712 kg (an Ipopt-based tool holds
-  // 7529.712287 to 1e-8), t_f about 924.14 s. The bound: 0.01 kg
-  // after mesh refinement with the default options, cold start.
+  // Betts: m(t_f) = 7529.712 kg (an Ipopt-based tool holds 7529.712287 to
+  // 1e-8), t_f about 924.14 s. Bound 0.01 kg, the published digits, after
+  // mesh refinement with the default options, cold start.
   const problems::LoadedLaunch3d cfg = problems::load_launch3d(source_path("configs/delta3_betts.yaml"));
   const problems::Launch3dResult r = problems::optimize_launch3d(cfg.problem, cfg.settings);
   ASSERT_TRUE(r.success) << r.solver.status;
@@ -189,7 +189,7 @@ TEST(Launch3d, SevenRegionAtmosphere) {
 }
 
 TEST(Launch3d, CommandWritesSummaryAndTrajectory) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "ascentopt_launch3d_cli").string();
+  const std::string dir = ascentopt::testing::scratch_path("launch3d_cli").string();
   std::filesystem::remove_all(dir);
   const auto r = run("optimize " + source_path("configs/delta3_betts.yaml") + " --out " + dir);
   ASSERT_EQ(r.code, 0) << r.output;
@@ -209,7 +209,7 @@ TEST(Launch3d, CommandWritesSummaryAndTrajectory) {
 
 TEST(Launch3d, BadConfigExitsTwoWithTheKeyPath) {
   std::string text = read_text(source_path("configs/delta3_betts.yaml"));
-  const std::string bad_path = (std::filesystem::temp_directory_path() / "ascentopt_launch3d_bad.yaml").string();
+  const std::string bad_path = ascentopt::testing::scratch_path("launch3d_bad.yaml").string();
   auto with = [&](const std::string& from, const std::string& to) {
     std::string t = text;
     const std::size_t at = t.find(from);

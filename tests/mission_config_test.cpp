@@ -25,9 +25,7 @@ std::string read_text(const std::string& path) {
 }
 
 std::string write_temp(const std::string& text, const std::string& tag) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("ascentopt_cfg_" + tag + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".yaml"))
-                               .string();
+  const std::string path = ascentopt::testing::scratch_path("cfg_" + tag + ".yaml").string();
   std::ofstream(path) << text;
   return path;
 }

@@ -1,8 +1,9 @@
-// summary.json and trajectory.csv: the fields the issue names, consistent
-// with the simulation result, written whole.
+// summary.json and trajectory.csv: the fields docs/config.md documents,
+// consistent with the simulation result, written whole.
 #include "problems/outputs.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -47,18 +48,52 @@ TEST(Trajectory, CsvHasTheColumnsAndOneRowPerSample) {
   EXPECT_EQ(rows, r.trajectory.size());
 }
 
-TEST(AtomicWrite, LeavesNoTemporaryAndReplacesWhole) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "ascentopt_atomic").string();
+TEST(AtomicWrite, ReplacesTheFileByRename) {
+  const std::string dir = ascentopt::testing::scratch_path("atomic").string();
   std::filesystem::create_directories(dir);
   const std::string path = dir + "/summary.json";
   problems::write_file_atomically(path, "first");
+  struct stat before {};
+  ASSERT_EQ(::stat(path.c_str(), &before), 0);
+  // A reader that opened the old file keeps reading the old file: the new
+  // content arrives as a new inode renamed over the name, never by
+  // truncating and rewriting the file a reader (or a crash) could see half of.
+  std::ifstream reader(path);
   problems::write_file_atomically(path, "second");
+  struct stat after {};
+  ASSERT_EQ(::stat(path.c_str(), &after), 0);
+  EXPECT_NE(before.st_ino, after.st_ino);
+  const std::string old_text((std::istreambuf_iterator<char>(reader)), {});
+  EXPECT_EQ(old_text, "first");
   std::ifstream in(path);
-  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_EQ(text, "second");
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST(AtomicWrite, AFailedWriteLeavesTheOldFileWhole) {
+  const std::string dir = ascentopt::testing::scratch_path("atomic_fail").string();
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/summary.json";
+  problems::write_file_atomically(path, "old and whole");
+  // Injected failure: the temporary's name is taken by a folder, so the write
+  // cannot start; the old file must be untouched.
+  std::filesystem::create_directories(path + ".tmp");
+  EXPECT_THROW(problems::write_file_atomically(path, "new"), std::runtime_error);
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(text, "old and whole");
+  // A write that fails half-way (a full disk) leaves the old file too.
+  if (std::filesystem::exists("/dev/full")) {
+    const std::string full = dir + "/full.json";
+    problems::write_file_atomically(full, "old");
+    std::filesystem::create_symlink("/dev/full", full + ".tmp");
+    EXPECT_THROW(problems::write_file_atomically(full, std::string(1 << 20, 'x')), std::runtime_error);
+    std::ifstream f(full);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(f)), {}), "old");
+    EXPECT_FALSE(std::filesystem::is_symlink(full + ".tmp"));  // the failed temporary is removed
+  }
   EXPECT_THROW(problems::write_file_atomically("/nonexistent-dir/x/summary.json", "x"), std::runtime_error);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

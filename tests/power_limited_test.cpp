@@ -1,4 +1,5 @@
-// Power-limited mission models (seeds/001, eqs 1-6): the equations against
+// Power-limited mission models (the note "Mission Analysis Models for
+// Power-Limited Systems", eqs 1-6): the equations against
 // their closed forms and derivations, the NLopt optimum against the closed
 // forms, the reductions between modes, the YAML loader's errors, and the
 // `powerlimited` command end to end.
@@ -400,19 +401,8 @@ TEST(PowerLimitedValidate, RejectsOutOfRangeParameters) {
 // ---------------------------------------------------------------------------
 // YAML
 
-// Per process: other checkouts may run these tests at the same time.
-std::filesystem::path temp_config_dir() {
-  return std::filesystem::temp_directory_path() / ("ascentopt_power_limited_test_" + std::to_string(getpid()));
-}
-
-struct RemoveTempConfigs : ::testing::Environment {
-  void TearDown() override { std::filesystem::remove_all(temp_config_dir()); }
-};
-[[maybe_unused]] ::testing::Environment* const kRemoveTempConfigs =
-    ::testing::AddGlobalTestEnvironment(new RemoveTempConfigs);
-
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = temp_config_dir();
+  const auto dir = ascentopt::testing::process_scratch_dir() / "configs";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
@@ -612,9 +602,7 @@ using ascentopt::testing::CommandResult;
 using ascentopt::testing::run;
 
 std::string temp_dir(const std::string& tag) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("ascentopt_powerlimited_" + tag + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
+  const auto dir = ascentopt::testing::scratch_path("powerlimited_" + tag);
   return dir.string();
 }
 

@@ -1,6 +1,6 @@
 // Direct multiple shooting (optim/shooting.hpp): the sensitivities against
 // central differences, the adaptive sensitivities against a fine fixed-step
-// flight, and the published orbit-raising optimum (benchmarks.md).
+// flight, and the published orbit-raising optimum (Bryson and Ho).
 #include "optim/shooting.hpp"
 
 #include <gtest/gtest.h>
@@ -44,7 +44,7 @@ TEST(MultipleShooting, FixedStepSensitivitiesAreTheExactDerivativeOfTheFlow) {
   // With a fixed step sequence the variational equations integrated on the
   // same RK4 steps are the exact derivative of the discrete flow map, so
   // central differences (step 1e-6, truncation ~1e-12, round-off ~1e-10)
-  // must agree to the 1e-6 relative.
+  // must agree to 1e-6 relative, far above both.
   problems::OrbitRaisingModel model;
   Shooting nlp(model, problems::orbit_raising_spec(5, optim::Transcription::multiple_shooting), fixed_steps(20));
   nlp.set_guess({3.32}, problems::orbit_raising_guess);
@@ -103,7 +103,7 @@ TEST(MultipleShooting, AdaptiveSensitivitiesMatchAFineFixedStepFlight) {
 }
 
 TEST(MultipleShooting, OrbitRaisingMaximumRadius) {
-  // benchmarks.md: r(t_f) = 1.5252777. Shooting integrates the dynamics to
+  // Bryson and Ho: r(t_f) = 1.5252777. Shooting integrates the dynamics to
   // 1e-10; what remains is the piecewise-linear control on 40 segments, an
   // O(h^2) loss of the objective: 1e-4 absolute. The guess sweeps the thrust
   // angle linearly; from the collocation tests' two-valued guess the

@@ -13,7 +13,7 @@
 
 namespace {
 using namespace ascentopt;
-using ascentopt::testing::shared_path;
+using ascentopt::testing::test_data_path;
 using ascentopt::testing::source_path;
 
 core::Mission load(const std::string& name) { return problems::load_mission(source_path("configs/" + name)).mission; }
@@ -47,7 +47,7 @@ TEST(DeltaII, MassFractionsAsReported) {
   // Thesis 5.2.3 / Fig 5.16: structural fraction 8.2 %, propellant "nearly 91 %"
   // (thesis_data.yaml delta_ii_reported). Tolerance: the thesis rounds to
   // three and two digits.
-  const YAML::Node ref = YAML::LoadFile(shared_path("reference/thesis_data.yaml"))["delta_ii_reported"];
+  const YAML::Node ref = YAML::LoadFile(test_data_path("thesis_data.yaml"))["delta_ii_reported"];
   const core::Vehicle& v = load("delta2.yaml").vehicle;
   EXPECT_NEAR(v.structural_mass() / v.liftoff_mass(), ref["structural_fraction"].as<double>(), 5e-4);
   EXPECT_NEAR(v.propellant_mass() / v.liftoff_mass(), ref["propellant_fraction"].as<double>(), 5e-3);
@@ -72,7 +72,7 @@ TEST(DeltaII, PhaseEndsAtTheClosedFormBurnTimes) {
 TEST(Rabcc, ReachesOrbitWithTheThesisStructuralFraction) {
   // Thesis 5.2.3 / Fig 5.17: 40 % of the RABCC's mass is structural, nearly
   // 60 % propellant (two digits reported).
-  const YAML::Node ref = YAML::LoadFile(shared_path("reference/thesis_data.yaml"))["rabcc_reported"];
+  const YAML::Node ref = YAML::LoadFile(test_data_path("thesis_data.yaml"))["rabcc_reported"];
   const core::Mission m = load("rabcc.yaml");
   const core::SimulationResult r = core::simulate(m);
   ASSERT_TRUE(r.reached_orbit) << r.failure_message;
@@ -93,7 +93,7 @@ TEST(Apollo11, FollowsTheFlightEventsOfTable52) {
   const core::Mission m = load("apollo11.yaml");
   const core::SimulationResult r = core::simulate(m);
   ASSERT_TRUE(r.reached_orbit) << r.failure_message;
-  const YAML::Node events = YAML::LoadFile(shared_path("reference/thesis_data.yaml"))["apollo11_events"];
+  const YAML::Node events = YAML::LoadFile(test_data_path("thesis_data.yaml"))["apollo11_events"];
   ASSERT_EQ(events.size(), 14u);
   double worst_h = 0.0, worst_range = 0.0;
   for (const auto& e : events) {
@@ -133,7 +133,7 @@ ModeComparison compare_modes(const std::string& config) {
 }
 
 TEST(Integration, AdaptiveAndFixedStepAgree) {
-  // Issue requirement: final masses within 0.1 %. Both integrate the same
+  // Final masses within 0.1 %. Both integrate the same
   // equations; the bound is far above either method's truncation error, so a
   // failure means an event or mode switch is handled differently.
   for (const std::string cfg : {"delta2.yaml", "rabcc.yaml", "apollo11.yaml"}) {
@@ -353,7 +353,7 @@ TEST(Schedule, ThrottleScalesOnlyTheThrottleableRocketsFlow) {
 }
 
 TEST(Failures, ModelDomainErrorEndsTheRunKeepingThePartialTrajectory) {
-  // Issue 7: a model evaluated outside its domain raises a typed error with
+  // A model evaluated outside its domain raises a typed error with
   // the time; the run ends as a failure (exit 1 in the CLI) and keeps what
   // it flew. Here an air-breather body factor outside eq 65's [0, 1], set
   // past the loader, trips the aerodynamics when the air-breather lights.

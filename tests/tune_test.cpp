@@ -40,7 +40,7 @@ std::string with_tune(const std::string& config, const std::string& tune_section
 }
 
 std::string write_temp(const std::string& tag, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("ascentopt_tune_" + tag + ".yaml");
+  const auto path = ascentopt::testing::scratch_path(tag + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -291,7 +291,7 @@ TEST(Tune, CliWritesTunedYamlSummaryAndHistory) {
     - {key: target.burnout_altitude_m, lo: 150000, hi: 189000}
 )");
   const std::string cfg = write_temp("cli", text);
-  const auto out = std::filesystem::temp_directory_path() / "ascentopt_tune_cli_out";
+  const auto out = ascentopt::testing::scratch_path("tune_cli_out");
   std::filesystem::remove_all(out);
   const auto r = run("tune " + cfg + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;

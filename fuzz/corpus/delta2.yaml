@@ -1,7 +1,7 @@
 # Delta II, GPS-class mission: 2032.1 kg payload to a 189 km circular orbit.
 # Vehicle data: thesis Table 5.6 (per booster for the GEMs); guidance and
-# model choices: the thesis's Appendix D input deck (thesis_data.yaml,
-# delta_ii_input_deck). Six GEMs burn with the RS-27A from the ground, are
+# model choices: the thesis's Appendix D input deck (the Delta II deck).
+# Six GEMs burn with the RS-27A from the ground, are
 # dropped, then the three air-lit GEMs; the RS-27A burns on alone, then the
 # AJ10-118K second stage; the Star-48B gives the circularisation impulse
 # (eqs 77-79) at the orbital altitude.

@@ -1,5 +1,5 @@
-# Power-limited mission, note eq 1 (seeds/001, "Mission Analysis Models for
-# Power-Limited Systems"): a single-stage electric spacecraft that spirals
+# Power-limited mission, eq 1 of the note "Mission Analysis Models for
+# Power-Limited Systems": a single-stage electric spacecraft that spirals
 # out of Earth orbit, flies the heliocentric transfer and spirals down at
 # the target, all at constant power:
 , 11.514, 7.676, 5.757, 3.838, 2.8785]
