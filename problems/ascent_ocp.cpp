@@ -482,8 +482,7 @@ std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSett
       out.max_defect_error = std::max(out.max_defect_error, worst);
       out.intervals.push_back(b.spec.phases[p].intervals);
       if (worst > settings.mesh_tolerance && b.spec.phases[p].intervals < kMaxIntervals) {
-        constexpr bool collocation = std::is_same_v<NlpT, Nlp>;  // shooting segments stay equal
-        if (collocation && settings.mesh_refinement == OptimizeSettings::MeshRefinement::bisect_intervals)
+        if (settings.mesh_refinement == OptimizeSettings::MeshRefinement::bisect_intervals)
           bisect_intervals(b.spec.phases[p], err, settings.mesh_tolerance);
         else
           b.spec.phases[p].intervals = std::min(kMaxIntervals, 2 * b.spec.phases[p].intervals);
@@ -524,8 +523,6 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
                            std::pair{"max_wing_rate_deg_s", &st.max_wing_rate}}) {
     if (!o->has(key)) continue;
     *rate = o->number(key, Range::positive("deg/s"), 0.0) * core::kDegToRad;
-    if (st.transcription == optim::Transcription::multiple_shooting)
-      o->error(key, "control rate bounds need a collocation transcription (hermite_simpson or trapezoidal)");
   }
   st.max_coast = o->number("max_coast_s", Range::non_negative("s"), st.max_coast);
   st.vertical_rise = o->number("vertical_rise_s", Range::non_negative("s"), st.vertical_rise);

@@ -409,7 +409,6 @@ TEST(OptimizeSettings, NewKeysAreRangeCheckedWithTheirKeyPath) {
   const std::string dir = ascentopt::testing::scratch_path("optimize_keys").string();
   std::filesystem::create_directories(dir);
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"transcription: multiple_shooting\n  max_wing_rate_deg_s: 2", "optimize.max_wing_rate_deg_s"},
       {"max_thrust_angle_rate_deg_s: -1", "optimize.max_thrust_angle_rate_deg_s"},
       {"max_q_alpha_pa_deg: 0", "optimize.max_q_alpha_pa_deg"},
       {"max_inlet_temperature_ratio: 1.5", "optimize.max_inlet_temperature_ratio"},

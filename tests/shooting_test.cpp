@@ -40,15 +40,9 @@ Eigen::MatrixXd dense_jacobian(Shooting& nlp, const Eigen::VectorXd& x) {
   return J;
 }
 
-TEST(MultipleShooting, FixedStepSensitivitiesAreTheExactDerivativeOfTheFlow) {
-  // With a fixed step sequence the variational equations integrated on the
-  // same RK4 steps are the exact derivative of the discrete flow map, so
-  // central differences (step 1e-6, truncation ~1e-12, round-off ~1e-10)
-  // must agree to 1e-6 relative, far above both.
-  problems::OrbitRaisingModel model;
-  Shooting nlp(model, problems::orbit_raising_spec(5, optim::Transcription::multiple_shooting), fixed_steps(20));
-  nlp.set_guess({3.32}, problems::orbit_raising_guess);
-  const Eigen::VectorXd x = perturbed_guess(nlp, 3);
+// The Jacobian and the objective gradient at x against central differences,
+// and the declared sparsity covering every entry the differences see.
+void check_first_derivatives(Shooting& nlp, const Eigen::VectorXd& x) {
   const Eigen::MatrixXd J = dense_jacobian(nlp, x);
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   Eigen::MatrixXd Jfd(m, n);
@@ -64,7 +58,6 @@ TEST(MultipleShooting, FixedStepSensitivitiesAreTheExactDerivativeOfTheFlow) {
   }
   const double scale = std::max(1.0, Jfd.cwiseAbs().maxCoeff());
   EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff() / scale, 1e-6);
-  // The declared sparsity covers every entry the differences see.
   Eigen::MatrixXi declared = Eigen::MatrixXi::Zero(m, n);
   const auto& jp = nlp.jacobian_pattern();
   for (std::size_t e = 0; e < jp.size(); ++e) declared(jp.rows[e], jp.cols[e]) = 1;
@@ -73,7 +66,6 @@ TEST(MultipleShooting, FixedStepSensitivitiesAreTheExactDerivativeOfTheFlow) {
       if (std::abs(Jfd(r, c)) > 1e-9 * scale) {
         EXPECT_EQ(declared(r, c), 1) << "row " << r << " col " << c;
       }
-  // The objective gradient too.
   Eigen::VectorXd grad(n);
   nlp.objective_gradient(x.data(), grad.data());
   for (int i = 0; i < n; ++i) {
@@ -83,7 +75,35 @@ TEST(MultipleShooting, FixedStepSensitivitiesAreTheExactDerivativeOfTheFlow) {
     xm[i] -= step;
     EXPECT_NEAR(grad[i], (nlp.objective(xp.data()) - nlp.objective(xm.data())) / (2 * step), 1e-8);
   }
+}
+
+TEST(MultipleShooting, FixedStepSensitivitiesAreTheExactDerivativeOfTheFlow) {
+  // With a fixed step sequence the variational equations integrated on the
+  // same RK4 steps are the exact derivative of the discrete flow map, so
+  // central differences (step 1e-6, truncation ~1e-12, round-off ~1e-10)
+  // must agree to 1e-6 relative, far above both.
+  problems::OrbitRaisingModel model;
+  Shooting nlp(model, problems::orbit_raising_spec(5, optim::Transcription::multiple_shooting), fixed_steps(20));
+  nlp.set_guess({3.32}, problems::orbit_raising_guess);
+  check_first_derivatives(nlp, perturbed_guess(nlp, 3));
   EXPECT_FALSE(nlp.has_exact_hessian());
+}
+
+TEST(MultipleShooting, UnequalSegmentsRateBoundsAndSmoothingHaveExactDerivatives) {
+  // The shared layout gives shooting what collocation has: segments on a
+  // graded mesh (each flown over its own width of the phase), control-rate
+  // rows and the smoothing penalty; the same central-difference check.
+  problems::OrbitRaisingModel model;
+  optim::OcpSpec spec = problems::orbit_raising_spec(5, optim::Transcription::multiple_shooting);
+  spec.phases[0].mesh = {0.0, 0.05, 0.15, 0.4, 0.7, 1.0};
+  spec.phases[0].u_rate_max = Eigen::VectorXd::Constant(1, 2.0);
+  spec.phases[0].control_smoothing = Eigen::VectorXd::Constant(1, 0.1);
+  Shooting nlp(model, spec, fixed_steps(20));
+  constexpr int NZ = problems::OrbitRaisingModel::NX + problems::OrbitRaisingModel::NQ;
+  EXPECT_EQ(nlp.num_constraints(), 5 * NZ + problems::OrbitRaisingModel::NT + 2 * 5);  // defects, terminal, rate rows
+  EXPECT_DOUBLE_EQ(nlp.tau(0, 2), 0.15);
+  nlp.set_guess({3.32}, problems::orbit_raising_guess);
+  check_first_derivatives(nlp, perturbed_guess(nlp, 5));
 }
 
 TEST(MultipleShooting, AdaptiveSensitivitiesMatchAFineFixedStepFlight) {
@@ -122,6 +142,36 @@ TEST(MultipleShooting, OrbitRaisingMaximumRadius) {
   EXPECT_NEAR(rf, 1.5252777, 1e-4);
   EXPECT_LE(rf, 1.5252777 + 1e-6);  // a control parameterisation can only lose
   EXPECT_LT(r.max_violation, 1e-6);
+}
+
+TEST(MultipleShooting, ControlRateBoundHoldsAtEveryNodeAndCannotGain) {
+  // The free 40-segment optimum's steepest thrust-angle rate, halved, as a
+  // bound: every pair of nodes meets it (to the constraint tolerance) and
+  // the radius cannot grow.
+  problems::OrbitRaisingModel model;
+  auto solve = [&](double rate_max) {
+    optim::OcpSpec spec = problems::orbit_raising_spec(40, optim::Transcription::multiple_shooting);
+    if (rate_max > 0.0) spec.phases[0].u_rate_max = Eigen::VectorXd::Constant(1, rate_max);
+    Shooting nlp(model, spec);
+    nlp.set_guess({3.32}, [](int p, double tau, double* z, double* u) {
+      problems::orbit_raising_guess(p, tau, z, u);
+      u[0] = 0.3 + 4.0 * tau;
+    });
+    const optim::SolveResult r = optim::solve_with_ipopt(nlp, optim::IpoptOptions{});
+    EXPECT_TRUE(r.success) << r.status;
+    const optim::PhaseTrajectory tr = nlp.trajectory(r.x).front();
+    double peak = 0.0;
+    for (std::size_t j = 0; j + 1 < tr.u.size(); ++j)
+      peak = std::max(peak, std::abs(tr.u[j + 1][0] - tr.u[j][0]) / ((tr.tau[j + 1] - tr.tau[j]) * tr.duration));
+    return std::pair{-r.objective, peak};
+  };
+  const auto [free_rf, free_peak] = solve(0.0);
+  ASSERT_GT(free_peak, 0.0);
+  const auto [bounded_rf, bounded_peak] = solve(0.5 * free_peak);
+  std::printf("orbit raising, shooting: free r_f %.7f (peak rate %.4f), rate-bounded r_f %.7f (peak %.4f)\n", free_rf,
+              free_peak, bounded_rf, bounded_peak);
+  EXPECT_LE(bounded_peak, 0.5 * free_peak * (1.0 + 1e-6));
+  EXPECT_LE(bounded_rf, free_rf + 1e-8);
 }
 
 TEST(MultipleShooting, CollocationSpecIsRefused) {

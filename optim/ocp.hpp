@@ -1,0 +1,466 @@
+#pragma once
+// The multi-phase optimal-control problem shared by every transcription: the
+// model contract (a C++20 concept), the problem specification (OcpSpec), and
+// OcpTranscription, the base of optim::Collocation and optim::MultipleShooting
+// that owns what they share: the variable layout (per phase a duration, then
+// the states and controls of every point), the bounds and the scaling, the
+// path, linkage, terminal and control-rate rows, the objective with its
+// control smoothing, and the trajectory of a solution. A transcription adds
+// only its defect rows (collocation: Hermite-Simpson or trapezoid; shooting:
+// integrated segments) and how it evaluates them.
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "optim/jet.hpp"
+#include "optim/nlp.hpp"
+
+namespace ascentopt::optim {
+
+// The model contract. NX dynamic states (inputs of the rates), NQ quadrature
+// states (their rates depend on the dynamic states and controls only), NU
+// controls, NC path constraints per point, NT terminal constraints; every
+// function templated on the scalar (double and jets), z = (x, q) at the end.
+template <class M>
+concept OcpModel = requires(const M& m, int phase, const double* in, double* out, const Jet<2>* jet_in, Jet<2>* jet_out) {
+  std::integral_constant<int, M::NX>{};
+  std::integral_constant<int, M::NQ>{};
+  std::integral_constant<int, M::NU>{};
+  std::integral_constant<int, M::NC>{};
+  std::integral_constant<int, M::NT>{};
+  m.rates(phase, in, in, out, out);
+  m.path(phase, in, in, out);
+  m.terminal(in, out);
+  { m.objective(in) } -> std::convertible_to<double>;
+  m.rates(phase, jet_in, jet_in, jet_out, jet_out);
+  { m.objective(jet_in) } -> std::convertible_to<Jet<2>>;
+};
+
+enum class Transcription { hermite_simpson, trapezoidal, multiple_shooting };
+
+struct PhaseSpec {
+  int intervals = 20;
+  // Interval breakpoints in normalised time: intervals + 1 increasing values
+  // from 0 to 1 (mesh refinement bisects where the error is). Empty: equal
+  // intervals.
+  std::vector<double> mesh;
+  double duration_lo = 0.0, duration_hi = 0.0, duration_guess = 0.0, duration_scale = 1.0;
+  Eigen::VectorXd z_lo, z_hi, z_scale;  // NX + NQ
+  Eigen::VectorXd u_lo, u_hi, u_scale;  // NU
+  Eigen::VectorXd c_lo, c_hi, c_scale;  // NC
+  Eigen::VectorXd jump;                 // z at this phase's start minus z at the previous phase's end
+  // ... plus this times the previous phase's duration (a stage dropped with
+  // the propellant a free-length burn left in it); empty means zero.
+  Eigen::VectorXd jump_per_previous_duration;
+  // ... plus this times the previous phase's end state (NZ x NZ; a stage
+  // dropped with what a state says is left in it, or a state reset); empty
+  // means zero.
+  Eigen::MatrixXd jump_per_previous_state;
+  // Weight per control (objective units per control unit squared) of a
+  // penalty w * integral over normalised time of (du/dtau)^2, added to the
+  // minimised objective; empty or zero means none. A control whose effect is
+  // linear (a subsonic wing: lift and drag both proportional to |alpha|) or
+  // nil (a wing above the atmosphere) is otherwise singular, and the
+  // transcribed problem chatters instead of converging.
+  Eigen::VectorXd control_smoothing;
+  // Per control, a bound on |du/dt| (control units per second) between
+  // consecutive points, as two rows linear in the controls and the phase
+  // duration: u[j+1] - u[j] -/+ rate * dtau * T <=/>= 0. Empty or
+  // non-finite entries: none.
+  Eigen::VectorXd u_rate_max;
+};
+
+struct OcpSpec {
+  std::vector<PhaseSpec> phases;
+  Eigen::VectorXd initial_lo, initial_hi;                  // z at the very first point
+  Eigen::VectorXd terminal_lo, terminal_hi, terminal_scale;  // NT
+  bool maximize = true;
+  double objective_scale = 1.0;
+  Transcription transcription = Transcription::hermite_simpson;
+};
+
+// Trajectory samples of one phase at its points.
+struct PhaseTrajectory {
+  double start_time = 0.0, duration = 0.0;
+  std::vector<double> tau;                 // normalised time in [0, 1]
+  std::vector<Eigen::VectorXd> z, u;
+};
+
+using GuessFunction = std::function<void(int phase, double tau, double* z, double* u)>;
+
+// The linear part of a phase linkage: z_start(p) - z_end(p-1) - rate T(p-1)
+// - E z_end(p-1) = jump.
+inline double jump_state_coefficient(const PhaseSpec& ph, int i, int k) {
+  const Eigen::MatrixXd& e = ph.jump_per_previous_state;
+  return e.rows() > i && e.cols() > k ? e(i, k) : 0.0;
+}
+
+// How a transcription places its points and defect rows on each interval.
+struct PointGrid {
+  int points_per_interval;        // 2 for Hermite-Simpson (node and midpoint), else 1
+  int defect_rows_per_interval;   // in units of NZ
+  const char* name;               // for error messages
+};
+
+template <OcpModel Model>
+class OcpTranscription : public Nlp {
+ public:
+  static constexpr int NX = Model::NX, NQ = Model::NQ, NU = Model::NU, NC = Model::NC, NT = Model::NT;
+  static constexpr int NZ = NX + NQ;  // states per point
+  static constexpr int NY = NX + NU;  // inputs of the rates
+  static constexpr int S = NZ + NU;   // variables per point
+  using PointJet = Jet<NY>;
+  using EndJet = Jet<NZ>;
+
+  void set_guess(const std::vector<double>& durations, const GuessFunction& guess) {
+    guess_ = Eigen::VectorXd::Zero(n_);
+    for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
+      guess_[duration_var(p)] = durations[p];
+      for (int j = 0; j < points_[p]; ++j) guess(static_cast<int>(p), tau(p, j), &guess_[var(p, j, 0)], &guess_[var(p, j, NZ)]);
+    }
+  }
+  void set_start(const Eigen::VectorXd& x) { guess_ = x; }
+
+  int num_variables() const override { return n_; }
+  int num_constraints() const override { return m_; }
+  int points(std::size_t p) const { return points_[p]; }
+  int intervals(std::size_t p) const { return spec_.phases[p].intervals; }
+  // Normalised time of point j of phase p (Hermite-Simpson: nodes and midpoints).
+  double tau(std::size_t p, int j) const {
+    const std::vector<double>& node = node_tau_[p];
+    if (grid_.points_per_interval == 1) return node[static_cast<std::size_t>(j)];
+    const auto k = static_cast<std::size_t>(j / 2);
+    return j % 2 == 0 ? node[k] : 0.5 * (node[k] + node[k + 1]);
+  }
+  // Normalised width of interval k of phase p.
+  double width(std::size_t p, int k) const {
+    return node_tau_[p][static_cast<std::size_t>(k) + 1] - node_tau_[p][static_cast<std::size_t>(k)];
+  }
+  int var(std::size_t p, int j, int comp) const { return phase_offset_[p] + 1 + j * S + comp; }
+  int duration_var(std::size_t p) const { return phase_offset_[p]; }
+  const OcpSpec& spec() const { return spec_; }
+  const Model& model() const { return model_; }
+
+  void bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::VectorXd& gl, Eigen::VectorXd& gu) const override {
+    xl.resize(n_);
+    xu.resize(n_);
+    for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
+      const PhaseSpec& ph = spec_.phases[p];
+      xl[duration_var(p)] = ph.duration_lo;
+      xu[duration_var(p)] = ph.duration_hi;
+      for (int j = 0; j < points_[p]; ++j) {
+        for (int i = 0; i < NZ; ++i) {
+          xl[var(p, j, i)] = ph.z_lo[i];
+          xu[var(p, j, i)] = ph.z_hi[i];
+        }
+        for (int i = 0; i < NU; ++i) {
+          xl[var(p, j, NZ + i)] = ph.u_lo[i];
+          xu[var(p, j, NZ + i)] = ph.u_hi[i];
+        }
+      }
+    }
+    for (int i = 0; i < NZ; ++i) {
+      xl[var(0, 0, i)] = std::max(xl[var(0, 0, i)], spec_.initial_lo[i]);
+      xu[var(0, 0, i)] = std::min(xu[var(0, 0, i)], spec_.initial_hi[i]);
+    }
+    gl = Eigen::VectorXd::Zero(m_);  // defects: zero
+    gu = Eigen::VectorXd::Zero(m_);
+    for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
+      const PhaseSpec& ph = spec_.phases[p];
+      for (int j = 0; j < points_[p]; ++j) {
+        for (int l = 0; l < NC; ++l) {
+          gl[path_row_[p] + j * NC + l] = ph.c_lo[l];
+          gu[path_row_[p] + j * NC + l] = ph.c_hi[l];
+        }
+      }
+      if (p > 0) {
+        for (int i = 0; i < NZ; ++i) gl[link_row_[p] + i] = gu[link_row_[p] + i] = ph.jump[i];
+      }
+    }
+    for (int l = 0; l < NT; ++l) {
+      gl[terminal_row_ + l] = spec_.terminal_lo[l];
+      gu[terminal_row_ + l] = spec_.terminal_hi[l];
+    }
+    for (const RateRow& r : rate_rows_) {
+      gl[r.row] = r.upper ? -1e20 : 0.0;
+      gu[r.row] = r.upper ? 0.0 : 1e20;
+    }
+  }
+
+  Eigen::VectorXd initial_guess() const override { return guess_; }
+
+  double objective(const double* x) override {
+    prepare_objective(x);
+    double smoothing = 0.0;
+    for (const SmoothingTerm& t : smoothing_) smoothing += t.weight * (x[t.second] - x[t.first]) * (x[t.second] - x[t.first]);
+    return sign() * end_objective_.v + smoothing;
+  }
+  void objective_gradient(const double* x, double* grad) override {
+    prepare_objective(x);
+    std::fill(grad, grad + n_, 0.0);
+    for (int a = 0; a < NZ; ++a) grad[end_var(a)] = sign() * end_objective_.g[a];
+    for (const SmoothingTerm& t : smoothing_) {
+      const double d = 2.0 * t.weight * (x[t.second] - x[t.first]);
+      grad[t.second] += d;
+      grad[t.first] -= d;
+    }
+  }
+
+  Eigen::VectorXd variable_scaling() const override {
+    Eigen::VectorXd s(n_);
+    for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
+      const PhaseSpec& ph = spec_.phases[p];
+      s[duration_var(p)] = ph.duration_scale;
+      for (int j = 0; j < points_[p]; ++j) {
+        for (int i = 0; i < NZ; ++i) s[var(p, j, i)] = ph.z_scale[i];
+        for (int i = 0; i < NU; ++i) s[var(p, j, NZ + i)] = ph.u_scale[i];
+      }
+    }
+    return s;
+  }
+  Eigen::VectorXd constraint_scaling() const override {
+    Eigen::VectorXd s = Eigen::VectorXd::Ones(m_);
+    const int per = grid_.defect_rows_per_interval * NZ;
+    for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
+      const PhaseSpec& ph = spec_.phases[p];
+      for (int k = 0; k < ph.intervals; ++k)
+        for (int r = 0; r < per; ++r) s[defect_row_[p] + k * per + r] = ph.z_scale[r % NZ];
+      for (int j = 0; j < points_[p]; ++j)
+        for (int l = 0; l < NC; ++l) s[path_row_[p] + j * NC + l] = ph.c_scale[l];
+      if (p > 0)
+        for (int i = 0; i < NZ; ++i) s[link_row_[p] + i] = ph.z_scale[i];
+    }
+    for (int l = 0; l < NT; ++l) s[terminal_row_ + l] = spec_.terminal_scale[l];
+    for (const RateRow& r : rate_rows_) s[r.row] = r.scale;
+    return s;
+  }
+  double objective_scaling() const override { return spec_.objective_scale; }
+
+  // The trajectory at the points of a solution x.
+  std::vector<PhaseTrajectory> trajectory(const Eigen::VectorXd& x) const {
+    std::vector<PhaseTrajectory> out;
+    double t0 = 0.0;
+    for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
+      PhaseTrajectory tr;
+      tr.start_time = t0;
+      tr.duration = x[duration_var(p)];
+      for (int j = 0; j < points_[p]; ++j) {
+        tr.tau.push_back(tau(p, j));
+        tr.z.push_back(x.segment(var(p, j, 0), NZ));
+        tr.u.push_back(x.segment(var(p, j, NZ), NU));
+      }
+      t0 += tr.duration;
+      out.push_back(std::move(tr));
+    }
+    return out;
+  }
+
+ protected:
+  OcpTranscription(const Model& model, OcpSpec spec, PointGrid grid)
+      : model_(model), spec_(std::move(spec)), grid_(grid) {
+    lay_out();
+  }
+
+  // What the objective needs at x (the end-point jets, or everything).
+  virtual void prepare_objective(const double* x) = 0;
+
+  double sign() const { return spec_.maximize ? -1.0 : 1.0; }
+  double jump_rate(std::size_t p, int i) const {
+    const Eigen::VectorXd& r = spec_.phases[p].jump_per_previous_duration;
+    return r.size() == NZ ? r[i] : 0.0;
+  }
+  int end_var(int a) const {
+    const std::size_t p = spec_.phases.size() - 1;
+    return var(p, points_[p] - 1, a);
+  }
+  // Variable index of rate input a (state x_a for a < NX, else control) at point j.
+  int input_var(std::size_t p, int j, int a) const { return a < NX ? var(p, j, a) : var(p, j, NZ + (a - NX)); }
+  int defect_row(std::size_t p, int k) const { return defect_row_[p] + k * grid_.defect_rows_per_interval * NZ; }
+
+  // Point j's states and controls as jets over its rate inputs.
+  void point_inputs(const double* x, std::size_t p, int j, std::array<PointJet, NX>& xs, std::array<PointJet, NU>& us) const {
+    for (int a = 0; a < NX; ++a) xs[a] = PointJet::variable(x[var(p, j, a)], a);
+    for (int a = 0; a < NU; ++a) us[a] = PointJet::variable(x[var(p, j, NZ + a)], NX + a);
+  }
+  void evaluate_path(std::size_t p, int j, const std::array<PointJet, NX>& xs, const std::array<PointJet, NU>& us) {
+    if constexpr (NC > 0) model_.path(static_cast<int>(p), xs.data(), us.data(), path_jets_[p][static_cast<std::size_t>(j)].data());
+  }
+  void prepare_ends(const double* x) {
+    std::array<EndJet, NZ> zf;
+    for (int a = 0; a < NZ; ++a) zf[a] = EndJet::variable(x[end_var(a)], a);
+    if constexpr (NT > 0) model_.terminal(zf.data(), terminal_jets_.data());
+    end_objective_ = model_.objective(zf.data());
+  }
+
+  // The rows every transcription shares, from the prepared jets: path and
+  // linkage rows of phase p, and the terminal and control-rate rows.
+  void phase_constraints(const double* x, std::size_t p, double* g) const {
+    const PhaseSpec& ph = spec_.phases[p];
+    for (int j = 0; j < points_[p]; ++j)
+      for (int l = 0; l < NC; ++l) g[path_row_[p] + j * NC + l] = path_jets_[p][static_cast<std::size_t>(j)][l].v;
+    if (p == 0) return;
+    const int prev_end = points_[p - 1] - 1;
+    for (int i = 0; i < NZ; ++i) {
+      double v = x[var(p, 0, i)] - x[var(p - 1, prev_end, i)] - jump_rate(p, i) * x[duration_var(p - 1)];
+      for (int k = 0; k < NZ; ++k) v -= jump_state_coefficient(ph, i, k) * x[var(p - 1, prev_end, k)];
+      g[link_row_[p] + i] = v;
+    }
+  }
+  void end_constraints(const double* x, double* g) const {
+    for (int l = 0; l < NT; ++l) g[terminal_row_ + l] = terminal_jets_[l].v;
+    for (const RateRow& r : rate_rows_) g[r.row] = x[r.second] - x[r.first] + r.duration_coef * x[r.duration];
+  }
+  template <class Sink>
+  void phase_jacobian(std::size_t p, const Sink& emit) const {
+    const PhaseSpec& ph = spec_.phases[p];
+    for (int j = 0; j < points_[p]; ++j)
+      for (int l = 0; l < NC; ++l)
+        for (int a = 0; a < NY; ++a)
+          emit(path_row_[p] + j * NC + l, input_var(p, j, a), path_jets_[p][static_cast<std::size_t>(j)][l].g[a]);
+    if (p == 0) return;
+    const int prev_end = points_[p - 1] - 1;
+    for (int i = 0; i < NZ; ++i) {
+      emit(link_row_[p] + i, var(p, 0, i), 1.0);
+      emit(link_row_[p] + i, var(p - 1, prev_end, i), -1.0);
+      if (jump_rate(p, i) != 0.0) emit(link_row_[p] + i, duration_var(p - 1), -jump_rate(p, i));
+      for (int k = 0; k < NZ; ++k)
+        if (jump_state_coefficient(ph, i, k) != 0.0)
+          emit(link_row_[p] + i, var(p - 1, prev_end, k), -jump_state_coefficient(ph, i, k));
+    }
+  }
+  template <class Sink>
+  void end_jacobian(const Sink& emit) const {
+    for (int l = 0; l < NT; ++l)
+      for (int a = 0; a < NZ; ++a) emit(terminal_row_ + l, end_var(a), terminal_jets_[l].g[a]);
+    for (const RateRow& r : rate_rows_) {
+      emit(r.row, r.second, 1.0);
+      emit(r.row, r.first, -1.0);
+      emit(r.row, r.duration, r.duration_coef);
+    }
+  }
+  // The objective's and terminal rows' second derivatives at the end point,
+  // and the control smoothing's (constant) ones.
+  template <class Sink>
+  void end_hessian(double sigma, const double* lambda, const Sink& emit) const {
+    for (int a = 0; a < NZ; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        double v = sigma * sign() * end_objective_.h(a, b);
+        for (int l = 0; l < NT; ++l) v += lambda[terminal_row_ + l] * terminal_jets_[l].h(a, b);
+        emit(end_var(a), end_var(b), v);
+      }
+    }
+    for (const SmoothingTerm& t : smoothing_) {
+      const double v = 2.0 * sigma * t.weight;
+      emit(t.first, t.first, v);
+      emit(t.second, t.second, v);
+      emit(t.second, t.first, -v);
+    }
+  }
+  double path_multiplier(const double* lambda, std::size_t p, int j, int l) const { return lambda[path_row_[p] + j * NC + l]; }
+  const auto& path_jet(std::size_t p, int j) const { return path_jets_[p][static_cast<std::size_t>(j)]; }
+
+  const Model& model_;
+  OcpSpec spec_;
+  PointGrid grid_;
+  int n_ = 0, m_ = 0;
+
+ private:
+  // One term w * (x[second] - x[first])^2 of a control-smoothing penalty.
+  struct SmoothingTerm {
+    int first, second;
+    double weight;
+  };
+  struct RateRow {
+    int row, first, second, duration;
+    double duration_coef;  // -/+ rate * dtau
+    bool upper;            // <= 0, else >= 0
+    double scale;
+  };
+
+  void lay_out() {
+    const std::size_t np = spec_.phases.size();
+    const std::string name = grid_.name;
+    if (np == 0) throw std::invalid_argument(name + ": no phases");
+    phase_offset_.resize(np);
+    node_tau_.clear();
+    points_.resize(np);
+    defect_row_.resize(np);
+    path_row_.resize(np);
+    link_row_.assign(np, -1);
+    n_ = 0;
+    m_ = 0;
+    for (std::size_t p = 0; p < np; ++p) {
+      const int k = spec_.phases[p].intervals;
+      if (k < 1) throw std::invalid_argument(name + ": a phase needs at least one interval");
+      std::vector<double> node = spec_.phases[p].mesh;
+      if (node.empty()) {
+        for (int i = 0; i <= k; ++i) node.push_back(static_cast<double>(i) / k);
+      } else {
+        bool ok = static_cast<int>(node.size()) == k + 1 && node.front() == 0.0 && node.back() == 1.0;
+        for (std::size_t i = 1; ok && i < node.size(); ++i) ok = node[i] > node[i - 1];
+        if (!ok) throw std::invalid_argument(name + ": a phase mesh must rise from 0 to 1 in intervals + 1 points");
+      }
+      node_tau_.push_back(std::move(node));
+      points_[p] = grid_.points_per_interval * k + 1;
+      phase_offset_[p] = n_;
+      n_ += 1 + points_[p] * S;
+      defect_row_[p] = m_;
+      m_ += k * grid_.defect_rows_per_interval * NZ;
+      path_row_[p] = m_;
+      m_ += points_[p] * NC;
+      if (p > 0) {
+        link_row_[p] = m_;
+        m_ += NZ;
+      }
+    }
+    terminal_row_ = m_;
+    m_ += NT;
+    rate_rows_.clear();
+    for (std::size_t p = 0; p < np; ++p) {
+      const PhaseSpec& ph = spec_.phases[p];
+      for (int c = 0; c < ph.u_rate_max.size() && c < NU; ++c) {
+        const double r = ph.u_rate_max[c];
+        if (!std::isfinite(r)) continue;
+        if (!(r >= 0.0)) throw std::invalid_argument(name + ": a control rate bound must be >= 0");
+        for (int j = 0; j + 1 < points_[p]; ++j) {
+          const double dtau = tau(p, j + 1) - tau(p, j);
+          for (const bool upper : {true, false})
+            rate_rows_.push_back({m_++, var(p, j, NZ + c), var(p, j + 1, NZ + c), duration_var(p),
+                                  (upper ? -1.0 : 1.0) * r * dtau, upper, ph.u_scale[c]});
+        }
+      }
+    }
+    path_jets_.resize(np);
+    smoothing_.clear();
+    for (std::size_t p = 0; p < np; ++p) {
+      path_jets_[p].resize(static_cast<std::size_t>(points_[p]));
+      const PhaseSpec& ph = spec_.phases[p];
+      for (int c = 0; c < ph.control_smoothing.size(); ++c) {
+        const double w = ph.control_smoothing[c];
+        if (!(w > 0.0)) continue;
+        for (int j = 0; j + 1 < points_[p]; ++j)
+          smoothing_.push_back({var(p, j, NZ + c), var(p, j + 1, NZ + c), w / (tau(p, j + 1) - tau(p, j))});
+      }
+    }
+    guess_ = Eigen::VectorXd::Zero(n_);
+  }
+
+  int terminal_row_ = 0;
+  std::vector<int> phase_offset_, points_, defect_row_, path_row_, link_row_;
+  std::vector<std::vector<double>> node_tau_;  // per phase, the interval breakpoints
+  Eigen::VectorXd guess_;
+  std::vector<SmoothingTerm> smoothing_;
+  std::vector<RateRow> rate_rows_;
+  std::vector<std::vector<std::array<PointJet, (NC > 0 ? NC : 1)>>> path_jets_;
+  std::array<EndJet, (NT > 0 ? NT : 1)> terminal_jets_{};
+  EndJet end_objective_;
+};
+
+}  // namespace ascentopt::optim
