@@ -50,7 +50,7 @@ add_library(ascentopt_problems
   problems/benchmark_config.cpp
   problems/bench_suite.cpp
   problems/ascent_ocp.cpp
-  problems/ipopt_config.cpp
+  problems/optimize_section.cpp
   problems/launch3d_ocp.cpp
   problems/launch3d_config.cpp
   problems/tune.cpp

@@ -18,7 +18,10 @@ void register_bench(CLI::App& app, BenchCommand& c) {
   c.subcommand->add_flag("--quick", c.quick, "Smoke test: one run per case, coarse meshes for the missions");
   c.subcommand->add_option("--repeats", c.repeats, "Runs per case (median wall time reported)")->check(CLI::Range(1, 100));
   c.subcommand->add_option("--configs", c.configs_dir, "Directory holding goddard.yaml, delta2.yaml, ...");
-  c.subcommand->add_option("--case", c.only, "Run only this case (repeatable)");
+  std::vector<std::string> case_names;
+  for (const problems::BenchCase& bc : problems::bench_cases()) case_names.push_back(bc.name);
+  // An unknown name is a usage error (exit 2) that lists the valid ones.
+  c.subcommand->add_option("--case", c.only, "Run only this case (repeatable)")->check(CLI::IsMember(case_names));
   c.subcommand->add_flag("--scaling", c.scaling, "Delta III scaling run: time per iteration and total time against the NLP size");
   c.subcommand->add_option("--sizes", c.scaling_sizes, "Intervals per phase of the scaling run (default 10 20 40 80 160 320)")
       ->check(CLI::Range(2, 2000));

@@ -17,6 +17,7 @@
 #include "core/errors.hpp"
 #include "core/simulate.hpp"
 #include "optim/ipopt_solver.hpp"
+#include "problems/config_reader.hpp"
 #include "problems/ascent_ocp.hpp"
 #include "problems/benchmark_config.hpp"
 #include "problems/launch3d_config.hpp"
@@ -240,6 +241,9 @@ int main(int argc, char** argv) {
     if (*compare.subcommand) return compare.run();
   } catch (const problems::ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const problems::UnsupportedMission& e) {
+    fmt::print(stderr, "error: the optimiser cannot take this mission: {}\n", e.what());
     return 2;
   } catch (const core::ModelDomainError& e) {
     fmt::print(stderr, "error: model domain: {} at t = {} s {}\n", e.what(), e.time_s(), e.state());

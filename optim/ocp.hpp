@@ -45,6 +45,16 @@ concept OcpModel = requires(const M& m, int phase, const double* in, double* out
 
 enum class Transcription { hermite_simpson, trapezoidal, multiple_shooting };
 
+// The name the optimize sections use (`transcription:`).
+inline const char* transcription_name(Transcription t) {
+  switch (t) {
+    case Transcription::hermite_simpson: return "hermite_simpson";
+    case Transcription::trapezoidal: return "trapezoidal";
+    case Transcription::multiple_shooting: return "multiple_shooting";
+  }
+  return "?";
+}
+
 struct PhaseSpec {
   int intervals = 20;
   // Interval breakpoints in normalised time: intervals + 1 increasing values

@@ -14,7 +14,7 @@
 
 #include "optim/shooting.hpp"
 #include "problems/config_reader.hpp"
-#include "problems/ipopt_config.hpp"
+#include "problems/optimize_section.hpp"
 
 namespace ascentopt::problems {
 
@@ -108,7 +108,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       if (!engine || !burns) continue;
       if (engine->kind == core::EngineKind::rocket && !engine->rocket.throttleable()) continue;
       if (slots == kSlots)
-        throw std::invalid_argument(fmt::format(
+        throw UnsupportedMission(fmt::format("vehicle.stages[{}]", s), fmt::format(
             "optimize: at most {} burning stage may have a variable flow (an air-breather or a rocket with "
             "min_throttle < 1); '{}' and '{}' both do",
             kSlots, first, v.stages[s].name));
@@ -118,9 +118,10 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     }
   }
 
-  auto base_phase = [&]() {
+  // k: the mission phase (np: the closing coast), for its first mesh.
+  auto base_phase = [&](std::size_t k) {
     optim::PhaseSpec p;
-    p.intervals = st.intervals_per_phase;
+    p.intervals = st.first_intervals(k);
     p.z_lo = Eigen::VectorXd::Constant(NZ, -kInf);
     p.z_hi = Eigen::VectorXd::Constant(NZ, kInf);
     p.z_lo.head(4) << std::min(0.0, mission.launch.altitude), 0.5, -core::kPi / 2, 1.0;
@@ -187,7 +188,8 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       }
       const core::RocketEngine& rocket = stage.engine->rocket;
       const double mdot = stage.count * rocket.mass_flow;
-      if (ap.rockets.size() == 8) throw std::invalid_argument("optimize: at most 8 stages may burn together");
+      if (ap.rockets.size() == 8)
+        throw UnsupportedMission(fmt::format("vehicle.phases[{}].burn", p), "optimize: at most 8 stages may burn together");
       ap.rockets.push_back({mdot, rocket.exhaust_speed, rocket.accelerator_efficiency, slot[s]});
       if (slot[s] >= 0) {
         throttled = true;
@@ -196,7 +198,8 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
         continue;
       }
       if (free_phase[s] >= 0)
-        throw std::invalid_argument("optimize: stage '" + stage.name + "' burns after a free-length phase");
+        throw UnsupportedMission(fmt::format("vehicle.phases[{}].burn", p),
+                                 "optimize: stage '" + stage.name + "' burns after a free-length phase");
       fixed_thrust = true;
       depletion = std::min(depletion, (stage.total_propellant() - used_fixed[s]) / mdot);
     }
@@ -211,7 +214,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     const bool free_length = last || air_breathing || (state_ended && !ph.end.duration) ||
                              (throttled && !fixed_thrust && !ph.end.duration);
     double fixed = ph.end.duration ? std::min(*ph.end.duration, depletion) : depletion;
-    optim::PhaseSpec spec = base_phase();
+    optim::PhaseSpec spec = base_phase(p);
     // A phase's min_altitude is the thesis's "dropped below the transition
     // altitude" failure, a falling crossing the re-simulation checks; it is
     // not a bound (the hand-tuned RABCC starts its air-breathing leg below).
@@ -226,7 +229,8 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       for (std::size_t s : ph.burning)
         if (slot[s] < 0) free_phase[s] = static_cast<int>(p);
     } else {
-      if (!(fixed < kInf)) throw std::invalid_argument("optimize: phase '" + ph.name + "' has no fixed length");
+      if (!(fixed < kInf))
+        throw UnsupportedMission(fmt::format("vehicle.phases[{}].end", p), "optimize: phase '" + ph.name + "' has no fixed length");
       spec.duration_lo = spec.duration_hi = fixed;
       for (std::size_t s : ph.burning)
         if (slot[s] < 0) used_fixed[s] += fixed * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
@@ -240,14 +244,15 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       } else if (free_phase[s] == static_cast<int>(p)) {
         pending_rate += stage.count * stage.engine->rocket.mass_flow;  // less left to drop the longer it burned
       } else if (free_phase[s] >= 0) {
-        throw std::invalid_argument("optimize: stage '" + stage.name + "' is dropped after a free-length phase");
+        throw UnsupportedMission(fmt::format("vehicle.phases[{}].drop", p),
+                                 "optimize: stage '" + stage.name + "' is dropped after a free-length phase");
       }
       dropped[s] = true;
     }
     spec.duration_guess = std::clamp(spec.duration_hi < kInf ? spec.duration_hi : 100.0, spec.duration_lo, spec.duration_hi);
     if (p == 0 && st.vertical_rise > 0.0) {
       if (!(spec.duration_hi > st.vertical_rise))
-        throw std::invalid_argument(fmt::format(
+        throw UnsupportedMission("optimize.vertical_rise_s", fmt::format(
             "optimize: vertical_rise_s ({} s) must be shorter than the first phase (at most {} s); set "
             "optimize.vertical_rise_s: 0 to start from the launch state with a free launch angle",
             st.vertical_rise, spec.duration_hi));
@@ -260,7 +265,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       // loss, and a free throttle against the rise's pinned flight-path
       // angle leaves Ipopt taking 1e4-sized steps it cannot use.
       rise.u_lo[2] = rise.u_hi[2] = 1.0;
-      rise.intervals = std::max(2, st.intervals_per_phase / 4);
+      rise.intervals = std::max(2, st.first_intervals(0) / 4);
       spec.duration_lo = std::max(0.0, spec.duration_lo - st.vertical_rise);  // a free first phase lasts at least the rise
       spec.duration_hi -= st.vertical_rise;
       spec.duration_guess = spec.duration_lo;
@@ -275,7 +280,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   }
   // Coast to the orbit after the last burn.
   {
-    optim::PhaseSpec spec = base_phase();
+    optim::PhaseSpec spec = base_phase(np);
     spec.duration_lo = 0.0;
     spec.duration_hi = st.max_coast;
     spec.u_lo[0] = spec.u_hi[0] = 0.0;
@@ -373,125 +378,42 @@ optim::GuessFunction guess_from_simulation(const Built& b, const core::Simulatio
   };
 }
 
-optim::GuessFunction guess_from_solution(const std::vector<optim::PhaseTrajectory>& tr) {
-  return [&tr](int p, double tau, double* z, double* u) {
-    const optim::PhaseTrajectory& ph = tr[static_cast<std::size_t>(p)];
-    std::size_t j = 1;
-    while (j + 1 < ph.tau.size() && ph.tau[j] < tau) ++j;
-    const double w = ph.tau[j] > ph.tau[j - 1] ? std::clamp((tau - ph.tau[j - 1]) / (ph.tau[j] - ph.tau[j - 1]), 0.0, 1.0) : 0.0;
-    for (int i = 0; i < NZ; ++i) z[i] = ph.z[j - 1][i] + w * (ph.z[j][i] - ph.z[j - 1][i]);
-    for (int i = 0; i < Model::NU; ++i) u[i] = ph.u[j - 1][i] + w * (ph.u[j][i] - ph.u[j - 1][i]);
-  };
-}
-
 template <class NlpT>
-NlpT make_nlp(const Built& b, const OptimizeSettings&) {
-  return NlpT(b.model, b.spec);
+NlpT make_nlp(const Model& model, const optim::OcpSpec& spec, const OptimizeSettings&) {
+  return NlpT(model, spec);
 }
 template <>
-optim::MultipleShooting<Model> make_nlp<optim::MultipleShooting<Model>>(const Built& b, const OptimizeSettings& st) {
+optim::MultipleShooting<Model> make_nlp<optim::MultipleShooting<Model>>(const Model& model, const optim::OcpSpec& spec,
+                                                                       const OptimizeSettings& st) {
   optim::ShootingOptions o;
   o.integrator.relative_tolerance = st.shooting_tolerance;
-  return optim::MultipleShooting<Model>(b.model, b.spec, o);
+  return optim::MultipleShooting<Model>(model, spec, o);
 }
 
-constexpr int kMaxIntervals = 320;  // per phase
-
-// Collocation mesh refinement: every interval whose local error exceeds the
-// tolerance is bisected (the worst first, up to kMaxIntervals), so a short
-// violent stretch (an air-breather through the transonic bands at several g)
-// gets fine intervals without refining the whole phase.
-void bisect_intervals(optim::PhaseSpec& ph, const std::vector<double>& err, double tolerance) {
-  std::vector<double> node = ph.mesh;
-  if (node.empty())
-    for (int k = 0; k <= ph.intervals; ++k) node.push_back(static_cast<double>(k) / ph.intervals);
-  std::vector<std::size_t> order(err.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return err[a] > err[b]; });
-  std::vector<bool> split(err.size(), false);
-  int intervals = ph.intervals;
-  for (std::size_t k : order) {
-    if (!(err[k] > tolerance) || intervals >= kMaxIntervals) break;
-    split[k] = true;
-    ++intervals;
-  }
-  std::vector<double> refined{0.0};
-  for (std::size_t k = 0; k + 1 < node.size(); ++k) {
-    if (split[k]) refined.push_back(0.5 * (node[k] + node[k + 1]));
-    refined.push_back(node[k + 1]);
-  }
-  refined.back() = 1.0;
-  ph.mesh = std::move(refined);
-  ph.intervals = intervals;
-}
-
-// Solve on the mesh, refine where the local error is large, re-solve warm.
+// Solve on the mesh, refine where the local error is large, re-solve warm;
+// the first mesh from the warm start or from the hand-tuned flight.
 template <class NlpT>
 std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSettings& settings,
                                                     const core::SimulationResult& hand, const WarmStart* warm,
                                                     OptimizeResult& out) {
-  std::vector<optim::PhaseTrajectory> previous;
-  std::vector<double> durations;
-  Eigen::VectorXd x;
-  for (int it = 0; it < settings.mesh_iterations; ++it) {
-    NlpT nlp = make_nlp<NlpT>(b, settings);
-    if (it == 0 && warm) {
+  auto first_guess = [&](NlpT& nlp) {
+    std::vector<double> durations;
+    if (warm) {
       for (std::size_t p = 0; p < b.spec.phases.size(); ++p)
         durations.push_back(std::clamp(warm->phases[p].duration, b.spec.phases[p].duration_lo, b.spec.phases[p].duration_hi));
-      nlp.set_guess(durations, guess_from_solution(warm->phases));
-    } else if (it == 0) {
+      nlp.set_guess(durations, optim::guess_from_trajectory(warm->phases, false));
+    } else {
       for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
       nlp.set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
-    } else {
-      nlp.set_guess(durations, guess_from_solution(previous));
     }
-    optim::IpoptOptions ipopt = settings.ipopt;
-    if ((it > 0 || warm) && !ipopt.numeric_options.count("mu_init")) ipopt.numeric_options["mu_init"] = 1e-5;  // warm start
-    out.solver = optim::solve_with_ipopt(nlp, ipopt);
-    if (out.solver.success && out.solver.status != "success" && out.solver.x.size() == nlp.num_variables()) {
-      // Stopped at the acceptable level: restart from that point with a
-      // small barrier parameter, which usually finishes the last digits.
-      nlp.set_start(out.solver.x);
-      optim::IpoptOptions polish = ipopt;
-      polish.numeric_options["mu_init"] = 1e-9;
-      optim::SolveResult again = optim::solve_with_ipopt(nlp, polish);
-      if (again.success) {
-        again.iterations += out.solver.iterations;
-        again.wall_seconds += out.solver.wall_seconds;
-        again.eval_seconds += out.solver.eval_seconds;
-        out.solver = std::move(again);
-      }
-    }
-    out.mesh_iterations = it + 1;
-    x = out.solver.x;
-    if (x.size() != nlp.num_variables()) break;
-    previous = nlp.trajectory(x);
-    durations.clear();
-    for (const auto& p : previous) durations.push_back(p.duration);
-    out.intervals.clear();
-    out.max_defect_error = 0.0;
-    bool refine = false;
-    for (std::size_t p = 0; p < b.spec.phases.size(); ++p) {
-      std::vector<double> err;
-      try {
-        err = nlp.interval_errors(x, p);
-      } catch (const core::ModelDomainError&) {  // an unconverged point may leave the models' domain
-        err.assign(1, std::numeric_limits<double>::infinity());
-      }
-      const double worst = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
-      out.max_defect_error = std::max(out.max_defect_error, worst);
-      out.intervals.push_back(b.spec.phases[p].intervals);
-      if (worst > settings.mesh_tolerance && b.spec.phases[p].intervals < kMaxIntervals) {
-        if (settings.mesh_refinement == OptimizeSettings::MeshRefinement::bisect_intervals)
-          bisect_intervals(b.spec.phases[p], err, settings.mesh_tolerance);
-        else
-          b.spec.phases[p].intervals = std::min(kMaxIntervals, 2 * b.spec.phases[p].intervals);
-        refine = true;
-      }
-    }
-    if (!out.solver.success || !refine) break;
-  }
-  return previous;
+  };
+  auto make = [&](const optim::OcpSpec& spec) { return make_nlp<NlpT>(b.model, spec, settings); };
+  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess, warm != nullptr);
+  out.solver = std::move(r.solver);
+  out.mesh_iterations = r.mesh_iterations;
+  out.intervals = std::move(r.intervals);
+  out.max_defect_error = r.max_defect_error;
+  return std::move(r.trajectory);
 }
 
 }  // namespace
@@ -502,15 +424,18 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   OptimizeSettings st;
   auto o = root.map("optimize", false);
   if (!o) return st;
-  o->only_keys({"transcription", "intervals_per_phase", "max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg",
-                "max_dynamic_pressure_pa", "max_axial_accel_g", "max_q_alpha_pa_deg", "max_thrust_angle_rate_deg_s", "max_wing_rate_deg_s", "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio", "control_smoothing_kg", "mach_blend", "terminal", "mesh_tolerance", "mesh_refinement", "mesh_iterations", "shooting_tolerance", "ipopt"});
-  const std::string transcription =
-      o->choice("transcription", {"hermite_simpson", "trapezoidal", "multiple_shooting"}, "hermite_simpson");
-  st.transcription = transcription == "trapezoidal"         ? optim::Transcription::trapezoidal
-                     : transcription == "multiple_shooting" ? optim::Transcription::multiple_shooting
-                                                            : optim::Transcription::hermite_simpson;
-  st.shooting_tolerance = o->number("shooting_tolerance", {1e-13, 1e-3, false, false, ""}, st.shooting_tolerance);
-  st.intervals_per_phase = o->integer("intervals_per_phase", 2, 2000, st.intervals_per_phase);
+  std::vector<std::string> keys = solve_setting_keys();
+  for (const char* k : {"max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg", "max_dynamic_pressure_pa",
+                        "max_axial_accel_g", "max_q_alpha_pa_deg", "max_thrust_angle_rate_deg_s", "max_wing_rate_deg_s",
+                        "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio",
+                        "control_smoothing_kg", "mach_blend", "terminal"})
+    keys.push_back(k);
+  o->only_keys(keys);
+  // A per-phase `intervals` list: one count per mission phase and one for
+  // the closing coast.
+  const YAML::Node vehicle = root.node()["vehicle"];
+  const YAML::Node phases = vehicle.IsMap() ? vehicle["phases"] : YAML::Node();
+  read_solve_settings(*o, st, (phases.IsSequence() ? phases.size() : 0) + 1);
   st.max_thrust_angle = o->number("max_thrust_angle_deg", Range::closed(0.0, 90.0, "deg"), 30.0) * core::kDegToRad;
   st.min_wing_angle = o->number("min_wing_angle_deg", Range::closed(-45.0, 45.0, "deg"), 0.0) * core::kDegToRad;
   st.max_wing_angle = o->number("max_wing_angle_deg", Range::closed(-45.0, 45.0, "deg"), 0.0) * core::kDegToRad;
@@ -532,12 +457,6 @@ OptimizeSettings load_optimize_settings(const std::string& path) {
   st.mach_blend = o->number("mach_blend", {1e-3, 0.1, false, false, ""}, st.mach_blend);
   st.terminal = o->choice("terminal", {"impulsive", "circular"}, "impulsive") == "circular" ? TerminalCondition::circular
                                                                                           : TerminalCondition::impulsive;
-  st.mesh_tolerance = o->number("mesh_tolerance", {1e-12, 1.0, false, false, ""}, st.mesh_tolerance);
-  st.mesh_refinement = o->choice("mesh_refinement", {"double", "bisect"}, "double") == "bisect"
-                           ? OptimizeSettings::MeshRefinement::bisect_intervals
-                           : OptimizeSettings::MeshRefinement::double_phase;
-  st.mesh_iterations = o->integer("mesh_iterations", 1, 20, st.mesh_iterations);
-  if (auto ip = o->map("ipopt", false)) read_ipopt_section(*ip, st.ipopt);
   reader.throw_if_errors();
   return st;
 }

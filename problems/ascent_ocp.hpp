@@ -16,20 +16,22 @@
 #include "core/simulate.hpp"
 #include "optim/collocation.hpp"
 #include "optim/ipopt_solver.hpp"
+#include "optim/mesh_refinement.hpp"
 
 namespace ascentopt::problems {
 
 enum class TerminalCondition { impulsive, circular };
 
-struct OptimizeSettings {
-  optim::Transcription transcription = optim::Transcription::hermite_simpson;
-  int intervals_per_phase = 20;
+// The mission's optimize section: the shared transcription, mesh and Ipopt
+// settings (optim::OcpSolveSettings: 20 intervals per phase, three solves,
+// every interval of a phase doubled up to 320) and the ascent's own bounds.
+struct OptimizeSettings : optim::OcpSolveSettings {
   double max_thrust_angle = 0.5;       // rad
   double min_wing_angle = 0.0, max_wing_angle = 0.0;  // rad; [0, 0] keeps the wing at zero incidence
   double max_dynamic_pressure = 1e20;  // Pa
   double max_axial_accel_g = 1e20;
   double max_q_alpha = 1e20;           // Pa rad, |q alpha| (AscentModel::path c[3])
-  // rad/s; infinite: none (collocation only, optim::PhaseSpec::u_rate_max)
+  // rad/s; infinite: none (optim::PhaseSpec::u_rate_max)
   double max_thrust_angle_rate = std::numeric_limits<double>::infinity();
   double max_wing_rate = std::numeric_limits<double>::infinity();
   double max_coast = 1000.0;           // s, the coast to the orbit after the last burn
@@ -52,15 +54,6 @@ struct OptimizeSettings {
   // from a vertical climb at a few tens of m/s, as real ascents do.
   double vertical_rise = 10.0;         // s
   TerminalCondition terminal = TerminalCondition::impulsive;
-  double mesh_tolerance = 1e-6;        // scaled local defect error
-  // Collocation refinement: double every interval of a phase whose error
-  // is too large, or bisect only the intervals that are (a short violent
-  // stretch, such as an air-breather through the transonic bands at several
-  // g). Shooting segments are always doubled.
-  enum class MeshRefinement { double_phase, bisect_intervals } mesh_refinement = MeshRefinement::double_phase;
-  double shooting_tolerance = 1e-10;   // relative, the integrator of each shooting segment
-  int mesh_iterations = 3;
-  optim::IpoptOptions ipopt;
 };
 
 // One NLP phase: which engines burn (per-group flows), aerodynamic body

@@ -7,28 +7,19 @@
 #include <stdexcept>
 
 #include "problems/config_reader.hpp"
-#include "problems/ipopt_config.hpp"
+#include "optim/shooting.hpp"
+#include "problems/optimize_section.hpp"
 
 namespace ascentopt::problems {
 
 namespace {
 
 BenchmarkSettings read_optimize(ConfigMap& root, int default_intervals) {
-  BenchmarkSettings st;
-  st.intervals = default_intervals;
+  BenchmarkSettings st(default_intervals);
   auto o = root.map("optimize", false);
   if (!o) return st;
-  o->only_keys({"transcription", "intervals", "mesh_iterations", "mesh_tolerance", "max_intervals", "ipopt"});
-  st.transcription = o->choice("transcription", {"hermite_simpson", "trapezoidal"}, "hermite_simpson") == "trapezoidal"
-                         ? optim::Transcription::trapezoidal
-                         : optim::Transcription::hermite_simpson;
-  st.intervals = o->integer("intervals", 2, 2000, st.intervals);
-  st.mesh_iterations = o->integer("mesh_iterations", 1, 10, st.mesh_iterations);
-  st.mesh_tolerance = o->number("mesh_tolerance", {1e-14, 1.0, false, false, ""}, st.mesh_tolerance);
-  st.max_intervals = o->integer("max_intervals", 2, 4000, st.max_intervals);
-  if (o->valid("intervals") && o->valid("max_intervals") && st.max_intervals < st.intervals)
-    o->error("max_intervals", "must not be below intervals");
-  if (auto ip = o->map("ipopt", false)) read_ipopt_section(*ip, st.ipopt);
+  o->only_keys(solve_setting_keys());
+  read_solve_settings(*o, st, 1);
   return st;
 }
 
@@ -70,63 +61,37 @@ void read_ssto(ConfigMap& c, SstoParameters& p) {
     c.error("thrust_n", fmt::format("{:.6g} N does not lift the initial weight {:.6g} N", p.thrust, p.initial_mass * p.g0));
 }
 
-// Linear interpolation of the previous mesh's point values at tau.
-Eigen::VectorXd interpolate(const optim::PhaseTrajectory& tr, double tau, bool controls) {
-  const auto& v = controls ? tr.u : tr.z;
-  const auto it = std::upper_bound(tr.tau.begin(), tr.tau.end(), tau);
-  if (it == tr.tau.begin()) return v.front();
-  if (it == tr.tau.end()) return v.back();
-  const std::size_t j = static_cast<std::size_t>(it - tr.tau.begin());
-  const double a = tr.tau[j - 1], b = tr.tau[j];
-  const double s = b > a ? (tau - a) / (b - a) : 0.0;
-  return (1.0 - s) * v[j - 1] + s * v[j];
-}
-
 template <class Model>
-BenchmarkResult solve_collocation(const Model& model, optim::OcpSpec spec, double duration_guess,
-                                  const optim::GuessFunction& guess, const BenchmarkSettings& st,
-                                  std::vector<std::string> state_names, std::vector<std::string> control_names,
-                                  std::string objective_name) {
-  using Nlp = optim::Collocation<Model>;
+BenchmarkResult solve_ocp(const Model& model, optim::OcpSpec spec, double duration_guess, const optim::GuessFunction& guess,
+                          const BenchmarkSettings& st, std::vector<std::string> state_names,
+                          std::vector<std::string> control_names, std::string objective_name) {
   constexpr int NZ = Model::NX + Model::NQ;
   BenchmarkResult out;
   out.objective_name = std::move(objective_name);
-  std::vector<optim::PhaseTrajectory> previous;
-  int iterations = 0;
-  double wall = 0.0, eval = 0.0;
-  for (int it = 0; it < st.mesh_iterations; ++it) {
-    Nlp nlp(model, spec);
-    if (it == 0) {
-      nlp.set_guess({duration_guess}, guess);
-    } else {
-      Eigen::VectorXd x = Eigen::VectorXd::Zero(nlp.num_variables());
-      x[nlp.duration_var(0)] = previous.front().duration;
-      for (int j = 0; j < nlp.points(0); ++j) {
-        const double tau = nlp.tau(0, j);
-        x.segment(nlp.var(0, j, 0), NZ) = interpolate(previous.front(), tau, false);
-        x.segment(nlp.var(0, j, NZ), Model::NU) = interpolate(previous.front(), tau, true);
-      }
-      nlp.set_start(x);
-    }
-    out.solver = optim::solve_with_ipopt(nlp, st.ipopt);
-    iterations += out.solver.iterations;
-    wall += out.solver.wall_seconds;
-    eval += out.solver.eval_seconds;
-    out.mesh_iterations = it + 1;
-    out.intervals = nlp.intervals(0);
-    out.nodes = nlp.points(0);
-    if (out.solver.x.size() != nlp.num_variables()) break;  // no point came back
-    previous = nlp.trajectory(out.solver.x);
-    const std::vector<double> err = nlp.interval_errors(out.solver.x, 0);
-    out.max_defect_error = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
-    out.mesh_converged = out.max_defect_error <= st.mesh_tolerance;
-    if (!out.solver.success || out.max_defect_error <= st.mesh_tolerance) break;
-    if (spec.phases[0].intervals * 2 > st.max_intervals) break;
-    spec.phases[0].intervals *= 2;
+  auto solve = [&]<class NlpT>(const auto& make) {
+    auto first_guess = [&](NlpT& nlp) { nlp.set_guess({duration_guess}, guess); };
+    return optim::solve_on_meshes<NlpT>(spec, st, make, first_guess);
+  };
+  optim::MeshSolveResult r;
+  if (st.transcription == optim::Transcription::multiple_shooting) {
+    optim::ShootingOptions o;
+    o.integrator.relative_tolerance = st.shooting_tolerance;
+    r = solve.template operator()<optim::MultipleShooting<Model>>(
+        [&](const optim::OcpSpec& s) { return optim::MultipleShooting<Model>(model, s, o); });
+  } else {
+    r = solve.template operator()<optim::Collocation<Model>>(
+        [&](const optim::OcpSpec& s) { return optim::Collocation<Model>(model, s); });
   }
-  out.solver.iterations = iterations;
-  out.solver.wall_seconds = wall;
-  out.solver.eval_seconds = eval;
+  out.solver = std::move(r.solver);
+  out.solver.iterations = r.total_iterations();
+  out.solver.wall_seconds = r.wall_seconds;
+  out.solver.eval_seconds = r.eval_seconds;
+  out.mesh_iterations = r.mesh_iterations;
+  out.intervals = r.intervals.empty() ? spec.phases[0].intervals : r.intervals[0];
+  out.nodes = r.points;
+  out.max_defect_error = r.max_defect_error;
+  out.mesh_converged = !r.trajectory.empty() && r.max_defect_error <= st.mesh_tolerance;
+  const std::vector<optim::PhaseTrajectory>& previous = r.trajectory;
   if (previous.empty()) return out;
   const optim::PhaseTrajectory& tr = previous.front();
   out.objective = model.objective(tr.z.back().data());
@@ -194,15 +159,15 @@ BenchmarkResult solve_benchmark(const BenchmarkConfig& c) {
   const BenchmarkSettings& st = c.optimize;
   switch (c.kind) {
     case BenchmarkKind::goddard:
-      return solve_collocation(c.goddard, goddard_spec(c.goddard, st.intervals, st.transcription), 0.2, goddard_guess, st,
+      return solve_ocp(c.goddard, goddard_spec(c.goddard, st.intervals_per_phase, st.transcription), 0.2, goddard_guess, st,
                                {"h", "v", "m"}, {"thrust"}, "h_f");
     case BenchmarkKind::orbit_raising:
-      return solve_collocation(c.orbit_raising, orbit_raising_spec(c.orbit_raising, st.intervals, st.transcription),
+      return solve_ocp(c.orbit_raising, orbit_raising_spec(c.orbit_raising, st.intervals_per_phase, st.transcription),
                                c.orbit_raising.duration, orbit_raising_guess, st, {"r", "u", "v", "m", "theta"},
                                {"phi"}, "r_f");
     case BenchmarkKind::ssto: {
       const SstoModel model{c.ssto};
-      return solve_collocation(model, ssto_spec(c.ssto, st.intervals, st.transcription), ssto_duration_guess(c.ssto),
+      return solve_ocp(model, ssto_spec(c.ssto, st.intervals_per_phase, st.transcription), ssto_duration_guess(c.ssto),
                                ssto_guess(c.ssto), st, {"x_m", "y_m", "vx_m_s", "vy_m_s", "m_kg", "t_s"},
                                {"theta_rad"}, "t_f");
     }
@@ -242,8 +207,7 @@ nlohmann::json benchmark_summary_json(const BenchmarkConfig& c, const BenchmarkR
                  {"max_defect_error", r.max_defect_error},
                  {"mesh_converged", r.mesh_converged},
                  {"mesh_tolerance", c.optimize.mesh_tolerance},
-                 {"transcription", c.optimize.transcription == optim::Transcription::trapezoidal ? "trapezoidal"
-                                                                                                 : "hermite_simpson"}};
+                 {"transcription", optim::transcription_name(c.optimize.transcription)}};
   if (!r.samples.empty()) {
     nlohmann::json fin;
     for (std::size_t i = 0; i < r.columns.size(); ++i) fin[r.columns[i]] = r.samples.back()[i];

@@ -12,6 +12,7 @@
 
 #include "optim/collocation.hpp"
 #include "optim/ipopt_solver.hpp"
+#include "optim/mesh_refinement.hpp"
 #include "problems/benchmark_ocp.hpp"
 
 namespace ascentopt::problems {
@@ -25,16 +26,16 @@ bool is_benchmark_kind(const std::string& kind);
 std::optional<BenchmarkKind> peek_benchmark_kind(const std::string& path);
 const char* kind_name(BenchmarkKind kind);
 
-struct BenchmarkSettings {
-  optim::Transcription transcription = optim::Transcription::hermite_simpson;
-  int intervals = 100;
-  // Solves in all: after each, if the largest interval error exceeds the
-  // tolerance, the intervals double (up to max_intervals), warm-started from
-  // the last solution.
-  int mesh_iterations = 1;
-  double mesh_tolerance = 1e-6;
-  int max_intervals = 2000;
-  optim::IpoptOptions ipopt;
+// The shared solve settings with the benchmarks' defaults: one solve (a
+// file asks for refinement with mesh_iterations), up to 2000 intervals,
+// warm solves with Ipopt's own defaults.
+struct BenchmarkSettings : optim::OcpSolveSettings {
+  explicit BenchmarkSettings(int default_intervals = 100) {
+    intervals_per_phase = default_intervals;
+    mesh_iterations = 1;
+    max_intervals = 2000;
+    warm_options.clear();
+  }
 };
 
 struct BenchmarkConfig {

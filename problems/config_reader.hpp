@@ -38,6 +38,20 @@ class ConfigError : public std::runtime_error {
   std::vector<ConfigIssue> issues_;
 };
 
+// A valid mission file that an optimiser cannot take (its phase plan, its
+// stage drops): a problem of the input, so exit 2 like a ConfigError, naming
+// the key that makes it so. An std::invalid_argument, so that callers who
+// only ask "can this be optimised?" (the bench suite) need not know it.
+class UnsupportedMission : public std::invalid_argument {
+ public:
+  UnsupportedMission(std::string key_path, const std::string& message)
+      : std::invalid_argument(key_path + ": " + message), key_path_(std::move(key_path)) {}
+  const std::string& key_path() const { return key_path_; }
+
+ private:
+  std::string key_path_;
+};
+
 // Limits on what a hand-written mission file may be; anything beyond them is
 // rejected with a message before it can cost memory or stack.
 inline constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;  // 1 MiB

@@ -8,7 +8,7 @@
 
 #include "core/scalar.hpp"
 #include "problems/config_reader.hpp"
-#include "problems/ipopt_config.hpp"
+#include "problems/optimize_section.hpp"
 
 namespace ascentopt::problems {
 
@@ -182,36 +182,8 @@ void read_target(ConfigMap& root, Launch3dProblem& p) {
 void read_optimize(ConfigMap& root, Launch3dSettings& st, std::size_t phases) {
   auto o = root.map("optimize", false);
   if (!o) return;
-  o->only_keys({"transcription", "intervals_per_phase", "intervals", "mesh_iterations", "mesh_tolerance", "max_intervals",
-                "ipopt"});
-  st.transcription = o->choice("transcription", {"hermite_simpson", "trapezoidal"}, "hermite_simpson") == "trapezoidal"
-                         ? optim::Transcription::trapezoidal
-                         : optim::Transcription::hermite_simpson;
-  st.intervals_per_phase = o->integer("intervals_per_phase", 1, 2000, st.intervals_per_phase);
-  if (o->has("intervals")) {
-    const YAML::Node n = o->node()["intervals"];
-    if (!n.IsSequence() || n.size() != phases) {
-      o->error("intervals", fmt::format("expected a list of {} interval counts (one per phase)", phases));
-    } else {
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        int k = 0;
-        try {
-          k = n[i].as<int>();
-        } catch (const YAML::Exception&) {
-          k = 0;
-        }
-        if (k < 1 || k > 2000) {
-          o->error("intervals", fmt::format("element {} must be an integer in [1, 2000]", i));
-          break;
-        }
-        st.intervals.push_back(k);
-      }
-    }
-  }
-  st.mesh_iterations = o->integer("mesh_iterations", 1, 10, st.mesh_iterations);
-  st.mesh_tolerance = o->number("mesh_tolerance", {1e-14, 1.0, false, false, ""}, st.mesh_tolerance);
-  st.max_intervals = o->integer("max_intervals", 1, 2000, st.max_intervals);
-  if (auto ip = o->map("ipopt", false)) read_ipopt_section(*ip, st.ipopt);
+  o->only_keys(solve_setting_keys());
+  read_solve_settings(*o, st, phases);
 }
 
 LoadedLaunch3d load(ConfigReader& reader) {

@@ -7,6 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
+
+#include "optim/shooting.hpp"
+#include "problems/config_reader.hpp"
 
 namespace ascentopt::problems {
 
@@ -132,7 +136,9 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
     double depletion = kInf;
     for (std::size_t s : ph.burn) {
       const Launch3dStage& stage = pr.stages[s];
-      if (free_phase[s] >= 0) throw std::invalid_argument("launch3d: stage '" + stage.name + "' burns after a free-length phase");
+      if (free_phase[s] >= 0)
+        throw UnsupportedMission("vehicle.phases[" + std::to_string(p) + "].burn",
+                                 "launch3d: stage '" + stage.name + "' burns after a free-length phase");
       const double mdot = mass_flow(stage);
       prop.thrust += stage.count * stage.thrust;
       prop.mass_flow += mdot;
@@ -140,7 +146,7 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
       depletion = std::min(depletion, (stage.count * stage.propellant - used[s]) / mdot);
     }
     optim::PhaseSpec spec;
-    spec.intervals = st.intervals.empty() ? st.intervals_per_phase : st.intervals[p];
+    spec.intervals = st.first_intervals(p);
     double duration = 0.0;
     if (ph.duration) {
       spec.duration_lo = spec.duration_hi = spec.duration_guess = *ph.duration / U.time;
@@ -169,7 +175,8 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
       if (free_phase[s] == static_cast<int>(p)) {
         pending_rate += mass_flow(stage);
       } else if (free_phase[s] >= 0) {
-        throw std::invalid_argument("launch3d: stage '" + stage.name + "' is dropped after a free-length phase");
+        throw UnsupportedMission("vehicle.phases[" + std::to_string(p) + "].drop",
+                                 "launch3d: stage '" + stage.name + "' is dropped after a free-length phase");
       }
       attached[s] = false;
     }
@@ -200,7 +207,8 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
     b.flows.push_back(std::move(flows));
   }
   if (!pr.phases.back().drop.empty())
-    throw std::invalid_argument("launch3d: the last phase cannot drop stages (the final mass is what reaches the orbit)");
+    throw UnsupportedMission("vehicle.phases[" + std::to_string(np - 1) + "].drop",
+                             "launch3d: the last phase cannot drop stages (the final mass is what reaches the orbit)");
 
   optim::OcpSpec& spec = b.spec;
   spec.transcription = st.transcription;
@@ -265,26 +273,6 @@ optim::GuessFunction cold_guess(const Built& b) {
     z[6] = b.start_mass[static_cast<std::size_t>(p)] - b.mass_rate[static_cast<std::size_t>(p)] * tau * ph.duration_guess;
     const V3 d = unit(need);
     for (int j = 0; j < 3; ++j) u[j] = d[j];
-  };
-}
-
-// A converged solution on another mesh, interpolated as the transcription
-// does: Hermite-Simpson's quadratic through node, midpoint, node (states
-// and controls alike), trapezoidal's straight line.
-optim::GuessFunction guess_from_solution(const std::vector<optim::PhaseTrajectory>& tr, bool hs) {
-  return [&tr, hs](int p, double tau, double* z, double* u) {
-    const optim::PhaseTrajectory& ph = tr[static_cast<std::size_t>(p)];
-    const std::size_t step = hs ? 2 : 1;
-    const std::size_t intervals = (ph.tau.size() - 1) / step;
-    const std::size_t k = std::min(intervals - 1, static_cast<std::size_t>(tau * static_cast<double>(intervals)));
-    const std::size_t j0 = k * step, j1 = j0 + step;
-    const double s = std::clamp((tau - ph.tau[j0]) / (ph.tau[j1] - ph.tau[j0]), 0.0, 1.0);
-    auto blend = [&](const std::vector<Eigen::VectorXd>& v, int i) {
-      if (!hs) return v[j0][i] + s * (v[j1][i] - v[j0][i]);
-      return v[j0][i] * (1 - s) * (1 - 2 * s) + 4 * v[j0 + 1][i] * s * (1 - s) + v[j1][i] * s * (2 * s - 1);
-    };
-    for (int i = 0; i < NZ; ++i) z[i] = blend(ph.z, i);
-    for (int i = 0; i < Model::NU; ++i) u[i] = blend(ph.u, i);
   };
 }
 
@@ -490,64 +478,49 @@ std::unique_ptr<Launch3dNlp> build_launch3d_nlp(const Launch3dProblem& problem, 
   return out;
 }
 
+namespace {
+// Solves on refined meshes with one transcription.
+template <class NlpT>
+std::vector<optim::PhaseTrajectory> solve_meshes(Built& b, const Launch3dSettings& settings, Launch3dResult& out) {
+  auto make = [&](const optim::OcpSpec& spec) {
+    if constexpr (std::is_same_v<NlpT, Nlp>) {
+      return NlpT(b.model, spec);
+    } else {
+      optim::ShootingOptions o;
+      o.integrator.relative_tolerance = settings.shooting_tolerance;
+      return NlpT(b.model, spec, o);
+    }
+  };
+  auto first_guess = [&](NlpT& nlp) {
+    std::vector<double> durations;
+    for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
+    nlp.set_guess(durations, cold_guess(b));
+  };
+  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess);
+  out.solver = std::move(r.solver);
+  out.mesh_iterations = r.mesh_iterations;
+  out.total_iterations = r.total_iterations();
+  out.iterations_per_mesh = std::move(r.iterations_per_mesh);
+  out.eval_seconds = r.eval_seconds;
+  out.variables = r.variables;
+  out.constraints = r.constraints;
+  out.intervals = std::move(r.intervals);
+  out.nodes = r.points;
+  out.max_defect_error = r.max_defect_error;
+  return std::move(r.trajectory);
+}
+}  // namespace
+
 Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   Built b = build(problem, settings);
   Launch3dResult out;
   for (const auto& p : problem.phases) out.phase_names.push_back(p.name);
   const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
-
-  std::vector<optim::PhaseTrajectory> previous;
-  std::vector<double> durations;
-  for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
-  for (int it = 0; it < settings.mesh_iterations; ++it) {
-    Nlp nlp(b.model, b.spec);
-    if (it == 0) {
-      nlp.set_guess(durations, cold_guess(b));
-    } else {
-      nlp.set_guess(durations, guess_from_solution(previous, hs));
-    }
-    optim::IpoptOptions ipopt = settings.ipopt;
-    if (it > 0) {  // warm start: the guess is already nearly optimal
-      if (!ipopt.numeric_options.count("mu_init")) ipopt.numeric_options["mu_init"] = 1e-7;
-      if (!ipopt.numeric_options.count("bound_push")) ipopt.numeric_options["bound_push"] = 1e-9;
-      if (!ipopt.numeric_options.count("bound_frac")) ipopt.numeric_options["bound_frac"] = 1e-9;
-    }
-    out.solver = optim::solve_with_ipopt(nlp, ipopt);
-    out.mesh_iterations = it + 1;
-    out.total_iterations += out.solver.iterations;
-    out.iterations_per_mesh.push_back(out.solver.iterations);
-    out.eval_seconds += out.solver.eval_seconds;
-    out.variables = nlp.num_variables();
-    out.constraints = nlp.num_constraints();
-    const Eigen::VectorXd& x = out.solver.x;
-    if (x.size() != nlp.num_variables()) break;
-    previous = nlp.trajectory(x);
-    durations.clear();
-    for (const auto& p : previous) durations.push_back(p.duration);
-    out.intervals.clear();
-    out.nodes = 0;
-    out.max_defect_error = 0.0;
-    bool refine = false;
-    for (std::size_t p = 0; p < b.spec.phases.size(); ++p) {
-      const std::vector<double> err = nlp.interval_errors(x, p);
-      const double worst = *std::max_element(err.begin(), err.end());
-      out.max_defect_error = std::max(out.max_defect_error, worst);
-      const int k = b.spec.phases[p].intervals;
-      out.intervals.push_back(k);
-      out.nodes += nlp.points(p);
-      if (worst > settings.mesh_tolerance && k < settings.max_intervals) {
-        // The local error of Hermite-Simpson falls as h^5 (trapezoid h^3):
-        // the intervals that bring the worst one under the tolerance, with a
-        // margin, at most four times as many.
-        const double order = hs ? 5.0 : 3.0;
-        const double grow = std::clamp(1.2 * std::pow(worst / settings.mesh_tolerance, 1.0 / order), 1.25, 4.0);
-        b.spec.phases[p].intervals = std::min(settings.max_intervals, static_cast<int>(std::ceil(k * grow)));
-        refine = true;
-      }
-    }
-    if (!out.solver.success || !refine) break;
-  }
+  const std::vector<optim::PhaseTrajectory> previous =
+      settings.transcription == optim::Transcription::multiple_shooting
+          ? solve_meshes<optim::MultipleShooting<Model>>(b, settings, out)
+          : solve_meshes<Nlp>(b, settings, out);
   out.success = out.solver.success;
   out.mesh_converged = out.success && out.max_defect_error <= settings.mesh_tolerance;
   if (!previous.empty()) {

@@ -24,6 +24,7 @@
 #include "core/orbital_elements.hpp"
 #include "optim/collocation.hpp"
 #include "optim/ipopt_solver.hpp"
+#include "optim/mesh_refinement.hpp"
 
 namespace ascentopt::problems {
 
@@ -67,16 +68,21 @@ struct Launch3dProblem {
   void validate() const;  // std::invalid_argument on an inconsistent problem
 };
 
-struct Launch3dSettings {
-  optim::Transcription transcription = optim::Transcription::hermite_simpson;
-  // Intervals of the first mesh, per phase; empty: `intervals_per_phase` in
-  // every phase (a scaling run sets both and mesh_iterations = 1).
-  std::vector<int> intervals;
-  int intervals_per_phase = 8;
-  int mesh_iterations = 3;        // solves, the first cold and the others warm-started
-  double mesh_tolerance = 1e-8;   // scaled local error per interval (canonical units)
-  int max_intervals = 320;        // per phase
-  optim::IpoptOptions ipopt = default_ipopt();
+// The shared solve settings with the 3-D launch's defaults: 8 intervals per
+// phase, three solves, a scaled local error of 1e-8 (canonical units), each
+// phase grown by what its error order asks, warm solves started with a tiny
+// barrier parameter and bound push (the guess is nearly optimal), the
+// Hermite-Simpson solution carried over by its quadratics. (A scaling run
+// sets `intervals` per phase and mesh_iterations = 1.)
+struct Launch3dSettings : optim::OcpSolveSettings {
+  Launch3dSettings() {
+    intervals_per_phase = 8;
+    mesh_tolerance = 1e-8;
+    refinement = optim::RefinementPolicy::error_order;
+    ipopt = default_ipopt();
+    warm_options = {{"mu_init", 1e-7}, {"bound_push", 1e-9}, {"bound_frac", 1e-9}};
+    quadratic_restart = true;
+  }
   static optim::IpoptOptions default_ipopt() {
     optim::IpoptOptions o;
     o.tolerance = 1e-10;

@@ -312,9 +312,28 @@ TEST(AscentNlp, TwoVariableFlowStagesAreRefusedByName) {
   try {
     problems::build_ascent_nlp(m, st);
     FAIL() << "expected the second variable-flow stage to be refused";
-  } catch (const std::invalid_argument& e) {
+  } catch (const problems::UnsupportedMission& e) {
     EXPECT_NE(std::string(e.what()).find("'airbreather' and 'final_rocket'"), std::string::npos) << e.what();
+    EXPECT_EQ(e.key_path(), "vehicle.stages[2]");
   }
+}
+
+TEST(AscentNlp, AMissionTheOptimiserCannotTakeIsAnInputErrorNamingItsKey) {
+  // The same two variable-flow stages through the CLI: a valid mission file
+  // the optimiser cannot take is an input error (exit 2) naming its key.
+  const std::string dir = ascentopt::testing::scratch_path("unsupported").string();
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("configs/rabcc.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_EQ(text.find("min_throttle"), std::string::npos) << "the shipped rabcc.yaml has a throttle already";
+  const std::size_t final_engine = text.find("type: rocket", text.find("name: final_rocket"));
+  ASSERT_NE(final_engine, std::string::npos);
+  text.insert(final_engine + std::string("type: rocket").size(), ", min_throttle: 0.5");
+  std::ofstream(dir + "/two_slots.yaml") << text;
+  const auto r = ascentopt::testing::run("optimize " + dir + "/two_slots.yaml");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("vehicle.stages[2]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cannot take this mission"), std::string::npos) << r.output;
 }
 
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {

@@ -77,4 +77,13 @@ TEST(BenchSuite, BadArgumentsExitTwo) {
   EXPECT_EQ(run("bench --nonsense").code, 2);
 }
 
+TEST(BenchSuite, AnUnknownCaseIsAUsageErrorListingTheValidOnes) {
+  // Running nothing and reporting success would hide a misspelt case.
+  const auto r = run("bench --quick --case Godard");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Godard"), std::string::npos) << r.output;
+  for (const problems::BenchCase& c : problems::bench_cases()) EXPECT_NE(r.output.find(c.name), std::string::npos) << c.name;
+  EXPECT_EQ(r.output.find("all supported cases passed"), std::string::npos) << r.output;
+}
+
 }  // namespace

@@ -141,7 +141,7 @@ TEST(BenchmarkCli, BadFilesExitTwoWithKeyPathAndLine) {
   const std::vector<Case> cases = {
       {"kind: goddard\nconstants:\n  drag_coeficient: 310\n", "bad.yaml:3:3: constants.drag_coeficient: unknown key"},
       {"kind: goddard\nconstants:\n  final_mass: 1.5\n", "bad.yaml:3:15: constants.final_mass"},
-      {"kind: orbit_raising\noptimize:\n  intervals: 1\n", "bad.yaml:3:14: optimize.intervals"},
+      {"kind: orbit_raising\noptimize:\n  intervals: 0\n", "bad.yaml:3:14: optimize.intervals"},
       {"kind: orbit_raising\noptimize:\n  transcription: spline\n", "bad.yaml:3:18: optimize.transcription"},
       {"kind: ssto\noptimize:\n  ipopt:\n    hessian: bfgs\n", "bad.yaml:4:14: optimize.ipopt.hessian"},
       {"kind: ssto\nconstants:\n  thrust_n: 1.0e6\n", "bad.yaml:3:13: constants.thrust_n"},  // does not lift off
