@@ -36,9 +36,9 @@ add_library(ascentopt_core
 target_include_directories(ascentopt_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ascentopt_core PUBLIC Eigen3::Eigen)
 
-add_library(ascentopt_optim optim/ipopt_solver.cpp)
-target_include_directories(ascentopt_optim PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ascentopt_optim PUBLIC ascentopt_core PkgConfig::IPOPT)
+add_library(ascentopt_optim optim/ipopt_solver.cpp optim/box_search.cpp)
+target_include_directories(ascentopt_optim PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${NLOPT_INCLUDE_DIR})
+target_link_libraries(ascentopt_optim PUBLIC ascentopt_core PkgConfig::IPOPT PRIVATE ${NLOPT_CXX_LIBRARY})
 
 add_library(ascentopt_problems
   problems/config_reader.cpp
@@ -55,9 +55,7 @@ add_library(ascentopt_problems
   problems/launch3d_config.cpp
   problems/tune.cpp
   problems/compare.cpp)
-target_include_directories(ascentopt_problems PUBLIC ${NLOPT_INCLUDE_DIR})
-target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt
-  ${NLOPT_CXX_LIBRARY})
+target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 
 add_executable(ascentopt app/main.cpp app/powerlimited_command.cpp app/bench_command.cpp app/tune_command.cpp app/compare_command.cpp)
 target_link_libraries(ascentopt PRIVATE ascentopt_problems CLI11::CLI11 fmt::fmt)

@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <sstream>
 
+#include "optim/box_search.hpp"
 #include "problems/config_reader.hpp"
 
 namespace ascentopt::problems {
@@ -589,25 +589,6 @@ SearchBox search_box(const PowerLimitedMission& m, double /*alpha_w*/, double tr
 
 namespace {
 
-const char* result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS:
-      return "success";
-    case nlopt::STOPVAL_REACHED:
-      return "stopval_reached";
-    case nlopt::FTOL_REACHED:
-      return "ftol_reached";
-    case nlopt::XTOL_REACHED:
-      return "xtol_reached";
-    case nlopt::MAXEVAL_REACHED:
-      return "maxeval_reached";
-    case nlopt::MAXTIME_REACHED:
-      return "maxtime_reached";
-    default:
-      return "failure";
-  }
-}
-
 // The search runs on u in [0, 1]^n (x = lower + u (upper - lower)) so that
 // fractions, seconds and m/s get the same trust-region scale.
 struct Search {
@@ -635,35 +616,22 @@ struct Search {
     }
     return p.objective;
   }
-  static double callback(unsigned, const double* u, double*, void* data) {
-    return static_cast<Search*>(data)->value(u);
-  }
-  // Runs one NLopt algorithm from u0; NLopt's round-off and stop exceptions
+  // Runs one NLopt algorithm from u0; NLopt's round-off and stop answers
   // are not errors here: the best point seen is kept either way.
-  std::string run(nlopt::algorithm algorithm, std::vector<double> u0, int max_evaluations, double tolerance) {
-    const unsigned n = static_cast<unsigned>(u0.size());
-    nlopt::opt opt(algorithm, n);
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_max_objective(&Search::callback, this);
-    opt.set_maxeval(max_evaluations);
+  std::string run(optim::BoxAlgorithm algorithm, std::vector<double> u0, int max_evaluations, double tolerance) {
+    const std::size_t n = u0.size();
+    optim::BoxSearchOptions o;
+    o.algorithm = algorithm;
+    o.max_evaluations = max_evaluations;
     if (tolerance > 0) {
-      opt.set_xtol_rel(tolerance);
-      opt.set_xtol_abs(std::vector<double>(n, tolerance));
-      opt.set_ftol_rel(tolerance);
-      opt.set_ftol_abs(1e-15);
-      std::vector<double> step(n);
-      for (unsigned i = 0; i < n; ++i) step[i] = std::max(1e-3, std::min({0.1, u0[i], 1.0 - u0[i]}));
-      opt.set_initial_step(step);
+      o.xtol_rel = tolerance;
+      o.xtol_abs = tolerance;
+      o.ftol_rel = tolerance;
+      o.ftol_abs = 1e-15;
+      o.initial_step.resize(n);
+      for (std::size_t i = 0; i < n; ++i) o.initial_step[i] = std::max(1e-3, std::min({0.1, u0[i], 1.0 - u0[i]}));
     }
-    double f = 0;
-    try {
-      return result_name(opt.optimize(u0, f));
-    } catch (const nlopt::roundoff_limited&) {
-      return "roundoff_limited";
-    } catch (const nlopt::forced_stop&) {
-      return "forced_stop";
-    }
+    return optim::maximize_in_unit_box([this](const double* u) { return value(u); }, nullptr, u0, o);
   }
 };
 
@@ -685,11 +653,11 @@ PowerLimitedOptimum optimize(const PowerLimitedMission& m, double alpha_w, doubl
   }
   Search search{m, box, alpha_w, trip_time, 0, -std::numeric_limits<double>::infinity(), {}};
   const OptimizerParams& o = m.optimizer;
-  const nlopt::algorithm local = o.local == OptimizerParams::Local::bobyqa ? nlopt::LN_BOBYQA : nlopt::LN_SBPLX;
+  const optim::BoxAlgorithm local = o.local == OptimizerParams::Local::bobyqa ? optim::BoxAlgorithm::bobyqa : optim::BoxAlgorithm::sbplx;
   out.algorithm = o.local == OptimizerParams::Local::bobyqa ? "BOBYQA" : "Sbplx";
   std::vector<std::vector<double>> starts;
   if (o.global_search) {
-    search.run(nlopt::GN_DIRECT_L, std::vector<double>(n, 0.5), o.global_evaluations, 0.0);
+    search.run(optim::BoxAlgorithm::direct_l, std::vector<double>(n, 0.5), o.global_evaluations, 0.0);
     starts.push_back(search.best_u);
     out.algorithm = "DIRECT-L + " + out.algorithm;
   }

@@ -10,7 +10,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <nlopt.hpp>
 #include <optional>
 #include <sstream>
 
@@ -41,20 +40,6 @@ TuneAlgorithm algorithm_from(const std::string& s) {
     if (kAlgorithms[i] == s) return static_cast<TuneAlgorithm>(i);
   return TuneAlgorithm::bobyqa;
 }
-
-nlopt::algorithm nlopt_algorithm(TuneAlgorithm a) {
-  switch (a) {
-    case TuneAlgorithm::bobyqa: return nlopt::LN_BOBYQA;
-    case TuneAlgorithm::cobyla: return nlopt::LN_COBYLA;
-    case TuneAlgorithm::sbplx: return nlopt::LN_SBPLX;
-    case TuneAlgorithm::direct_l: return nlopt::GN_DIRECT_L;
-    case TuneAlgorithm::crs2: return nlopt::GN_CRS2_LM;
-    case TuneAlgorithm::isres: return nlopt::GN_ISRES;
-  }
-  return nlopt::LN_BOBYQA;
-}
-
-bool has_constraints(TuneAlgorithm a) { return a == TuneAlgorithm::cobyla || a == TuneAlgorithm::isres; }
 
 // One step of a key path: a map key, optionally followed by list indices.
 struct PathStep {
@@ -297,18 +282,6 @@ TuneEvaluation evaluate(const Context& c, const std::vector<double>& x) {
   return ev;
 }
 
-const char* result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval_reached";
-    case nlopt::FTOL_REACHED: return "ftol_reached";
-    case nlopt::XTOL_REACHED: return "xtol_reached";
-    case nlopt::MAXEVAL_REACHED: return "maxeval_reached";
-    case nlopt::MAXTIME_REACHED: return "maxtime_reached";
-    default: return "failure";
-  }
-}
-
 // The search runs on u in [0, 1]^n, x = lo + u (hi - lo).
 struct Search {
   const Context& c;
@@ -330,7 +303,7 @@ struct Search {
   const TuneEvaluation& at(const double* u) { return record(to_x(u)); }
   const TuneEvaluation& record(const std::vector<double>& x) {
     if (!history.empty() && history.back().x == x) return history.back();
-    if (static_cast<int>(history.size()) >= limit) throw nlopt::forced_stop();
+    if (static_cast<int>(history.size()) >= limit) throw optim::BoxSearchStop("maxeval_reached");
     TuneEvaluation ev = evaluate(c, x);
     ev.index = static_cast<int>(history.size()) + 1;
     ev.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -342,11 +315,9 @@ struct Search {
     if (progress) progress(history.back(), best);
     return history.back();
   }
-  static double objective(unsigned, const double* u, double*, void* data) {
-    return static_cast<Search*>(data)->at(u).objective;
-  }
-  static double constraint(unsigned, const double* u, double*, void* data) {
-    const TuneEvaluation& ev = static_cast<Search*>(data)->at(u);
+  double objective(const double* u) { return at(u).objective; }
+  double constraint(const double* u) {
+    const TuneEvaluation& ev = at(u);
     return ev.feasible ? 0.0 : 1.0 + ev.shortfall;
   }
 };
@@ -521,33 +492,23 @@ TuneResult tune_mission(const std::string& text, const std::string& name, const 
   out.initial = search.record(x0);
 
   if (n > 0 && settings.max_evaluations > 1) {
-    nlopt::srand(settings.seed);
-    nlopt::opt opt(nlopt_algorithm(settings.algorithm), static_cast<unsigned>(n));
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_max_objective(&Search::objective, &search);
-    if (has_constraints(settings.algorithm)) opt.add_inequality_constraint(&Search::constraint, &search, 0.0);
-    opt.set_maxeval(settings.max_evaluations);  // the evaluation cap in Search stops it exactly
-    opt.set_maxtime(settings.max_time_s);
+    optim::BoxSearchOptions o;
+    o.algorithm = settings.algorithm;
+    o.seeded = true;
+    o.seed = settings.seed;
+    o.max_evaluations = settings.max_evaluations;  // the evaluation cap in Search stops it exactly
+    o.max_time_s = settings.max_time_s;
     if (settings.xtol_rel > 0) {
-      opt.set_xtol_rel(settings.xtol_rel);
-      opt.set_xtol_abs(std::vector<double>(n, settings.xtol_rel * 1e-2));
+      o.xtol_rel = settings.xtol_rel;
+      o.xtol_abs = settings.xtol_rel * 1e-2;
     }
-    if (settings.ftol_rel > 0) opt.set_ftol_rel(settings.ftol_rel);
-    opt.set_initial_step(std::vector<double>(n, 0.1));
+    o.ftol_rel = settings.ftol_rel;
+    o.initial_step.assign(n, 0.1);
     if (settings.algorithm == TuneAlgorithm::crs2 || settings.algorithm == TuneAlgorithm::isres)
-      opt.set_population(static_cast<unsigned>(std::max<std::size_t>(10 * (n + 1), 20)));
-    double f = 0;
+      o.population = static_cast<unsigned>(std::max<std::size_t>(10 * (n + 1), 20));
     std::vector<double> u = u0;
-    try {
-      out.status = result_name(opt.optimize(u, f));
-    } catch (const nlopt::forced_stop&) {
-      out.status = "maxeval_reached";
-    } catch (const nlopt::roundoff_limited&) {
-      out.status = "roundoff_limited";
-    } catch (const std::runtime_error& e) {
-      out.status = std::string("nlopt failure: ") + e.what();
-    }
+    out.status = optim::maximize_in_unit_box([&](const double* v) { return search.objective(v); },
+                                             [&](const double* v) { return search.constraint(v); }, u, o);
   } else {
     out.status = "evaluated";
   }

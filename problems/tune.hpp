@@ -24,13 +24,14 @@
 #include <string>
 #include <vector>
 
+#include "optim/box_search.hpp"
 #include "core/mission.hpp"
 #include "core/simulate.hpp"
 #include "problems/ascent_ocp.hpp"
 
 namespace ascentopt::problems {
 
-enum class TuneAlgorithm { bobyqa, cobyla, sbplx, direct_l, crs2, isres };
+using TuneAlgorithm = optim::BoxAlgorithm;  // bobyqa, cobyla, sbplx, direct_l, crs2, isres
 std::string to_string(TuneAlgorithm a);
 
 // A byte range of the file holding one plain scalar, and the value it held.
