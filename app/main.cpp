@@ -107,7 +107,7 @@ int run_launch3d(const std::string& config, const std::string& out_dir) {
   if (!out_dir.empty() && !r.trajectory.empty()) {
     std::filesystem::create_directories(out_dir);
     problems::write_file_atomically(out_dir + "/trajectory.csv", problems::launch3d_trajectory_csv(r));
-    problems::write_file_atomically(out_dir + "/summary.json", problems::launch3d_summary_json(loaded.problem, r));
+    problems::write_file_atomically(out_dir + "/summary.json", problems::launch3d_summary_json(loaded.problem, loaded.settings, r));
     fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
   }
   return r.success ? 0 : 1;
@@ -155,11 +155,7 @@ int run_optimize(const std::string& config, const std::string& out_dir, const st
     j["hand_tuned_final_mass_kg"] = r.hand_tuned_final_mass;
     j["lambda_optimal_nlp"] = {{"P", r.lambda.P}, {"P_KE", r.lambda.P_KE}, {"P_PE", r.lambda.P_PE},
                                {"P_LOSS", r.lambda.P_LOSS}, {"UP", r.lambda.UP}, {"D", r.lambda.D}, {"PL", r.lambda.PL}};
-    int nodes = 0;
-    for (int k : r.intervals) nodes += k;
-    j["solver"] = {{"status", r.solver.status}, {"iterations", r.solver.iterations}, {"wall_s", r.solver.wall_seconds},
-                   {"eval_s", r.solver.eval_seconds}, {"max_violation", r.solver.max_violation},
-                   {"mesh_iterations", r.mesh_iterations}, {"nodes", nodes}, {"max_defect_error", r.max_defect_error}};
+    j["solver"] = problems::optimum_solver_json(r, settings);
     j["resimulation"] = {{"altitude_error_m", r.resim_altitude_error}, {"speed_error_m_s", r.resim_speed_error},
                          {"final_mass_difference_kg", r.resim_mass_difference}};
     problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(r.resimulation));

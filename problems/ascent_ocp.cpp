@@ -14,6 +14,7 @@
 
 #include "optim/shooting.hpp"
 #include "problems/config_reader.hpp"
+#include "problems/outputs.hpp"
 #include "problems/optimize_section.hpp"
 
 namespace ascentopt::problems {
@@ -411,12 +412,32 @@ std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSett
   optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess, warm != nullptr);
   out.solver = std::move(r.solver);
   out.mesh_iterations = r.mesh_iterations;
+  out.iterations_per_mesh = std::move(r.iterations_per_mesh);
   out.intervals = std::move(r.intervals);
+  out.points = r.points;
   out.max_defect_error = r.max_defect_error;
   return std::move(r.trajectory);
 }
 
 }  // namespace
+
+nlohmann::json optimum_solver_json(const OptimizeResult& r, const OptimizeSettings& settings) {
+  int iterations = 0;
+  for (int k : r.iterations_per_mesh) iterations += k;
+  return solver_json({.solver = r.solver,
+                      .iterations = iterations,
+                      .iterations_per_mesh = r.iterations_per_mesh,
+                      .wall_seconds = r.solver.wall_seconds,
+                      .eval_seconds = r.solver.eval_seconds,
+                      .mesh_iterations = r.mesh_iterations,
+                      .intervals = r.intervals,
+                      .points = r.points,
+                      .variables = 0,
+                      .constraints = 0,
+                      .max_defect_error = r.max_defect_error,
+                      .mesh_converged = r.solver.success && r.max_defect_error <= settings.mesh_tolerance,
+                      .settings = settings});
+}
 
 OptimizeSettings load_optimize_settings(const std::string& path) {
   ConfigReader reader(path);

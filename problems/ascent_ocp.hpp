@@ -248,7 +248,9 @@ struct AscentModel {
 struct OptimizeResult {
   optim::SolveResult solver;
   int mesh_iterations = 0;
+  std::vector<int> iterations_per_mesh;  // Ipopt iterations of each solve
   std::vector<int> intervals;            // final mesh, per phase
+  int points = 0;                        // collocation points or shooting nodes of the final mesh
   double final_mass = 0.0;               // in orbit, from the NLP
   double hand_tuned_final_mass = 0.0;
   std::vector<optim::PhaseTrajectory> trajectory;
@@ -263,6 +265,9 @@ struct OptimizeResult {
 // Reads the mission's `optimize:` section (defaults when absent); errors are
 // ConfigError with the key path.
 OptimizeSettings load_optimize_settings(const std::string& path);
+
+// The `solver` block of an optimum's summary.json (problems::solver_json).
+nlohmann::json optimum_solver_json(const OptimizeResult& result, const OptimizeSettings& settings);
 
 // The first-mesh NLP of a mission seeded with its hand-tuned flight, for
 // derivative checks and inspection. The NLP refers to the model it owns.

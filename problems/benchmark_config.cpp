@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "problems/config_reader.hpp"
+#include "problems/outputs.hpp"
 #include "optim/shooting.hpp"
 #include "problems/optimize_section.hpp"
 
@@ -196,18 +197,19 @@ nlohmann::json benchmark_summary_json(const BenchmarkConfig& c, const BenchmarkR
     j["reference_objective"] = *c.reference_objective;
     j["relative_error"] = std::abs(r.objective - *c.reference_objective) / std::abs(*c.reference_objective);
   }
-  j["solver"] = {{"status", r.solver.status},
-                 {"iterations", r.solver.iterations},
-                 {"wall_s", r.solver.wall_seconds},
-                 {"eval_s", r.solver.eval_seconds},
-                 {"max_violation", r.solver.max_violation},
-                 {"mesh_iterations", r.mesh_iterations},
-                 {"nodes", r.nodes},
-                 {"intervals", r.intervals},
-                 {"max_defect_error", r.max_defect_error},
-                 {"mesh_converged", r.mesh_converged},
-                 {"mesh_tolerance", c.optimize.mesh_tolerance},
-                 {"transcription", optim::transcription_name(c.optimize.transcription)}};
+  j["solver"] = solver_json({.solver = r.solver,
+                             .iterations = r.solver.iterations,
+                             .iterations_per_mesh = {},
+                             .wall_seconds = r.solver.wall_seconds,
+                             .eval_seconds = r.solver.eval_seconds,
+                             .mesh_iterations = r.mesh_iterations,
+                             .intervals = {r.intervals},
+                             .points = r.nodes,
+                             .variables = 0,
+                             .constraints = 0,
+                             .max_defect_error = r.max_defect_error,
+                             .mesh_converged = r.mesh_converged,
+                             .settings = c.optimize});
   if (!r.samples.empty()) {
     nlohmann::json fin;
     for (std::size_t i = 0; i < r.columns.size(); ++i) fin[r.columns[i]] = r.samples.back()[i];

@@ -34,6 +34,7 @@ std::string cell(double v, const char* spec) { return fmt::format(fmt::runtime(s
 
 Comparison compare_mission(const TuneInput& input, const OptimizeSettings& optimize, const TuneProgress& progress) {
   Comparison out;
+  out.optimize_settings = optimize;
   out.tune = tune_mission(input, progress);
   const core::Mission hand_mission = load_mission_from_string(input.text, input.name).mission;
   out.hand_tuned = simulated_column("hand_tuned", hand_mission, out.tune.hand_tuned);
@@ -110,8 +111,7 @@ nlohmann::json comparison_json(const Comparison& c) {
     j["optimal"]["error"] = c.optimum_error;
     j["optimal"]["final_mass_kg"] = nullptr;
   } else {
-    j["optimal"]["solver"] = {{"status", c.optimum.solver.status}, {"iterations", c.optimum.solver.iterations},
-                              {"wall_s", c.optimum.solver.wall_seconds}, {"max_violation", c.optimum.solver.max_violation}};
+    j["optimal"]["solver"] = optimum_solver_json(c.optimum, c.optimize_settings);
   }
   nlohmann::json tuned = nlohmann::json::object();
   for (std::size_t i = 0; i < c.tune.settings.parameters.size(); ++i)

@@ -28,6 +28,7 @@ struct Comparison {
   ComparisonColumn hand_tuned, tuned, optimal;
   TuneResult tune;
   OptimizeResult optimum;
+  OptimizeSettings optimize_settings;  // what the optimum was solved with
   std::string optimum_error;  // why there is no optimum (a model the NLP does not cover), else empty
 };
 

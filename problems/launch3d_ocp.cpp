@@ -11,6 +11,7 @@
 
 #include "optim/shooting.hpp"
 #include "problems/config_reader.hpp"
+#include "problems/outputs.hpp"
 
 namespace ascentopt::problems {
 
@@ -590,7 +591,8 @@ std::string launch3d_trajectory_csv(const Launch3dResult& r) {
   return s;
 }
 
-std::string launch3d_summary_json(const Launch3dProblem& problem, const Launch3dResult& r) {
+std::string launch3d_summary_json(const Launch3dProblem& problem, const Launch3dSettings& settings,
+                                  const Launch3dResult& r) {
   using nlohmann::json;
   json j;
   j["mission"] = problem.name;
@@ -612,18 +614,19 @@ std::string launch3d_summary_json(const Launch3dProblem& problem, const Launch3d
                       {"raan_deg", el.raan * core::kRadToDeg},
                       {"argument_of_periapsis_deg", el.argument_of_periapsis * core::kRadToDeg},
                       {"true_anomaly_deg", el.true_anomaly * core::kRadToDeg}};
-  j["solver"] = {{"status", r.solver.status},
-                 {"iterations", r.total_iterations},
-                 {"iterations_per_mesh", r.iterations_per_mesh},
-                 {"wall_s", r.total_seconds},
-                 {"eval_s", r.eval_seconds},
-                 {"max_violation", r.solver.max_violation},
-                 {"mesh_iterations", r.mesh_iterations},
-                 {"nodes", r.nodes},
-                 {"variables", r.variables},
-                 {"constraints", r.constraints},
-                 {"max_defect_error", r.max_defect_error},
-                 {"mesh_converged", r.mesh_converged}};
+  j["solver"] = solver_json({.solver = r.solver,
+                             .iterations = r.total_iterations,
+                             .iterations_per_mesh = r.iterations_per_mesh,
+                             .wall_seconds = r.total_seconds,
+                             .eval_seconds = r.eval_seconds,
+                             .mesh_iterations = r.mesh_iterations,
+                             .intervals = r.intervals,
+                             .points = r.nodes,
+                             .variables = r.variables,
+                             .constraints = r.constraints,
+                             .max_defect_error = r.max_defect_error,
+                             .mesh_converged = r.mesh_converged,
+                             .settings = settings});
   const Launch3dEnergy& e = r.energy;
   const core::LambdaBreakdown& L = e.lambda;
   j["lambda"] = {{"P", L.P}, {"P_KE", L.P_KE}, {"P_PE", L.P_PE}, {"P_LOSS", L.P_LOSS},

@@ -218,6 +218,7 @@ Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dS
 // The console report, output files.
 std::string launch3d_report(const Launch3dProblem& problem, const Launch3dResult& result);
 std::string launch3d_trajectory_csv(const Launch3dResult& result);
-std::string launch3d_summary_json(const Launch3dProblem& problem, const Launch3dResult& result);
+std::string launch3d_summary_json(const Launch3dProblem& problem, const Launch3dSettings& settings,
+                                  const Launch3dResult& result);
 
 }  // namespace ascentopt::problems

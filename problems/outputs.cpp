@@ -124,6 +124,28 @@ std::string trajectory_csv(const core::SimulationResult& r) {
   return out;
 }
 
+nlohmann::json solver_json(const SolverReport& r) {
+  nlohmann::json j = {{"status", r.solver.status},
+                      {"iterations", r.iterations},
+                      {"wall_s", r.wall_seconds},
+                      {"eval_s", r.eval_seconds},
+                      {"max_violation", r.solver.max_violation},
+                      {"transcription", optim::transcription_name(r.settings.transcription)},
+                      {"mesh_iterations", r.mesh_iterations},
+                      {"nodes", r.points},
+                      {"max_defect_error", r.max_defect_error},
+                      {"mesh_tolerance", r.settings.mesh_tolerance},
+                      {"mesh_converged", r.mesh_converged}};
+  if (!r.iterations_per_mesh.empty()) j["iterations_per_mesh"] = r.iterations_per_mesh;
+  if (r.intervals.size() == 1) j["intervals"] = r.intervals.front();
+  else j["intervals"] = r.intervals;
+  if (r.variables > 0) {
+    j["variables"] = r.variables;
+    j["constraints"] = r.constraints;
+  }
+  return j;
+}
+
 void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
   std::error_code ec;
