@@ -4,9 +4,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <ranges>
 #include <sstream>
 
 #include "core/energy.hpp"
+#include "core/engine_flows.hpp"
 #include "core/errors.hpp"
 #include "core/orbit.hpp"
 
@@ -93,19 +95,9 @@ struct FlightMode {
 
 struct Derived {
   double altitude, gravity, mach, dynamic_pressure, lift, drag, thrust, thrust_angle;
-  double wing_angle, wing_rate, mass_rate, inlet_total_temperature, burner_limit;
+  double wing_angle, wing_rate, mass_rate;
   bool shock_detached, air_breathing;
-  std::array<EngineFlow<double>, kMaxBurning> flows;
-  std::array<std::size_t, kMaxBurning> flow_stage;
-  std::size_t n_flows;
-};
-
-// A view of the first n engine flows, iterable by energy_rates().
-struct FlowSpan {
-  const EngineFlow<double>* first;
-  std::size_t n;
-  const EngineFlow<double>* begin() const { return first; }
-  const EngineFlow<double>* end() const { return first + n; }
+  EngineFlows<double, kMaxBurning> engines;  // each flow tagged with its stage index
 };
 
 struct PhaseSnapshot {
@@ -188,40 +180,33 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   const double gamma = models_.aero.gamma;
   d.mach = speed / models_.atmosphere.speed_of_sound(atm.temperature, gamma);
 
-  d.burner_limit = 1.0;
   const ControlSchedule* schedule = mission_.schedule ? &*mission_.schedule : nullptr;
   if (powered(mode)) {
-    for (std::size_t s : vehicle_.phases[mode.phase].burning) {
+    const std::vector<std::size_t>& burning = vehicle_.phases[mode.phase].burning;
+    if (burning.size() > kMaxBurning)
+      throw ModelDomainError("more than " + std::to_string(kMaxBurning) + " stages burn together", t);
+    auto kind_is = [this](EngineKind kind) {
+      return [this, kind](std::size_t s) { return vehicle_.stages[s].engine->kind == kind; };
+    };
+    auto rocket = [&](std::size_t s) {
       const Stage& stage = vehicle_.stages[s];
-      const Engine& engine = *stage.engine;
-      EngineFlow<double> flow;
-      if (engine.kind == EngineKind::rocket) {
-        const double throttle = schedule && engine.rocket.throttleable()
-                                    ? std::clamp(schedule->throttle_at(t), engine.rocket.min_throttle, 1.0)
-                                    : 1.0;
-        flow.mass_flow = throttle * stage.count * engine.rocket.mass_flow;
-        flow.thrust = throttle * stage.count * engine.rocket.thrust();
-        flow.heating_value = engine.rocket.heating_value();
-        flow.exhaust_speed = engine.rocket.exhaust_speed;
-        flow.accelerator_efficiency = engine.rocket.accelerator_efficiency;
-      } else {
-        const auto out = engine.air_breather.evaluate(atm, speed, d.mach, gamma);
-        flow.rocket = false;
-        flow.mass_flow = stage.count * out.fuel_flow;
-        flow.thrust = stage.count * out.thrust;
-        flow.heating_value = engine.air_breather.fuel_heating_value;
-        d.air_breathing = true;
-        d.inlet_total_temperature = out.inlet_total_temperature;
-        d.burner_limit = engine.air_breather.burner_exit_temperature;
-      }
-      d.thrust += flow.thrust;
-      d.mass_rate -= flow.mass_flow;
-      if (d.n_flows == kMaxBurning)
-        throw ModelDomainError("more than " + std::to_string(kMaxBurning) + " stages burn together", t);
-      d.flows[d.n_flows] = flow;
-      d.flow_stage[d.n_flows] = s;
-      ++d.n_flows;
-    }
+      const RocketEngine& r = stage.engine->rocket;
+      const double throttle =
+          schedule && r.throttleable() ? std::clamp(schedule->throttle_at(t), r.min_throttle, 1.0) : 1.0;
+      return RocketBurn<double>{double(stage.count), r.mass_flow, r.exhaust_speed, r.accelerator_efficiency, throttle,
+                                static_cast<int>(s)};
+    };
+    auto air_breather = [this](std::size_t s) {
+      const Stage& stage = vehicle_.stages[s];
+      return AirBreatherBurn{stage.count, stage.engine->air_breather, static_cast<int>(s)};
+    };
+    d.engines = engine_flows<kMaxBurning>(
+        burning | std::views::filter(kind_is(EngineKind::rocket)) | std::views::transform(rocket),
+        burning | std::views::filter(kind_is(EngineKind::air_breather)) | std::views::transform(air_breather), atm, speed,
+        d.mach, gamma, AirBreatherEngine::PastBurnerLimit::cut_off);
+    d.thrust = d.engines.thrust;
+    d.mass_rate = -d.engines.mass_flow;
+    d.air_breathing = d.engines.air_breathing;
   }
   const double body_factor = d.air_breathing ? vehicle_.airbreather_body_factor : 1.0;
   d.wing_angle = schedule ? schedule->wing_angle_at(t) : y[kWing];
@@ -344,10 +329,10 @@ void MissionSimulator::derivatives(const StateVector& y, const Derived& d, State
   dy[kPath] = ds.flight_path_angle;
   dy[kMass] = ds.mass;
   dy[kWing] = d.wing_rate;
-  for (std::size_t i = 0; i < d.n_flows; ++i)
-    dy[kStageBase + static_cast<Eigen::Index>(d.flow_stage[i])] = d.flows[i].mass_flow;
+  for (std::size_t i = 0; i < d.engines.size; ++i)
+    dy[kStageBase + static_cast<Eigen::Index>(d.engines.slot[i])] = d.engines.flow[i].mass_flow;
   const EnergyRates<double> e =
-      energy_rates(s.mass, s.speed, ds.radius, ds.speed, d.gravity, d.thrust_angle, d.drag, FlowSpan{d.flows.data(), d.n_flows});
+      energy_rates(s.mass, s.speed, ds.radius, ds.speed, d.gravity, d.thrust_angle, d.drag, d.engines);
   dy[ledger(kFuel)] = e.fuel_power;
   dy[ledger(kPotential)] = e.potential_power;
   dy[ledger(kLostWork)] = e.lost_work_rate;
@@ -485,7 +470,7 @@ std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) cons
     if (air_breathing) {
       ev.push_back({kFailBurner, +1, [this, mode](double t, const StateVector& y) {
                       const Derived d = evaluate(t, y, mode);
-                      return d.inlet_total_temperature - d.burner_limit;
+                      return d.engines.inlet_total_temperature - d.engines.burner_exit_temperature;
                     }});
     }
     if (mission_.guidance.thrust_vector && !mode.thrust_vector_active) {

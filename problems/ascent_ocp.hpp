@@ -6,12 +6,14 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <ranges>
 #include <string>
 #include <vector>
 
 #include "core/aero.hpp"
 #include "core/dynamics.hpp"
 #include "core/energy.hpp"
+#include "core/engine_flows.hpp"
 #include "core/mission.hpp"
 #include "core/simulate.hpp"
 #include "optim/collocation.hpp"
@@ -68,7 +70,7 @@ struct OptimizeSettings {
 struct AscentPhase {
   std::string name;
   struct Rocket {
-    double mass_flow, exhaust_speed, accelerator_efficiency;
+    double mass_flow, exhaust_speed, accelerator_efficiency;  // mass_flow: the stage's, all its engines
     // A throttleable stage (slot >= 0) flies at the phase's throttle u[2]
     // and books its propellant on the variable-flow state z[9 + slot]; a
     // fixed-thrust one burns at mass_flow (its propellant follows from the
@@ -77,17 +79,17 @@ struct AscentPhase {
     bool throttled() const { return slot >= 0; }
     template <class T>
     T throttle(const T* u) const { return throttled() ? u[2] : T(1.0); }
+    // As the engine-flow builder takes it: one group whose flow is the stage's.
+    template <class T>
+    core::RocketBurn<T> burn(const T* u) const {
+      return {1.0, mass_flow, exhaust_speed, accelerator_efficiency, throttle(u), slot};
+    }
   };
   std::vector<Rocket> rockets;
   // Air-breathers (eq 54): thrust and fuel flow follow the air state, so the
   // phase's mass rate is not constant; the fuel they burn is a
-  // variable-flow state too.
-  struct AirBreather {
-    int count = 1;
-    core::AirBreatherEngine engine;
-    int slot = 0;
-  };
-  std::vector<AirBreather> airbreathers;
+  // variable-flow state too (slot).
+  std::vector<core::AirBreatherBurn> airbreathers;
   double body_factor = 1.0;  // eq 65 while an air-breather burns
   bool coast = false;
   double duration_lo = 0, duration_hi = 0, duration_guess = 0;
@@ -125,10 +127,18 @@ struct AscentModel {
   double mass_floor = 0.0;  // what must remain after the circularisation burn
   TerminalCondition terminal_condition = TerminalCondition::impulsive;
 
+  // The engines of a phase at (h, V) = x[0], x[1] under the throttle u[2].
+  template <class T>
+  core::EngineFlows<T, 9> engines(const AscentPhase& ph, const core::AtmosphereState<T>& atm, const T* x,
+                                  const T* u) const {
+    const T mach = ph.airbreathers.empty() ? T(0.0)
+                                           : x[1] / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);
+    return core::engine_flows<9>(ph.rockets | std::views::transform([u](const AscentPhase::Rocket& r) { return r.burn(u); }),
+                                 ph.airbreathers, atm, x[1], mach, models.aero.gamma, kExtend);  // 8 rockets, one air-breather
+  }
+
   template <class T>
   void rates(int phase, const T* x, const T* u, T* dx, T* dq) const {
-    using std::cos;
-    using std::sin;
     const AscentPhase& ph = phases[static_cast<std::size_t>(phase)];
     const T& h = x[0];
     const T& speed = x[1];
@@ -136,51 +146,16 @@ struct AscentModel {
     const T& mass = x[3];
     const core::AtmosphereState<T> atm = models.atmosphere.at(h);
     const T g = models.gravity.at(h);
-    std::array<core::EngineFlow<T>, 9> flows{};  // up to 8 rockets and one air-breather
-    std::size_t n = 0;
-    T thrust(0.0), mdot(0.0);
-    std::array<T, kVariableFlowSlots> slot_flow;
-    slot_flow.fill(T(0.0));
-    for (const auto& r : ph.rockets) {
-      core::EngineFlow<T>& f = flows[n++];
-      const T throttle = r.throttle(u);
-      f.mass_flow = r.mass_flow * throttle;
-      f.thrust = (r.mass_flow * r.exhaust_speed) * throttle;
-      if (r.throttled()) slot_flow[static_cast<std::size_t>(r.slot)] += f.mass_flow;
-      f.exhaust_speed = T(r.exhaust_speed);
-      f.heating_value = T(r.accelerator_efficiency * r.exhaust_speed * r.exhaust_speed / 2.0);
-      f.accelerator_efficiency = r.accelerator_efficiency;
-      thrust += f.thrust;
-      mdot += f.mass_flow;
-    }
-    for (const auto& a : ph.airbreathers) {
-      const T mach = speed / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);
-      const core::AirBreatherOutput<T> out = a.engine.evaluate(atm, speed, mach, models.aero.gamma, kExtend);
-      core::EngineFlow<T>& f = flows[n++];
-      f.rocket = false;
-      f.mass_flow = double(a.count) * out.fuel_flow;
-      f.thrust = double(a.count) * out.thrust;
-      f.heating_value = T(a.engine.fuel_heating_value);
-      thrust += f.thrust;
-      mdot += f.mass_flow;
-      slot_flow[static_cast<std::size_t>(a.slot)] += f.mass_flow;
-    }
+    const core::EngineFlows<T, 9> flows = engines(ph, atm, x, u);
     const core::AeroForces<T> aero = core::aero_forces(atm, speed, u[1], vehicle.geometry, ph.body_factor, models.aero);
     const core::PlanarState<T> s{T(earth_radius) + h, T(0.0), speed, path, mass};
-    const core::PlanarForces<T> f{thrust, u[0], aero.lift, aero.drag, g, -mdot};
+    const core::PlanarForces<T> f{flows.thrust, u[0], aero.lift, aero.drag, g, -flows.mass_flow};
     const core::PlanarState<T> d = core::planar_rhs(s, f, models.earth, earth_radius);
     dx[0] = d.radius;
     dx[1] = d.speed;
     dx[2] = d.flight_path_angle;
     dx[3] = d.mass;
-    struct Span {
-      const core::EngineFlow<T>* a;
-      std::size_t n;
-      const core::EngineFlow<T>* begin() const { return a; }
-      const core::EngineFlow<T>* end() const { return a + n; }
-    };
-    const core::EnergyRates<T> e =
-        core::energy_rates(mass, speed, d.radius, d.speed, g, u[0], aero.drag, Span{flows.data(), n});
+    const core::EnergyRates<T> e = core::energy_rates(mass, speed, d.radius, d.speed, g, u[0], aero.drag, flows);
     // Energies in GJ: in joules (~1e12) their defects would carry round-off
     // larger than any absolute constraint tolerance.
     dq[0] = d.range_angle;
@@ -188,7 +163,7 @@ struct AscentModel {
     dq[2] = e.lost_work_rate * 1e-9;
     dq[3] = e.propellant_to_kinetic;
     dq[4] = e.propellant_to_potential;
-    for (int k = 0; k < kVariableFlowSlots; ++k) dq[5 + k] = slot_flow[static_cast<std::size_t>(k)];
+    for (int k = 0; k < kVariableFlowSlots; ++k) dq[5 + k] = flows.slot_flow(k);
   }
 
   template <class T>
@@ -197,19 +172,12 @@ struct AscentModel {
     const AscentPhase& ph = phases[static_cast<std::size_t>(phase)];
     const core::AtmosphereState<T> atm = models.atmosphere.at(x[0]);
     const core::AeroForces<T> aero = core::aero_forces(atm, x[1], u[1], vehicle.geometry, ph.body_factor, models.aero);
-    T thrust(0.0);
-    for (const auto& r : ph.rockets) thrust += (r.mass_flow * r.exhaust_speed) * r.throttle(u);
-    c[2] = T(0.0);
-    for (const auto& a : ph.airbreathers) {
-      const T mach = x[1] / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);
-      const core::AirBreatherOutput<T> out = a.engine.evaluate(atm, x[1], mach, models.aero.gamma, kExtend);
-      thrust += double(a.count) * out.thrust;
-      // Past Tt0 = Tt4 the burner can add no heat and eq 54 gives no thrust:
-      // the flight stays where the engine works.
-      c[2] = out.inlet_total_temperature / a.engine.burner_exit_temperature;
-    }
+    const core::EngineFlows<T, 9> flows = engines(ph, atm, x, u);
     c[0] = aero.dynamic_pressure;
-    c[1] = (thrust * cos(u[0]) - aero.drag) / x[3] / models.constants.g0;
+    c[1] = (flows.thrust * cos(u[0]) - aero.drag) / x[3] / models.constants.g0;
+    // Past Tt0 = Tt4 the burner can add no heat and eq 54 gives no thrust:
+    // the flight stays where the engine works.
+    c[2] = flows.air_breathing ? flows.inlet_total_temperature / flows.burner_exit_temperature : T(0.0);
     c[3] = aero.dynamic_pressure * (vehicle.geometry.wing_area > 0.0 ? u[1] : u[0]);
   }
 
