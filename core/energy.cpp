@@ -60,6 +60,18 @@ ImpulseLedger impulse_ledger(double initial_mass, double speed, double flight_pa
   return out;
 }
 
+LambdaBreakdown lambda_breakdown(const MassBudget& m) {
+  LambdaBreakdown out;
+  out.P = m.propellant_burned / m.liftoff;
+  out.P_KE = m.propellant_to_kinetic / m.liftoff;
+  out.P_PE = m.propellant_to_potential / m.liftoff;
+  out.P_LOSS = out.P - out.P_KE - out.P_PE;
+  out.UP = m.unused_propellant / m.liftoff;
+  out.D = m.structural / m.liftoff;
+  out.PL = m.payload / m.liftoff;
+  return out;
+}
+
 LambdaBreakdown velocity_change_breakdown(const LambdaBreakdown& e, double heating_value, double vi, double vf,
                                           double hi, double hf, double g0, double lost_work, double initial_mass) {
   const double denom_energy = heating_value + 0.5 * vf * vf;

@@ -95,10 +95,31 @@ struct ImpulseLedger {
 ImpulseLedger impulse_ledger(double initial_mass, double speed, double flight_path_angle, double target_speed,
                              double exhaust_speed, double accelerator_efficiency);
 
-// The six mass fractions (thesis Fig 5.7); they sum to one.
+// The mass fractions of the liftoff mass (thesis Fig 5.7): propellant
+// burned P = P_KE + P_PE + P_LOSS, unused propellant UP, structure D and
+// payload PL.
 struct LambdaBreakdown {
   double P = 0, P_KE = 0, P_PE = 0, P_LOSS = 0, UP = 0, D = 0, PL = 0;
 };
+
+// What a flight measured, in kg.
+struct MassBudget {
+  double liftoff = 0;
+  double propellant_burned = 0;
+  // The shares of it that went to kinetic and to potential energy (the
+  // ledger's dm_KE and dm_PE: m d(V^2/2) and m g dh over H + V^2/2).
+  double propellant_to_kinetic = 0, propellant_to_potential = 0;
+  // Left in the stages still attached, plus what dropped stages carried off unburned.
+  double unused_propellant = 0;
+  double structural = 0;  // inert mass of every stage, attached or dropped
+  double payload = 0;
+};
+
+// Eqs 14-34's fractions of the liftoff mass. P_LOSS is what the burned
+// propellant gave to neither kinetic nor potential energy (eq 23). UP is the
+// unused propellant itself, so P + UP + D + PL = 1 is not built in: it holds
+// only when every kilogram at liftoff is accounted for.
+LambdaBreakdown lambda_breakdown(const MassBudget& m);
 
 // Eq 34, the velocity-change breakdown: its three terms (velocity change,
 // altitude change, lost work), each over (H + Vf^2/2) and scaled by

@@ -385,13 +385,15 @@ void MissionSimulator::fill_energy_report(const StateVector& y) {
   const double used = propellant_used(y) - result_.dropped_propellant;
   // Propellant states of dropped stages were set to "all used" at the drop;
   // the leftover they carried is counted as dropped, not used.
-  e.lambda.P = used / m0;
-  e.lambda.P_KE = y[ledger(kDmKinetic)] / m0;
-  e.lambda.P_PE = y[ledger(kDmPotential)] / m0;
-  e.lambda.P_LOSS = e.lambda.P - e.lambda.P_KE - e.lambda.P_PE;
-  e.lambda.UP = (result_.unused_propellant + result_.dropped_propellant) / m0;
-  e.lambda.D = vehicle_.structural_mass() / m0;
-  e.lambda.PL = vehicle_.payload_mass / m0;
+  MassBudget budget;
+  budget.liftoff = m0;
+  budget.propellant_burned = used;
+  budget.propellant_to_kinetic = y[ledger(kDmKinetic)];
+  budget.propellant_to_potential = y[ledger(kDmPotential)];
+  budget.unused_propellant = result_.unused_propellant + result_.dropped_propellant;
+  budget.structural = vehicle_.structural_mass();
+  budget.payload = vehicle_.payload_mass;
+  e.lambda = lambda_breakdown(budget);
   e.mean_heating_value = used > 0.0 ? e.fuel / used : 0.0;
   e.lambda_velocity_change = velocity_change_breakdown(e.lambda, e.mean_heating_value, mission_.launch.speed, y[kSpeed],
                                                        mission_.launch.altitude, y[kRadius] - re_, models_.constants.g0,

@@ -11,6 +11,7 @@
 #include <map>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #include "optim/shooting.hpp"
 #include "problems/config_reader.hpp"
@@ -33,6 +34,19 @@ struct Built {
   // The variable-flow states at each NLP phase's start in the hand-tuned
   // flight, for the guess.
   std::vector<std::array<double, Model::kVariableFlowSlots>> slot_at_start;
+  // The stages dropped on the way, for the propellant they carry off
+  // unburned: what they were loaded with less what they burned, at their
+  // rated flow over the NLP phases they burn in (a variable-flow stage: its
+  // state at the drop). This bookkeeping is independent of the mass jumps
+  // the linkage rows impose, so lambda's P + UP + D + PL = 1 checks them.
+  struct DroppedStage {
+    double propellant = 0.0;                               // kg loaded
+    std::vector<std::pair<std::size_t, double>> burns;     // NLP phase, kg/s (fixed-thrust rockets)
+    int slot = -1;                                         // variable-flow state, if any
+    std::size_t dropped_after = 0;                         // NLP phase at whose end it goes
+  };
+  std::vector<DroppedStage> dropped_stages;
+  double attached_inert = 0.0;  // kg, the stages still attached at the orbit
 };
 
 constexpr int kSlots = Model::kVariableFlowSlots;
@@ -91,6 +105,8 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   std::vector<double> used_fixed(v.stages.size(), 0.0);
   std::vector<int> free_phase(v.stages.size(), -1);
   std::vector<bool> dropped(v.stages.size(), false), burned(v.stages.size(), false);
+  std::vector<std::vector<std::pair<std::size_t, double>>> burns(v.stages.size());  // Built::DroppedStage::burns
+  std::vector<std::size_t> dropped_after(v.stages.size(), 0);
   const double m0 = v.liftoff_mass();
   // Variable-flow stages (an air-breather, whose fuel flow follows the air,
   // and throttleable rockets) book their propellant on a state each, so
@@ -272,6 +288,21 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     }
     b.spec.phases.push_back(spec);
     model.phases.push_back(ap);
+    const std::size_t nlp_phase = model.phases.size() - 1;
+    for (std::size_t s : ph.burning) {
+      if (slot[s] >= 0) continue;
+      const double flow = v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
+      burns[s].push_back({nlp_phase, flow});
+      if (p == 0 && b.rise_phase) burns[s].push_back({nlp_phase - 1, flow});
+    }
+    for (std::size_t s : ph.drop_at_end) dropped_after[s] = nlp_phase;
+  }
+  for (std::size_t s = 0; s < v.stages.size(); ++s) {
+    if (dropped[s]) {
+      b.dropped_stages.push_back({v.stages[s].total_propellant(), burns[s], slot[s], dropped_after[s]});
+    } else {
+      b.attached_inert += v.stages[s].total_inert();
+    }
   }
   // Coast to the orbit after the last burn.
   {
@@ -592,14 +623,21 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
           ? core::impulse_ledger(zf[3], zf[1], zf[2], b.model.circular_speed(zf[0]), b.model.circularisation_exhaust_speed,
                                  v.stages[v.circularisation_stage].engine->rocket.accelerator_efficiency)
           : core::ImpulseLedger{};
-  const double burned = m0 - out.final_mass - dropped;
-  out.lambda.P = burned / m0;
-  out.lambda.P_KE = (zf[7] + imp.propellant_to_kinetic) / m0;
-  out.lambda.P_PE = zf[8] / m0;
-  out.lambda.P_LOSS = out.lambda.P - out.lambda.P_KE - out.lambda.P_PE;
-  out.lambda.D = v.structural_mass() / m0;
-  out.lambda.PL = v.payload_mass / m0;
-  out.lambda.UP = 1.0 - out.lambda.P - out.lambda.D - out.lambda.PL;
+  double dropped_propellant = 0.0;  // from the stages' bookkeeping, not from the jumps
+  for (const auto& d : b.dropped_stages) {
+    double burned = d.slot >= 0 ? previous[d.dropped_after].z.back()[kSlot0 + d.slot] : 0.0;
+    for (const auto& [p, flow] : d.burns) burned += flow * previous[p].duration;
+    dropped_propellant += d.propellant - burned;
+  }
+  core::MassBudget budget;
+  budget.liftoff = m0;
+  budget.propellant_burned = m0 - out.final_mass - dropped;
+  budget.propellant_to_kinetic = zf[7] + imp.propellant_to_kinetic;
+  budget.propellant_to_potential = zf[8];
+  budget.unused_propellant = out.final_mass - v.payload_mass - b.attached_inert + dropped_propellant;
+  budget.structural = v.structural_mass();
+  budget.payload = v.payload_mass;
+  out.lambda = core::lambda_breakdown(budget);
 
   // Fly the optimal controls with the exact thesis models.
   core::Mission resim = mission;

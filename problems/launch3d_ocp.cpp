@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace ascentopt::problems {
 
@@ -35,10 +36,18 @@ struct Built {
   Units units;
   std::vector<std::vector<core::RocketFlow3d>> flows;  // SI, per phase
   std::vector<double> start_mass, mass_rate;           // canonical, per phase (the guess)
-  std::vector<double> drop_at_start;                   // kg dropped entering each phase (at the guess durations)
-  std::vector<double> drop_rate;                       // kg per s of the previous phase (free phases)
   core::CartesianState launch, arrival;                // canonical
   double structural = 0.0;                             // kg, dry mass of all stages
+  // Per stage group: its propellant (kg), the phases it burns in with its
+  // flow (kg/s), and whether it is dropped on the way. The unused propellant
+  // follows from these, independently of the mass jumps of the linkage rows.
+  struct StageBook {
+    double propellant = 0.0;
+    std::vector<std::pair<std::size_t, double>> burns;
+    bool dropped = false;
+  };
+  std::vector<StageBook> stages;
+  double attached_inert = 0.0;  // kg, the groups still attached at the orbit
 };
 
 V3 scaled(const V3& a, double k) { return {a[0] * k, a[1] * k, a[2] * k}; }
@@ -122,7 +131,10 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
   std::vector<int> free_phase(ns, -1);
   double mass = m0;                      // kg at the phase start (fixed phases exact; free ones at the guess)
   double pending_drop = 0.0, pending_rate = 0.0, previous_duration = 0.0;
-  for (const auto& s : pr.stages) b.structural += s.count * (s.total_mass - s.propellant);
+  for (const auto& s : pr.stages) {
+    b.structural += s.count * (s.total_mass - s.propellant);
+    b.stages.push_back({s.count * s.propellant, {}, false});
+  }
   const double r_max = std::max(4.0, 2.0 * (t.semi_major_axis.value_or(earth.radius) / U.length) *
                                          (1.0 + t.eccentricity.value_or(0.0)));
   for (std::size_t p = 0; p < np; ++p) {
@@ -137,6 +149,7 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
       prop.thrust += stage.count * stage.thrust;
       prop.mass_flow += mdot;
       flows.push_back({mdot, stage.exhaust_speed(), 1.0});
+      b.stages[s].burns.push_back({p, mdot});
       depletion = std::min(depletion, (stage.count * stage.propellant - used[s]) / mdot);
     }
     optim::PhaseSpec spec;
@@ -159,8 +172,6 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
     spec.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
     spec.jump[6] = -pending_drop / U.mass;
     spec.jump_per_previous_duration[6] = pending_rate * U.time / U.mass;
-    b.drop_at_start.push_back(pending_drop);
-    b.drop_rate.push_back(pending_rate);
     mass -= pending_drop - pending_rate * previous_duration;
     pending_drop = pending_rate = 0.0;
     for (std::size_t s : ph.drop) {
@@ -172,6 +183,7 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
         throw std::invalid_argument("launch3d: stage '" + stage.name + "' is dropped after a free-length phase");
       }
       attached[s] = false;
+      b.stages[s].dropped = true;
     }
     const double m_start = mass, m_end_min = mass - prop.mass_flow * spec.duration_hi * U.time;
     const double slack = 0.01 * (m_start - m_end_min) + 1e-6 * m0;
@@ -199,6 +211,8 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
     model.propulsion.push_back({prop.thrust / U.force(), prop.mass_flow * U.time / U.mass});
     b.flows.push_back(std::move(flows));
   }
+  for (std::size_t s = 0; s < ns; ++s)
+    if (attached[s]) b.attached_inert += pr.stages[s].count * (pr.stages[s].total_mass - pr.stages[s].propellant);
   if (!pr.phases.back().drop.empty())
     throw std::invalid_argument("launch3d: the last phase cannot drop stages (the final mass is what reaches the orbit)");
 
@@ -302,7 +316,7 @@ void post_process(const Launch3dProblem& pr, const Built& b, const std::vector<o
   for (std::size_t p = 0; p < tr.size(); ++p) {
     const optim::PhaseTrajectory& ph = tr[p];
     const double t0 = ph.start_time * U.time, dur = ph.duration * U.time;
-    if (p > 0) dropped += b.drop_at_start[p] - b.drop_rate[p] * tr[p - 1].duration * U.time;
+    if (p > 0) dropped += (tr[p - 1].z.back()[6] - ph.z.front()[6]) * U.mass;  // the mass jump into the phase
     const core::Propulsion3d prop{b.model.propulsion[p].thrust * U.force(), b.model.propulsion[p].mass_flow * U.mass / U.time};
     struct Point {
       Launch3dSample s;
@@ -394,15 +408,23 @@ void post_process(const Launch3dProblem& pr, const Built& b, const std::vector<o
   // fuel = lost work + d(m V^2/2) (within each phase) + integral m g dr/dt:
   // the ledger's closure on the collocated trajectory.
   E.closure_rel = std::abs(fuel - (lost + kinetic_gain + work_gravity)) / std::max(1.0, fuel);
-  core::LambdaBreakdown& L = E.lambda;
-  const double burned = m0 - last.mass - dropped;
-  L.P = burned / m0;
-  L.P_KE = dm_ke / m0;
-  L.P_PE = dm_pe / m0;
-  L.P_LOSS = L.P - L.P_KE - L.P_PE;
-  L.D = b.structural / m0;
-  L.PL = pr.payload / m0;
-  L.UP = 1.0 - L.P - L.D - L.PL;
+  double dropped_propellant = 0.0;  // from the stages' bookkeeping, not from the jumps
+  for (const auto& book : b.stages) {
+    if (!book.dropped) continue;
+    double burned = 0.0;
+    for (const auto& [p, flow] : book.burns) burned += flow * tr[p].duration * U.time;
+    dropped_propellant += book.propellant - burned;
+  }
+  core::MassBudget budget;
+  budget.liftoff = m0;
+  budget.propellant_burned = m0 - last.mass - dropped;
+  budget.propellant_to_kinetic = dm_ke;
+  budget.propellant_to_potential = dm_pe;
+  budget.unused_propellant = last.mass - pr.payload - b.attached_inert + dropped_propellant;
+  budget.structural = b.structural;
+  budget.payload = pr.payload;
+  E.lambda = core::lambda_breakdown(budget);
+  const core::LambdaBreakdown& L = E.lambda;
   E.rotation_speed = first.speed;
   E.rotation_share_of_final_ke = last.speed > 0 ? (first.speed * first.speed) / (last.speed * last.speed) : 0.0;
   double mdot = 0, fuel_rate = 0;

@@ -163,10 +163,22 @@ TEST(OptimalAscent, DeltaIIBeatsHandTunedAndFliesTheExactModels) {
   EXPECT_LT(std::abs(r.resim_altitude_error), 1000.0);
   EXPECT_LT(std::abs(r.resim_speed_error), 5.0);
   ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
-  // The lambda breakdown at the optimum is a partition of the liftoff mass.
+  // The lambda breakdown at the optimum is a partition of the liftoff mass:
+  // P from the trajectory's mass jumps, UP from the stages' bookkeeping, so
+  // the sum checks that the drops remove what the dropped stages weigh.
   EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
   EXPECT_GT(r.lambda.P_KE, 0.0);
   EXPECT_GT(r.lambda.P_LOSS, 0.0);
+  // Unused propellant by hand: the Star-48B's after the circularisation
+  // (the final mass less the payload and its 132 kg case) and what the
+  // AJ10-118K (6953 - 949 kg loaded) leaves when its free-length burn ends.
+  const core::Stage& aj10 = o.mission.vehicle.stages[3];
+  double aj10_burn = -1.0;
+  for (std::size_t p = 0; p < r.phase_names.size(); ++p)
+    if (r.phase_names[p] == "AJ10-118K") aj10_burn = r.trajectory[p].duration;
+  ASSERT_GT(aj10_burn, 0.0);
+  const double unused = (r.final_mass - 2032.1 - 132.0) + (6953.0 - 949.0 - aj10.engine->rocket.mass_flow * aj10_burn);
+  EXPECT_NEAR(r.lambda.UP * o.mission.vehicle.liftoff_mass(), unused, 1e-6);
 }
 
 TEST(OptimalAscent, RabccBeatsHandTunedWithAirBreathingLeg) {
@@ -189,6 +201,9 @@ TEST(OptimalAscent, RabccBeatsHandTunedWithAirBreathingLeg) {
   // 0.94 km; PORD 0.37 km). Hence 2 km here; the speed meets the 5 m/s bound.
   EXPECT_LT(r.max_defect_error, 1e-6);
   EXPECT_LT(std::abs(r.resim_altitude_error), 2000.0);
+  // The initial rockets and the air-breather are dropped with propellant
+  // left: the sum checks the jumps against the rated flow over the free
+  // first leg and the air-breather's fuel state.
   EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
 }
 

@@ -138,6 +138,77 @@ TEST(PropellantAllocation, ThesisDifferentialsAreEnergyShares) {
   EXPECT_EQ(energy_rates(m, v, hdot, vdot, g, 0.0, 0.0, std::vector<EngineFlow<double>>{}).propellant_to_kinetic, 0.0);
 }
 
+TEST(PropellantAllocation, LossShareIsTheLostWorkOverTheTotalEnthalpy) {
+  // Eq 23 defines the loss share as the rest, dm_LOSS = mdot - dm_KE - dm_PE.
+  // With dV/dt from the equations of motion, (T cos eps - D) V = m V dV/dt +
+  // m g dh/dt, so eq 5 makes that rest the lost work over the total enthalpy
+  // of the propellant, T_i dS/dt / (H + V^2/2) (H the flow-weighted heating
+  // value), for rockets and air-breathers alike: an identity, not a model.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    std::vector<EngineFlow<double>> flows = rocket(50 + 800 * u(rng), 2500 + 2000 * u(rng), 0.5 + 0.5 * u(rng));
+    if (i % 2) {
+      EngineFlow<double> ab;
+      ab.rocket = false;
+      ab.mass_flow = 20 * u(rng);
+      ab.thrust = 1e6 * u(rng);
+      ab.heating_value = 1.2e8;
+      flows.push_back(ab);
+    }
+    double thrust = 0.0, mdot = 0.0;
+    for (const auto& f : flows) {
+      thrust += f.thrust;
+      mdot += f.mass_flow;
+    }
+    const PlanarState<double> s{6.4e6 + 2e5 * u(rng), 0.1, 50 + 7000 * u(rng), 1.4 * (u(rng) - 0.5), 2e4 + 3e5 * u(rng)};
+    const double eps = 0.4 * (u(rng) - 0.5), drag = 2e5 * u(rng), g = 9.2;
+    const PlanarForces<double> f{thrust, eps, 1e5 * u(rng), drag, g, -mdot};
+    const PlanarState<double> ds = planar_rhs(s, f, EarthShape::round, 6378137.0);
+    const auto e = energy_rates(s.mass, s.speed, ds.radius, ds.speed, g, eps, drag, flows);
+    const double loss_share = e.propellant_rate - e.propellant_to_kinetic - e.propellant_to_potential;
+    const double total_enthalpy = e.fuel_power / e.propellant_rate + 0.5 * s.speed * s.speed;
+    EXPECT_NEAR(loss_share, e.lost_work_rate / total_enthalpy, 1e-10 * e.propellant_rate);
+  }
+}
+
+// The breakdown of a flight computed by hand: m0 = 1000 kg, 600 kg burned
+// (200 kg to kinetic, 100 kg to potential energy), 50 kg unused, 250 kg of
+// structure and 100 kg of payload.
+TEST(LambdaBreakdown, FractionsOfAHandComputedFlight) {
+  MassBudget m;
+  m.liftoff = 1000.0;
+  m.propellant_burned = 600.0;
+  m.propellant_to_kinetic = 200.0;
+  m.propellant_to_potential = 100.0;
+  m.unused_propellant = 50.0;
+  m.structural = 250.0;
+  m.payload = 100.0;
+  const LambdaBreakdown l = lambda_breakdown(m);
+  EXPECT_DOUBLE_EQ(l.P, 0.6);
+  EXPECT_DOUBLE_EQ(l.P_KE, 0.2);
+  EXPECT_DOUBLE_EQ(l.P_PE, 0.1);
+  EXPECT_DOUBLE_EQ(l.P_LOSS, 0.3);  // eq 23: the rest of P
+  EXPECT_DOUBLE_EQ(l.UP, 0.05);
+  EXPECT_DOUBLE_EQ(l.D, 0.25);
+  EXPECT_DOUBLE_EQ(l.PL, 0.1);
+  EXPECT_NEAR(l.P + l.UP + l.D + l.PL, 1.0, 1e-15);
+}
+
+// The unused propellant is measured, not the remainder: a ledger that
+// loses 10 kg (here, propellant dropped with a stage but left out of the
+// unused) shows in the sum of the fractions, by exactly what it lost.
+TEST(LambdaBreakdown, TheSumOfTheFractionsExposesMassTheBookkeepingLost) {
+  MassBudget m;
+  m.liftoff = 1000.0;
+  m.propellant_burned = 600.0;
+  m.unused_propellant = 40.0;
+  m.structural = 250.0;
+  m.payload = 100.0;
+  const LambdaBreakdown l = lambda_breakdown(m);
+  EXPECT_NEAR(l.P + l.UP + l.D + l.PL, 1.0 - 10.0 / 1000.0, 1e-15);
+}
+
 TEST(Impulse, LedgerClosesAndCollinearBurnHasNoSteering) {
   // An impulsive burn (eqs 77-79) books fuel - change of kinetic energy as
   // lost work; its quadrature must match that identity (rel 1e-12) and a

@@ -54,7 +54,8 @@ TEST(Launch3d, DeltaIIIReachesBettsOptimum) {
   for (const auto& s : r.trajectory) EXPECT_GT(s.altitude, -1e-3);
   // The ledger on the collocated trajectory closes (fuel energy = lost work +
   // kinetic and potential gains) to its Simpson quadrature error, and the
-  // six fractions sum to one (thesis Fig 5.7).
+  // fractions sum to one (thesis Fig 5.7): P from the trajectory's mass
+  // jumps, UP from the stages' loads and burn times.
   const problems::Launch3dEnergy& e = r.energy;
   EXPECT_LT(e.closure_rel, 1e-5);
   const core::LambdaBreakdown& L = e.lambda;

@@ -241,7 +241,10 @@ TEST_P(EnergyLedger, Eq14ClosesAndTheBreakdownsAreConsistent) {
   EXPECT_LT(e.closure_rel, 1e-8);
   // The mechanisms are named physical terms that add up to the lost work.
   EXPECT_NEAR(e.exhaust + e.drag + e.steering + e.airbreather_cycle + e.accelerator, e.lost_work, 1e-9 * e.fuel);
-  // The six mass fractions of Fig 5.7 sum to one (exact bookkeeping).
+  // The fractions of Fig 5.7 sum to one: every kilogram of propellant
+  // loaded was burned, is left in an attached stage or was dropped unburned
+  // (the stage states, read with the convention that a dropped stage's state
+  // says "all used"). The mass state, integrated on its own, is checked below.
   const core::LambdaBreakdown& l = e.lambda;
   EXPECT_NEAR(l.P + l.UP + l.D + l.PL, 1.0, 1e-12);
   EXPECT_NEAR(l.P_KE + l.P_PE + l.P_LOSS, l.P, 1e-12);
@@ -350,6 +353,48 @@ TEST(Schedule, ThrottleScalesOnlyTheThrottleableRocketsFlow) {
   const core::MissionEvent* fb = find_event(full, "AJ10-118K end");
   ASSERT_TRUE(a && b && fa && fb);
   EXPECT_NEAR(a->mass - b->mass, fa->mass - fb->mass, 1e-6);
+}
+
+// The mass fractions of a flight computed by hand: Delta II flown straight
+// up on a schedule whose phases all end before their stages run dry (40, 40,
+// 100 and 50 s), each stage dropped with what it did not burn; the Star-48B
+// cannot circularise from there, so it keeps all its propellant. At constant
+// flows (eq 53) the burned propellant is sum mdot t, the unused propellant
+// the rest, whatever the trajectory.
+TEST(Schedule, MassFractionsOfStagesDroppedUnburnedAreTheHandComputedOnes) {
+  core::Mission m = load("delta2.yaml");
+  core::ControlSchedule sc;
+  sc.phase_durations = {40.0, 40.0, 100.0, 50.0};
+  sc.end_time = 231.0;
+  sc.launch_angle = core::kPi / 2;
+  sc.time = {0.0, sc.end_time};
+  sc.thrust_angle = {0.0, 0.0};
+  sc.wing_angle = {0.0, 0.0};
+  m.schedule = sc;
+  m.simulation.max_time = 300.0;
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_EQ(r.failure, core::FailureReason::circularisation_propellant) << r.failure_message;
+  const auto& st = m.vehicle.stages;  // gem_ground, gem_air, stage1, stage2, star48b
+  auto flow = [&](std::size_t s) { return st[s].count * st[s].engine->rocket.mass_flow; };
+  const double burned = flow(0) * 40.0 + flow(1) * 40.0 + flow(2) * 180.0 + flow(3) * 50.0;
+  double loaded = 0.0;
+  for (const auto& stage : st) loaded += stage.total_propellant();
+  const double unused = loaded - burned;
+  ASSERT_GT(st[0].total_propellant() - flow(0) * 40.0, 0.0);  // each stage is dropped with propellant left
+  ASSERT_GT(st[2].total_propellant() - flow(2) * 180.0, 0.0);
+  ASSERT_GT(st[3].total_propellant() - flow(3) * 50.0, 0.0);
+  const double m0 = m.vehicle.liftoff_mass();
+  const core::LambdaBreakdown& l = r.energy.lambda;
+  // 1e-7 kg: the phase ends are located to ~1e-10 s at ~1000 kg/s.
+  EXPECT_NEAR(l.P * m0, burned, 1e-7);
+  EXPECT_NEAR(l.UP * m0, unused, 1e-7);
+  EXPECT_NEAR(r.dropped_propellant, unused - st[4].total_propellant(), 1e-7);
+  EXPECT_EQ(l.D, m.vehicle.structural_mass() / m0);
+  EXPECT_EQ(l.PL, m.vehicle.payload_mass / m0);
+  EXPECT_NEAR(l.P + l.UP + l.D + l.PL, 1.0, 1e-12);
+  // The mass state, integrated apart from the stage states, agrees: what is
+  // left is the Star-48B, loaded, and the payload.
+  EXPECT_NEAR(r.trajectory.back().mass, m.vehicle.payload_mass + st[4].total_inert() + st[4].total_propellant(), 1e-6);
 }
 
 TEST(Failures, ModelDomainErrorEndsTheRunKeepingThePartialTrajectory) {
