@@ -279,6 +279,9 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       rise.intervals = std::max(2, st.intervals_per_phase / 4);
       spec.duration_lo = std::max(0.0, spec.duration_lo - st.vertical_rise);  // a free first phase lasts at least the rise
       spec.duration_hi -= st.vertical_rise;
+      // A free first phase's stages, dropped at its end, burned through the
+      // rise too: the drop's per-second part counts only the rest of the phase.
+      pending_drop -= pending_rate * st.vertical_rise;
       spec.duration_guess = spec.duration_lo;
       AscentPhase rise_phase = ap;
       rise_phase.name = ph.name + " (vertical rise)";

@@ -317,6 +317,30 @@ TEST(OptimalAscent, ThrottlingMeetsAnAxialLimitFixedThrustCannot) {
   EXPECT_LT(flown_peak, kLimit * 1.01);
 }
 
+// A free first phase split by the vertical rise: the RABCC's initial
+// rockets (altitude-ended, so free in length) burn through the rise and the
+// rest of the phase, and are dropped at its end with what is left. The mass
+// jump into the air-breathing leg must remove their inert mass and that
+// leftover, loaded less mdot (rise + rest), for any length of the rest.
+TEST(AscentNlp, DropAfterAFreeFirstPhaseCountsThePropellantBurnedInTheRise) {
+  const core::Mission m = problems::load_mission(source_path("configs/rabcc.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/rabcc.yaml"));
+  st.vertical_rise = 10.0;
+  const auto built = problems::build_ascent_nlp(m, st);
+  const auto& phases = built->model.phases;
+  ASSERT_GE(phases.size(), 3u);
+  ASSERT_EQ(phases[0].name, "initial rockets (vertical rise)");
+  ASSERT_EQ(phases[1].name, "initial rockets");
+  const core::Stage& rockets = m.vehicle.stages[0];
+  const double mdot = rockets.count * rockets.engine->rocket.mass_flow;
+  const problems::AscentPhase& next = phases[2];
+  EXPECT_NEAR(next.mass_drop_per_previous_second, mdot, 1e-9 * mdot);
+  for (double rest : {20.0, 60.0}) {
+    const double jump = next.mass_drop_at_start - next.mass_drop_per_previous_second * rest;
+    EXPECT_NEAR(jump, rockets.total_inert() + rockets.total_propellant() - mdot * (st.vertical_rise + rest), 1e-6) << rest;
+  }
+}
+
 TEST(AscentNlp, TwoVariableFlowStagesAreRefusedByName) {
   // One propellant state serves an air-breather or a throttleable rocket:
   // RABCC with a throttleable final rocket has both.
