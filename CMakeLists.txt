@@ -32,6 +32,8 @@ find_library(NLOPT_CXX_LIBRARY NAMES nlopt_cxx nlopt REQUIRED)
 add_library(ascentopt_core
   core/integrator.cpp
   core/energy.cpp
+  core/failures.cpp
+  core/guidance.cpp
   core/simulate.cpp)
 target_include_directories(ascentopt_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ascentopt_core PUBLIC Eigen3::Eigen)

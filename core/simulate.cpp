@@ -1,7 +1,6 @@
 #include "core/simulate.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <ranges>
@@ -10,55 +9,10 @@
 #include "core/energy.hpp"
 #include "core/engine_flows.hpp"
 #include "core/errors.hpp"
+#include "core/guidance.hpp"
 #include "core/orbit.hpp"
 
 namespace ascentopt::core {
-
-std::string to_string(FailureReason reason) {
-  switch (reason) {
-    case FailureReason::none: return "none";
-    case FailureReason::below_90_percent_of_max_altitude: return "dropped below 90% of the highest attained altitude";
-    case FailureReason::out_of_fuel: return "out of fuel before reaching the orbital altitude";
-    case FailureReason::wing_angle_too_large: return "wing angle too large";
-    case FailureReason::below_burnout_altitude: return "dropped below the burnout altitude";
-    case FailureReason::below_phase_min_altitude: return "dropped below the transition altitude";
-    case FailureReason::ground_impact: return "hit the ground";
-    case FailureReason::apex_below_orbit: return "coast apex below the orbital altitude";
-    case FailureReason::circularisation_propellant: return "not enough propellant for the circularisation burn";
-    case FailureReason::burner_overheated: return "air-breather inlet total temperature reached the burner exit temperature";
-    case FailureReason::time_limit: return "mission time limit reached";
-    case FailureReason::model_domain: return "model evaluated outside its domain";
-  }
-  return "unknown";
-}
-
-std::string failure_advice(FailureReason reason) {
-  switch (reason) {
-    case FailureReason::below_90_percent_of_max_altitude:
-      return "angle of attack may not be large enough; launch angle may be too small; burnout altitude may be set too low";
-    case FailureReason::out_of_fuel:
-      return "add propellant, raise the launch angle, or lower the orbital altitude";
-    case FailureReason::wing_angle_too_large:
-      return "consider increasing the area of the wing";
-    case FailureReason::below_burnout_altitude:
-    case FailureReason::apex_below_orbit:
-      return "burnout altitude may be set too low; launch angle may be too small";
-    case FailureReason::below_phase_min_altitude:
-      return "the vehicle did not hold altitude: increase the wing area or the transition altitude";
-    case FailureReason::ground_impact:
-      return "launch angle may be too small or the thrust too low for the liftoff mass";
-    case FailureReason::circularisation_propellant:
-      return "the final stage needs more propellant, or the ascent must end closer to circular speed";
-    case FailureReason::burner_overheated:
-      return "lower the transition Mach number or raise the burner exit temperature";
-    case FailureReason::time_limit:
-      return "raise simulation.max_time_s or check that the vehicle can reach the orbital altitude";
-    case FailureReason::model_domain:
-      return "check the inputs for physically meaningful values";
-    case FailureReason::none: break;
-  }
-  return "";
-}
 
 namespace {
 
@@ -141,10 +95,6 @@ class MissionSimulator {
     return vehicle_.stages[s].total_propellant() - y[kStageBase + static_cast<Eigen::Index>(s)];
   }
   Derived evaluate(double t, const StateVector& y, const FlightMode& mode) const;
-  double balance_wing_angle(const AtmosphereState<double>& atm, double speed, double weight,
-                            double body_factor) const;
-  double wing_command_rate(double t, const StateVector& y, const FlightMode& mode, const AtmosphereState<double>& atm,
-                           double speed, double weight, double body_factor) const;
   std::vector<EventFunction> events(const FlightMode& mode) const;
   TrajectoryRow row(double t, const StateVector& y, const FlightMode& mode) const;
   void log_event(const std::string& name, double t, const StateVector& y);
@@ -215,7 +165,12 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   d.drag = aero.drag;
   d.dynamic_pressure = aero.dynamic_pressure;
   d.shock_detached = aero.shock_detached;
-  d.wing_rate = (mode.cut_off || schedule) ? 0.0 : wing_command_rate(t, y, mode, atm, speed, mass * d.gravity, body_factor);
+  if (!mode.cut_off && !schedule) {
+    const WingLeg* leg = powered(mode) ? &vehicle_.phases[mode.phase].wing : nullptr;
+    const WingFlight flight{t, y[kWing], y[kPath], atm, speed, mass * d.gravity, body_factor};
+    d.wing_rate = wing_command_rate(mission_.guidance, leg, {mode.phase_start_time, mode.phase_start_wing}, flight,
+                                    {vehicle_.geometry, models_.aero});
+  }
   if (schedule) {
     if (d.thrust > 0.0) d.thrust_angle = schedule->thrust_angle_at(t);
     return d;
@@ -223,98 +178,10 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
 
   // Only rocket nozzles gimbal: an air-breathing leg flies on its wing.
   if (mode.thrust_vector_active && d.thrust > 0.0 && !d.air_breathing && mission_.guidance.thrust_vector) {
-    const ThrustVectorControl& tvc = *mission_.guidance.thrust_vector;
-    const double climb_cmd = std::clamp((tvc.target_altitude - d.altitude) / tvc.altitude_time_constant,
-                                        -tvc.max_climb_rate, tvc.max_climb_rate);
-    const double path_cmd = std::asin(std::clamp(climb_cmd / speed, -1.0, 1.0));
-    const double turn_cmd = (path_cmd - y[kPath]) / tvc.path_time_constant;
-    const double curvature = models_.earth == EarthShape::round ? speed / radius : 0.0;
-    const double needed = mass * speed * (turn_cmd + (d.gravity / speed - curvature) * std::cos(y[kPath])) - d.lift;
-    const double limit = std::sin(tvc.max_angle);
-    d.thrust_angle = std::asin(std::clamp(needed / d.thrust, -limit, limit));
+    d.thrust_angle = thrust_vector_angle(*mission_.guidance.thrust_vector, {radius, y[kRange], speed, y[kPath], mass},
+                                         d.altitude, d.gravity, d.lift, d.thrust, models_.earth);
   }
   return d;
-}
-
-// Wing angle whose lift equals the weight (thesis, constant-altitude AB leg:
-// "the necessary wing angle to balance lift and weight was calculated at each
-// time step"), by bracketed false position on the lift.
-double MissionSimulator::balance_wing_angle(const AtmosphereState<double>& atm, double speed, double weight,
-                                            double body_factor) const {
-  const double upper = 1.5 * mission_.guidance.max_wing_angle;
-  auto lift_excess = [&](double a) {
-    return aero_forces(atm, speed, a, vehicle_.geometry, body_factor, models_.aero).lift - weight;
-  };
-  if (atm.density <= 0.0) return upper;
-  double lo = 0.0, hi = upper;
-  double f_lo = lift_excess(lo), f_hi = lift_excess(hi);
-  if (f_hi < 0.0) return upper;  // no angle balances the weight: the wing-angle limit fails the run
-  if (f_lo >= 0.0) return 0.0;
-  auto shrink = [&](double m) {
-    const double fm = lift_excess(m);
-    if (fm < 0.0) {
-      lo = m;
-      f_lo = fm;
-    } else {
-      hi = m;
-      f_hi = fm;
-    }
-    return fm;
-  };
-  for (int it = 0; it < 60 && (hi - lo) > 1e-12; ++it) {
-    // False position, with a bisection every third step so a side that
-    // stalls still moves.
-    const double m = it % 3 == 2 ? 0.5 * (lo + hi) : lo - f_lo * (hi - lo) / (f_hi - f_lo);
-    if (std::abs(shrink(m)) <= 1e-9 * weight) return m;
-  }
-  return 0.5 * (lo + hi);
-}
-
-double MissionSimulator::wing_command_rate(double t, const StateVector& y, const FlightMode& mode,
-                                           const AtmosphereState<double>& atm, double speed, double weight,
-                                           double body_factor) const {
-  const Guidance& g = mission_.guidance;
-  const double alpha = y[kWing];
-  const double path = y[kPath];
-  // Body-angle limiter (thesis: if the body angle leaves [min, max] to the
-  // horizon, the wing angle is corrected by dac each step until it is back).
-  const double over = (path - g.max_horizon_angle) / g.limiter_band;
-  const double under = (g.min_horizon_angle - path) / g.limiter_band;
-  const WingLeg* leg = powered(mode) ? &vehicle_.phases[mode.phase].wing : nullptr;
-  const bool limiter_applies = !leg || leg->law != WingLaw::balance_weight;
-  if (limiter_applies && (over > 0.0 || under > 0.0)) {
-    // The correction saturates at the wing-angle limit: above the atmosphere
-    // the wing has no authority, and the thesis code aborts on the limit only
-    // where an angle is demanded (the weight-balancing leg).
-    const double rate = g.wing_correction_rate * (std::clamp(under, 0.0, 1.0) - std::clamp(over, 0.0, 1.0));
-    if ((rate > 0.0 && alpha >= g.max_wing_angle) || (rate < 0.0 && alpha <= -g.max_wing_angle)) return 0.0;
-    return rate;
-  }
-  if (!leg) return 0.0;
-  constexpr double kTrackTime = 0.5;  // s: first-order approach inside the rate bound
-  switch (leg->law) {
-    case WingLaw::limiter: return 0.0;
-    case WingLaw::track: return std::clamp((leg->angle - alpha) / kTrackTime, -leg->rate, leg->rate);
-    case WingLaw::balance_weight: {
-      const double target = balance_wing_angle(atm, speed, weight, body_factor);
-      return std::clamp((target - alpha) / kTrackTime, -leg->rate, leg->rate);
-    }
-    case WingLaw::transition: {
-      // Rise at the rate bound to the peak, then decay linearly to the hold
-      // angle (thesis: absmwasf * mrwalpha decaying over 100 s to mrwalpha).
-      const double rise_time = std::max(0.0, (leg->peak_angle - mode.phase_start_wing) / leg->rate);
-      const double since_peak = t - mode.phase_start_time - rise_time;
-      double target;
-      if (since_peak < 0.0) {
-        target = mode.phase_start_wing + leg->rate * (t - mode.phase_start_time);
-      } else {
-        target = std::max(leg->hold_angle, leg->peak_angle * (1.0 - since_peak / leg->decay_time));
-      }
-      return std::clamp((target - alpha) / kTrackTime, -2.0 * leg->rate - leg->peak_angle / leg->decay_time,
-                        2.0 * leg->rate + leg->peak_angle / leg->decay_time);
-    }
-  }
-  return 0.0;
 }
 
 void MissionSimulator::derivatives(const StateVector& y, const Derived& d, StateVector& dy,

@@ -4,29 +4,10 @@
 #include <vector>
 
 #include "core/energy.hpp"
+#include "core/failures.hpp"
 #include "core/mission.hpp"
 
 namespace ascentopt::core {
-
-// The thesis's failure conditions (Appendix A STOP branches) as typed reasons.
-enum class FailureReason {
-  none,
-  below_90_percent_of_max_altitude,
-  out_of_fuel,
-  wing_angle_too_large,
-  below_burnout_altitude,
-  below_phase_min_altitude,
-  ground_impact,
-  apex_below_orbit,
-  circularisation_propellant,
-  burner_overheated,
-  time_limit,
-  model_domain,
-};
-
-std::string to_string(FailureReason reason);
-// The thesis's suggestions to the user for each failure.
-std::string failure_advice(FailureReason reason);
 
 struct TrajectoryRow {
   double time = 0, downrange = 0, altitude = 0, speed = 0, flight_path_angle = 0;
