@@ -1,62 +1,18 @@
 #include "core/simulate.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
+#include <ranges>
 #include <sstream>
 
 #include "core/energy.hpp"
+#include "core/engine_flows.hpp"
 #include "core/errors.hpp"
+#include "core/guidance.hpp"
 #include "core/orbit.hpp"
 
 namespace ascentopt::core {
-
-std::string to_string(FailureReason reason) {
-  switch (reason) {
-    case FailureReason::none: return "none";
-    case FailureReason::below_90_percent_of_max_altitude: return "dropped below 90% of the highest attained altitude";
-    case FailureReason::out_of_fuel: return "out of fuel before reaching the orbital altitude";
-    case FailureReason::wing_angle_too_large: return "wing angle too large";
-    case FailureReason::below_burnout_altitude: return "dropped below the burnout altitude";
-    case FailureReason::below_phase_min_altitude: return "dropped below the transition altitude";
-    case FailureReason::ground_impact: return "hit the ground";
-    case FailureReason::apex_below_orbit: return "coast apex below the orbital altitude";
-    case FailureReason::circularisation_propellant: return "not enough propellant for the circularisation burn";
-    case FailureReason::burner_overheated: return "air-breather inlet total temperature reached the burner exit temperature";
-    case FailureReason::time_limit: return "mission time limit reached";
-    case FailureReason::model_domain: return "model evaluated outside its domain";
-  }
-  return "unknown";
-}
-
-std::string failure_advice(FailureReason reason) {
-  switch (reason) {
-    case FailureReason::below_90_percent_of_max_altitude:
-      return "angle of attack may not be large enough; launch angle may be too small; burnout altitude may be set too low";
-    case FailureReason::out_of_fuel:
-      return "add propellant, raise the launch angle, or lower the orbital altitude";
-    case FailureReason::wing_angle_too_large:
-      return "consider increasing the area of the wing";
-    case FailureReason::below_burnout_altitude:
-    case FailureReason::apex_below_orbit:
-      return "burnout altitude may be set too low; launch angle may be too small";
-    case FailureReason::below_phase_min_altitude:
-      return "the vehicle did not hold altitude: increase the wing area or the transition altitude";
-    case FailureReason::ground_impact:
-      return "launch angle may be too small or the thrust too low for the liftoff mass";
-    case FailureReason::circularisation_propellant:
-      return "the final stage needs more propellant, or the ascent must end closer to circular speed";
-    case FailureReason::burner_overheated:
-      return "lower the transition Mach number or raise the burner exit temperature";
-    case FailureReason::time_limit:
-      return "raise simulation.max_time_s or check that the vehicle can reach the orbital altitude";
-    case FailureReason::model_domain:
-      return "check the inputs for physically meaningful values";
-    case FailureReason::none: break;
-  }
-  return "";
-}
 
 namespace {
 
@@ -93,19 +49,9 @@ struct FlightMode {
 
 struct Derived {
   double altitude, gravity, mach, dynamic_pressure, lift, drag, thrust, thrust_angle;
-  double wing_angle, wing_rate, mass_rate, inlet_total_temperature, burner_limit;
+  double wing_angle, wing_rate, mass_rate;
   bool shock_detached, air_breathing;
-  std::array<EngineFlow<double>, kMaxBurning> flows;
-  std::array<std::size_t, kMaxBurning> flow_stage;
-  std::size_t n_flows;
-};
-
-// A view of the first n engine flows, iterable by energy_rates().
-struct FlowSpan {
-  const EngineFlow<double>* first;
-  std::size_t n;
-  const EngineFlow<double>* begin() const { return first; }
-  const EngineFlow<double>* end() const { return first + n; }
+  EngineFlows<double, kMaxBurning> engines;  // each flow tagged with its stage index
 };
 
 struct PhaseSnapshot {
@@ -149,10 +95,6 @@ class MissionSimulator {
     return vehicle_.stages[s].total_propellant() - y[kStageBase + static_cast<Eigen::Index>(s)];
   }
   Derived evaluate(double t, const StateVector& y, const FlightMode& mode) const;
-  double balance_wing_angle(const AtmosphereState<double>& atm, double speed, double weight,
-                            double body_factor) const;
-  double wing_command_rate(double t, const StateVector& y, const FlightMode& mode, const AtmosphereState<double>& atm,
-                           double speed, double weight, double body_factor) const;
   std::vector<EventFunction> events(const FlightMode& mode) const;
   TrajectoryRow row(double t, const StateVector& y, const FlightMode& mode) const;
   void log_event(const std::string& name, double t, const StateVector& y);
@@ -188,40 +130,33 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   const double gamma = models_.aero.gamma;
   d.mach = speed / models_.atmosphere.speed_of_sound(atm.temperature, gamma);
 
-  d.burner_limit = 1.0;
   const ControlSchedule* schedule = mission_.schedule ? &*mission_.schedule : nullptr;
   if (powered(mode)) {
-    for (std::size_t s : vehicle_.phases[mode.phase].burning) {
+    const std::vector<std::size_t>& burning = vehicle_.phases[mode.phase].burning;
+    if (burning.size() > kMaxBurning)
+      throw ModelDomainError("more than " + std::to_string(kMaxBurning) + " stages burn together", t);
+    auto kind_is = [this](EngineKind kind) {
+      return [this, kind](std::size_t s) { return vehicle_.stages[s].engine->kind == kind; };
+    };
+    auto rocket = [&](std::size_t s) {
       const Stage& stage = vehicle_.stages[s];
-      const Engine& engine = *stage.engine;
-      EngineFlow<double> flow;
-      if (engine.kind == EngineKind::rocket) {
-        const double throttle = schedule && engine.rocket.throttleable()
-                                    ? std::clamp(schedule->throttle_at(t), engine.rocket.min_throttle, 1.0)
-                                    : 1.0;
-        flow.mass_flow = throttle * stage.count * engine.rocket.mass_flow;
-        flow.thrust = throttle * stage.count * engine.rocket.thrust();
-        flow.heating_value = engine.rocket.heating_value();
-        flow.exhaust_speed = engine.rocket.exhaust_speed;
-        flow.accelerator_efficiency = engine.rocket.accelerator_efficiency;
-      } else {
-        const auto out = engine.air_breather.evaluate(atm, speed, d.mach, gamma);
-        flow.rocket = false;
-        flow.mass_flow = stage.count * out.fuel_flow;
-        flow.thrust = stage.count * out.thrust;
-        flow.heating_value = engine.air_breather.fuel_heating_value;
-        d.air_breathing = true;
-        d.inlet_total_temperature = out.inlet_total_temperature;
-        d.burner_limit = engine.air_breather.burner_exit_temperature;
-      }
-      d.thrust += flow.thrust;
-      d.mass_rate -= flow.mass_flow;
-      if (d.n_flows == kMaxBurning)
-        throw ModelDomainError("more than " + std::to_string(kMaxBurning) + " stages burn together", t);
-      d.flows[d.n_flows] = flow;
-      d.flow_stage[d.n_flows] = s;
-      ++d.n_flows;
-    }
+      const RocketEngine& r = stage.engine->rocket;
+      const double throttle =
+          schedule && r.throttleable() ? std::clamp(schedule->throttle_at(t), r.min_throttle, 1.0) : 1.0;
+      return RocketBurn<double>{double(stage.count), r.mass_flow, r.exhaust_speed, r.accelerator_efficiency, throttle,
+                                static_cast<int>(s)};
+    };
+    auto air_breather = [this](std::size_t s) {
+      const Stage& stage = vehicle_.stages[s];
+      return AirBreatherBurn{stage.count, stage.engine->air_breather, static_cast<int>(s)};
+    };
+    d.engines = engine_flows<kMaxBurning>(
+        burning | std::views::filter(kind_is(EngineKind::rocket)) | std::views::transform(rocket),
+        burning | std::views::filter(kind_is(EngineKind::air_breather)) | std::views::transform(air_breather), atm, speed,
+        d.mach, gamma, AirBreatherEngine::PastBurnerLimit::cut_off);
+    d.thrust = d.engines.thrust;
+    d.mass_rate = -d.engines.mass_flow;
+    d.air_breathing = d.engines.air_breathing;
   }
   const double body_factor = d.air_breathing ? vehicle_.airbreather_body_factor : 1.0;
   d.wing_angle = schedule ? schedule->wing_angle_at(t) : y[kWing];
@@ -230,7 +165,12 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   d.drag = aero.drag;
   d.dynamic_pressure = aero.dynamic_pressure;
   d.shock_detached = aero.shock_detached;
-  d.wing_rate = (mode.cut_off || schedule) ? 0.0 : wing_command_rate(t, y, mode, atm, speed, mass * d.gravity, body_factor);
+  if (!mode.cut_off && !schedule) {
+    const WingLeg* leg = powered(mode) ? &vehicle_.phases[mode.phase].wing : nullptr;
+    const WingFlight flight{t, y[kWing], y[kPath], atm, speed, mass * d.gravity, body_factor};
+    d.wing_rate = wing_command_rate(mission_.guidance, leg, {mode.phase_start_time, mode.phase_start_wing}, flight,
+                                    {vehicle_.geometry, models_.aero});
+  }
   if (schedule) {
     if (d.thrust > 0.0) d.thrust_angle = schedule->thrust_angle_at(t);
     return d;
@@ -238,98 +178,10 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
 
   // Only rocket nozzles gimbal: an air-breathing leg flies on its wing.
   if (mode.thrust_vector_active && d.thrust > 0.0 && !d.air_breathing && mission_.guidance.thrust_vector) {
-    const ThrustVectorControl& tvc = *mission_.guidance.thrust_vector;
-    const double climb_cmd = std::clamp((tvc.target_altitude - d.altitude) / tvc.altitude_time_constant,
-                                        -tvc.max_climb_rate, tvc.max_climb_rate);
-    const double path_cmd = std::asin(std::clamp(climb_cmd / speed, -1.0, 1.0));
-    const double turn_cmd = (path_cmd - y[kPath]) / tvc.path_time_constant;
-    const double curvature = models_.earth == EarthShape::round ? speed / radius : 0.0;
-    const double needed = mass * speed * (turn_cmd + (d.gravity / speed - curvature) * std::cos(y[kPath])) - d.lift;
-    const double limit = std::sin(tvc.max_angle);
-    d.thrust_angle = std::asin(std::clamp(needed / d.thrust, -limit, limit));
+    d.thrust_angle = thrust_vector_angle(*mission_.guidance.thrust_vector, {radius, y[kRange], speed, y[kPath], mass},
+                                         d.altitude, d.gravity, d.lift, d.thrust, models_.earth);
   }
   return d;
-}
-
-// Wing angle whose lift equals the weight (thesis, constant-altitude AB leg:
-// "the necessary wing angle to balance lift and weight was calculated at each
-// time step"), by bracketed false position on the lift.
-double MissionSimulator::balance_wing_angle(const AtmosphereState<double>& atm, double speed, double weight,
-                                            double body_factor) const {
-  const double upper = 1.5 * mission_.guidance.max_wing_angle;
-  auto lift_excess = [&](double a) {
-    return aero_forces(atm, speed, a, vehicle_.geometry, body_factor, models_.aero).lift - weight;
-  };
-  if (atm.density <= 0.0) return upper;
-  double lo = 0.0, hi = upper;
-  double f_lo = lift_excess(lo), f_hi = lift_excess(hi);
-  if (f_hi < 0.0) return upper;  // no angle balances the weight: the wing-angle limit fails the run
-  if (f_lo >= 0.0) return 0.0;
-  auto shrink = [&](double m) {
-    const double fm = lift_excess(m);
-    if (fm < 0.0) {
-      lo = m;
-      f_lo = fm;
-    } else {
-      hi = m;
-      f_hi = fm;
-    }
-    return fm;
-  };
-  for (int it = 0; it < 60 && (hi - lo) > 1e-12; ++it) {
-    // False position, with a bisection every third step so a side that
-    // stalls still moves.
-    const double m = it % 3 == 2 ? 0.5 * (lo + hi) : lo - f_lo * (hi - lo) / (f_hi - f_lo);
-    if (std::abs(shrink(m)) <= 1e-9 * weight) return m;
-  }
-  return 0.5 * (lo + hi);
-}
-
-double MissionSimulator::wing_command_rate(double t, const StateVector& y, const FlightMode& mode,
-                                           const AtmosphereState<double>& atm, double speed, double weight,
-                                           double body_factor) const {
-  const Guidance& g = mission_.guidance;
-  const double alpha = y[kWing];
-  const double path = y[kPath];
-  // Body-angle limiter (thesis: if the body angle leaves [min, max] to the
-  // horizon, the wing angle is corrected by dac each step until it is back).
-  const double over = (path - g.max_horizon_angle) / g.limiter_band;
-  const double under = (g.min_horizon_angle - path) / g.limiter_band;
-  const WingLeg* leg = powered(mode) ? &vehicle_.phases[mode.phase].wing : nullptr;
-  const bool limiter_applies = !leg || leg->law != WingLaw::balance_weight;
-  if (limiter_applies && (over > 0.0 || under > 0.0)) {
-    // The correction saturates at the wing-angle limit: above the atmosphere
-    // the wing has no authority, and the thesis code aborts on the limit only
-    // where an angle is demanded (the weight-balancing leg).
-    const double rate = g.wing_correction_rate * (std::clamp(under, 0.0, 1.0) - std::clamp(over, 0.0, 1.0));
-    if ((rate > 0.0 && alpha >= g.max_wing_angle) || (rate < 0.0 && alpha <= -g.max_wing_angle)) return 0.0;
-    return rate;
-  }
-  if (!leg) return 0.0;
-  constexpr double kTrackTime = 0.5;  // s: first-order approach inside the rate bound
-  switch (leg->law) {
-    case WingLaw::limiter: return 0.0;
-    case WingLaw::track: return std::clamp((leg->angle - alpha) / kTrackTime, -leg->rate, leg->rate);
-    case WingLaw::balance_weight: {
-      const double target = balance_wing_angle(atm, speed, weight, body_factor);
-      return std::clamp((target - alpha) / kTrackTime, -leg->rate, leg->rate);
-    }
-    case WingLaw::transition: {
-      // Rise at the rate bound to the peak, then decay linearly to the hold
-      // angle (thesis: absmwasf * mrwalpha decaying over 100 s to mrwalpha).
-      const double rise_time = std::max(0.0, (leg->peak_angle - mode.phase_start_wing) / leg->rate);
-      const double since_peak = t - mode.phase_start_time - rise_time;
-      double target;
-      if (since_peak < 0.0) {
-        target = mode.phase_start_wing + leg->rate * (t - mode.phase_start_time);
-      } else {
-        target = std::max(leg->hold_angle, leg->peak_angle * (1.0 - since_peak / leg->decay_time));
-      }
-      return std::clamp((target - alpha) / kTrackTime, -2.0 * leg->rate - leg->peak_angle / leg->decay_time,
-                        2.0 * leg->rate + leg->peak_angle / leg->decay_time);
-    }
-  }
-  return 0.0;
 }
 
 void MissionSimulator::derivatives(const StateVector& y, const Derived& d, StateVector& dy,
@@ -344,10 +196,10 @@ void MissionSimulator::derivatives(const StateVector& y, const Derived& d, State
   dy[kPath] = ds.flight_path_angle;
   dy[kMass] = ds.mass;
   dy[kWing] = d.wing_rate;
-  for (std::size_t i = 0; i < d.n_flows; ++i)
-    dy[kStageBase + static_cast<Eigen::Index>(d.flow_stage[i])] = d.flows[i].mass_flow;
+  for (std::size_t i = 0; i < d.engines.size; ++i)
+    dy[kStageBase + static_cast<Eigen::Index>(d.engines.slot[i])] = d.engines.flow[i].mass_flow;
   const EnergyRates<double> e =
-      energy_rates(s.mass, s.speed, ds.radius, ds.speed, d.gravity, d.thrust_angle, d.drag, FlowSpan{d.flows.data(), d.n_flows});
+      energy_rates(s.mass, s.speed, ds.radius, ds.speed, d.gravity, d.thrust_angle, d.drag, d.engines);
   dy[ledger(kFuel)] = e.fuel_power;
   dy[ledger(kPotential)] = e.potential_power;
   dy[ledger(kLostWork)] = e.lost_work_rate;
@@ -400,13 +252,15 @@ void MissionSimulator::fill_energy_report(const StateVector& y) {
   const double used = propellant_used(y) - result_.dropped_propellant;
   // Propellant states of dropped stages were set to "all used" at the drop;
   // the leftover they carried is counted as dropped, not used.
-  e.lambda.P = used / m0;
-  e.lambda.P_KE = y[ledger(kDmKinetic)] / m0;
-  e.lambda.P_PE = y[ledger(kDmPotential)] / m0;
-  e.lambda.P_LOSS = e.lambda.P - e.lambda.P_KE - e.lambda.P_PE;
-  e.lambda.UP = (result_.unused_propellant + result_.dropped_propellant) / m0;
-  e.lambda.D = vehicle_.structural_mass() / m0;
-  e.lambda.PL = vehicle_.payload_mass / m0;
+  MassBudget budget;
+  budget.liftoff = m0;
+  budget.propellant_burned = used;
+  budget.propellant_to_kinetic = y[ledger(kDmKinetic)];
+  budget.propellant_to_potential = y[ledger(kDmPotential)];
+  budget.unused_propellant = result_.unused_propellant + result_.dropped_propellant;
+  budget.structural = vehicle_.structural_mass();
+  budget.payload = vehicle_.payload_mass;
+  e.lambda = lambda_breakdown(budget);
   e.mean_heating_value = used > 0.0 ? e.fuel / used : 0.0;
   e.lambda_velocity_change = velocity_change_breakdown(e.lambda, e.mean_heating_value, mission_.launch.speed, y[kSpeed],
                                                        mission_.launch.altitude, y[kRadius] - re_, models_.constants.g0,
@@ -485,7 +339,7 @@ std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) cons
     if (air_breathing) {
       ev.push_back({kFailBurner, +1, [this, mode](double t, const StateVector& y) {
                       const Derived d = evaluate(t, y, mode);
-                      return d.inlet_total_temperature - d.burner_limit;
+                      return d.engines.inlet_total_temperature - d.engines.burner_exit_temperature;
                     }});
     }
     if (mission_.guidance.thrust_vector && !mode.thrust_vector_active) {
