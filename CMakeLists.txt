@@ -12,6 +12,10 @@ endif()
 option(ASCENTOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ASCENTOPT_BUILD_TESTS "Build the test suite" ON)
 option(ASCENTOPT_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+# Per-test time limit in seconds: the sanitizer build runs the optimiser
+# tests several times slower (the RABCC optimum about 500 s on an idle
+# 2-core machine), so scripts/sanitize.sh raises it.
+set(ASCENTOPT_TEST_TIMEOUT 600 CACHE STRING "ctest time limit per test, seconds")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(ASCENTOPT_SANITIZE)
@@ -76,7 +80,7 @@ if(ASCENTOPT_BUILD_TESTS)
       ASCENTOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       ASCENTOPT_BINARY="$<TARGET_FILE:ascentopt>")
     add_dependencies(${name} ascentopt)
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${ASCENTOPT_TEST_TIMEOUT})
   endforeach()
 endif()
 

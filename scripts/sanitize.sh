@@ -14,7 +14,7 @@ build_dir=${ASCENTOPT_ASAN_DIR:-build-asan}
 # usable speed: at -O0 the jet-based NLP tests run 60 times slower than in
 # Release and the suite would not fit CI's time budget.
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DASCENTOPT_SANITIZE=ON \
-  -DASCENTOPT_BUILD_BENCH=OFF >/dev/null
+  -DASCENTOPT_BUILD_BENCH=OFF -DASCENTOPT_TEST_TIMEOUT=1500 >/dev/null
 cmake --build "$build_dir"
 
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
