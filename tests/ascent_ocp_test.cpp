@@ -9,79 +9,54 @@
 #include <filesystem>
 #include <fstream>
 
+#include "nlp_derivative_check.hpp"
 #include "problems/mission_config.hpp"
 #include "test_paths.hpp"
 
 namespace {
 using namespace ascentopt;
 using ascentopt::testing::source_path;
+namespace check = ascentopt::testing;
 
 // Every defect, path, linkage and terminal row of a mission's NLP at the
-// hand-tuned guess against central differences. Steps of 1e-7 in scaled
-// units: the launch at 1 m/s makes the flight-path rates vary on that scale;
-// scaled error 1e-6 of the largest entry (a wrong term shows at 1e-3 or more;
-// the differences' own error is below 1e-8).
+// hand-tuned guess against central differences, every column of the
+// Hessian of the Lagrangian included (all phases, every point type, the
+// terminal rows; 3 intervals per phase keep n near 500, quick under the
+// sanitizers). In the scaled problem, as Ipopt sees it, with steps of 1e-7
+// in scaled units (the launch at 1 m/s makes the flight-path rates vary on
+// that scale: a 1e-6 step's truncation error there is 1e-6 of the entry):
+// - gradient and Jacobian from differences of the values: scaled error 1e-6
+//   absolute (a wrong term shows at 1e-3 or more; the differences' own
+//   error measured 2e-8 to 8e-8); a scaled entry above 1e-6 must be
+//   declared;
+// - the Hessian of f + lambda' g from differences of the exact gradient and
+//   Jacobian, with multipliers of one size in the scaled problem (lambda_r
+//   = s_r t_r, t from -1 to 1 over the rows, as Ipopt's are; unscaled ones
+//   would weight the altitude defects 1e5 times the mass rows and bury the
+//   latter): each entry within 1e-6 of the largest of one and the entries
+//   of its row and column (entries span 1 to 3e5 here, the launch point's
+//   largest, so one bound for all would pass any error below 0.3 elsewhere).
+//   Measured: 1e-8 of the entry at the launch (truncation, (step / V)^2),
+//   2e-7 at the impulsive terminal point (round-off of its large terminal
+//   terms; it grows as the step shrinks), 8 times below the bound. An entry
+//   above 1e-8 of the same reference must be declared.
 void check_ascent_derivatives(const core::Mission& m, const problems::OptimizeSettings& st) {
   const std::unique_ptr<problems::AscentNlp> problem = problems::build_ascent_nlp(m, st);
-  optim::Collocation<problems::AscentModel>* nlp = problem->nlp.get();
-  const int n = nlp->num_variables(), rows = nlp->num_constraints();
-  const Eigen::VectorXd x = nlp->initial_guess(), xs = nlp->variable_scaling(), gs = nlp->constraint_scaling();
-  const auto& jp = nlp->jacobian_pattern();
-  std::vector<double> jv(jp.size());
-  nlp->jacobian_values(x.data(), jv.data());
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, n);
-  for (std::size_t e = 0; e < jp.size(); ++e) J(jp.rows[e], jp.cols[e]) += jv[e];
-  Eigen::VectorXd gp(rows), gm(rows);
-  double worst = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double h = 1e-7 / xs[i];
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    nlp->constraints(xp.data(), gp.data());
-    nlp->constraints(xm.data(), gm.data());
-    const Eigen::VectorXd col = (gp - gm) / (2 * h);
-    for (int r = 0; r < rows; ++r) {
-      const double err = std::abs(col[r] - J(r, i)) * gs[r] / xs[i];
-      worst = std::max(worst, err);
-      if (std::abs(col[r]) * gs[r] / xs[i] > 1e-6) {
-        EXPECT_NE(J(r, i), 0.0) << "undeclared entry " << r << "," << i;
-      }
-    }
-  }
-  EXPECT_LT(worst, 1e-6);
-  // Hessian of the Lagrangian from differences of its gradient, on the
-  // variables of the first two phases (the rest repeat the same block code).
-  Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(rows, -1.0, 1.0);
-  const auto& hp = nlp->hessian_pattern();
-  std::vector<double> hv(hp.size());
-  nlp->hessian_values(x.data(), 1.0, lambda.data(), hv.data());
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-  for (std::size_t e = 0; e < hp.size(); ++e) {
-    H(hp.rows[e], hp.cols[e]) += hv[e];
-    if (hp.rows[e] != hp.cols[e]) H(hp.cols[e], hp.rows[e]) += hv[e];
-  }
-  auto grad_l = [&](const Eigen::VectorXd& xx) {
-    Eigen::VectorXd g(n);
-    nlp->objective_gradient(xx.data(), g.data());
-    std::vector<double> v(jp.size());
-    nlp->jacobian_values(xx.data(), v.data());
-    for (std::size_t e = 0; e < jp.size(); ++e) g[jp.cols[e]] += lambda[jp.rows[e]] * v[e];
-    return g;
-  };
-  double hworst = 0.0, hmax = 0.0;
-  for (int i = 0; i < std::min(n, 120); ++i) {
-    const double h = 1e-6 / xs[i];
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    const Eigen::VectorXd col = (grad_l(xp) - grad_l(xm)) / (2 * h);
-    for (int r = 0; r < n; ++r) {
-      hworst = std::max(hworst, std::abs(col[r] - H(r, i)) / (xs[i] * xs[r]));
-      hmax = std::max(hmax, std::abs(col[r]) / (xs[i] * xs[r]));
-    }
-  }
-  EXPECT_LT(hworst, 1e-6 * std::max(1.0, hmax)) << "largest scaled entry " << hmax;
+  optim::Collocation<problems::AscentModel>& nlp = *problem->nlp;
+  check::DerivativeCheckOptions o;
+  o.step_units = check::StepUnits::scaled;
+  o.value_step = 1e-7;
+  o.derivative_step = 1e-7;
+  o.compare = check::CompareIn::scaled_problem;
+  o.gradient = o.jacobian = {1e-6, check::Tolerance::Of::one};
+  o.jacobian_sparsity = 1e-6;
+  o.hessian = {1e-6, check::Tolerance::Of::largest_in_its_row_or_column_or_one};
+  o.hessian_sparsity = 1e-8;
+  o.sigma = 1.0;
+  o.multipliers = Eigen::VectorXd::LinSpaced(nlp.num_constraints(), -1.0, 1.0).cwiseProduct(nlp.constraint_scaling());
+  check::name_ocp_layout(nlp, o);
+  const check::DerivativeCheckReport r = check::expect_nlp_derivatives(nlp, nlp.initial_guess(), o);
+  std::printf("%s", check::describe(r, o).c_str());
 }
 
 void check_ascent_derivatives(const std::string& config, const problems::OptimizeSettings& st) {
