@@ -9,92 +9,40 @@
 #include <cstdio>
 #include <random>
 
+#include "nlp_derivative_check.hpp"
 #include "optim/ipopt_solver.hpp"
 #include "problems/benchmark_ocp.hpp"
 
 namespace {
 using namespace ascentopt;
+namespace check = ascentopt::testing;
 
-// Central differences of the constraints and of the Lagrangian gradient at a
-// perturbed guess; relative error 1e-6 of the largest entry (a wrong term
-// shows far above it; truncation of a 1e-6 step is ~1e-10 on these smooth models).
-template <class Nlp>
-void check_derivatives(Nlp& nlp, unsigned seed) {
+// The shared check (tests/nlp_derivative_check.hpp) at a perturbed guess,
+// relative steps 1e-6 (1 + |x|), in the model's units: the gradient from
+// differences of the objective within 1e-6 of its largest entry (or of
+// one); the Jacobian of the constraints and the Hessian of 0.7 f + lambda' g
+// (lambda normal; differences of the exact gradient and Jacobian, every
+// column) with each entry within 1e-6 of the largest of one and the entries
+// of its row and column (Goddard's drag exp(500 (1 - h)) puts 8e11 in the
+// altitude entries and O(1) elsewhere; one bound for all would hide any
+// error elsewhere). A wrong term shows far above it; the truncation of a
+// 2e-6 step on exp(500 h) is (500 h)^2 / 6 = 2e-7 of the entry, 5 times
+// below, 1e-10 on the smoother models. A difference above 1e-8 of the same
+// reference must be declared.
+template <class Model>
+void check_derivatives(optim::Collocation<Model>& nlp, unsigned seed) {
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   Eigen::VectorXd x = nlp.initial_guess();
   for (int i = 0; i < n; ++i) x[i] += 1e-2 * noise(rng) * (1.0 + std::abs(x[i]));
-  const auto& jp = nlp.jacobian_pattern();
-  std::vector<double> jv(jp.size());
-  nlp.jacobian_values(x.data(), jv.data());
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
-  for (std::size_t e = 0; e < jp.size(); ++e) J(jp.rows[e], jp.cols[e]) += jv[e];
-  Eigen::MatrixXd Jfd(m, n);
-  Eigen::VectorXd gp(m), gm(m);
-  for (int i = 0; i < n; ++i) {
-    const double step = 1e-6 * (1.0 + std::abs(x[i]));
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += step;
-    xm[i] -= step;
-    nlp.constraints(xp.data(), gp.data());
-    nlp.constraints(xm.data(), gm.data());
-    Jfd.col(i) = (gp - gm) / (2 * step);
-  }
-  // The objective gradient against differences of the objective.
-  Eigen::VectorXd grad(n), grad_fd(n);
-  nlp.objective_gradient(x.data(), grad.data());
-  for (int i = 0; i < n; ++i) {
-    const double step = 1e-6 * (1.0 + std::abs(x[i]));
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += step;
-    xm[i] -= step;
-    grad_fd[i] = (nlp.objective(xp.data()) - nlp.objective(xm.data())) / (2 * step);
-  }
-  EXPECT_LT((grad - grad_fd).cwiseAbs().maxCoeff() / std::max(1.0, grad_fd.cwiseAbs().maxCoeff()), 1e-6);
-  const double jscale = std::max(1.0, Jfd.cwiseAbs().maxCoeff());
-  EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff() / jscale, 1e-6);
-  // Every entry the differences see is in the declared sparsity.
-  Eigen::MatrixXi declared = Eigen::MatrixXi::Zero(m, n);
-  for (std::size_t e = 0; e < jp.size(); ++e) declared(jp.rows[e], jp.cols[e]) = 1;
-  for (int r = 0; r < m; ++r)
-    for (int c = 0; c < n; ++c)
-      if (std::abs(Jfd(r, c)) > 1e-8 * jscale) {
-        EXPECT_EQ(declared(r, c), 1) << "row " << r << " col " << c;
-      }
-
-  // Hessian of sigma f + lambda' g from differences of its gradient.
-  Eigen::VectorXd lambda(m);
-  for (int r = 0; r < m; ++r) lambda[r] = noise(rng);
-  const double sigma = 0.7;
-  auto lagrangian_gradient = [&](const Eigen::VectorXd& xx) {
-    Eigen::VectorXd grad(n);
-    nlp.objective_gradient(xx.data(), grad.data());
-    grad *= sigma;
-    std::vector<double> v(jp.size());
-    nlp.jacobian_values(xx.data(), v.data());
-    for (std::size_t e = 0; e < jp.size(); ++e) grad[jp.cols[e]] += lambda[jp.rows[e]] * v[e];
-    return grad;
-  };
-  const auto& hp = nlp.hessian_pattern();
-  std::vector<double> hv(hp.size());
-  nlp.hessian_values(x.data(), sigma, lambda.data(), hv.data());
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-  for (std::size_t e = 0; e < hp.size(); ++e) {
-    EXPECT_GE(hp.rows[e], hp.cols[e]);
-    H(hp.rows[e], hp.cols[e]) += hv[e];
-    if (hp.rows[e] != hp.cols[e]) H(hp.cols[e], hp.rows[e]) += hv[e];
-  }
-  Eigen::MatrixXd Hfd(n, n);
-  for (int i = 0; i < n; ++i) {
-    const double step = 1e-6 * (1.0 + std::abs(x[i]));
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += step;
-    xm[i] -= step;
-    Hfd.col(i) = (lagrangian_gradient(xp) - lagrangian_gradient(xm)) / (2 * step);
-  }
-  const double hscale = std::max(1.0, Hfd.cwiseAbs().maxCoeff());
-  EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff() / hscale, 1e-6);
+  check::DerivativeCheckOptions o;  // relative steps 1e-6, model units
+  o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
+  o.multipliers.resize(m);
+  for (int r = 0; r < m; ++r) o.multipliers[r] = noise(rng);
+  o.sigma = 0.7;
+  check::name_ocp_layout(nlp, o);
+  check::expect_nlp_derivatives(nlp, x, o);
 }
 
 TEST(CollocationDerivatives, GoddardHermiteSimpsonAndTrapezoid) {

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "nlp_derivative_check.hpp"
 #include "problems/config_reader.hpp"
 #include "problems/launch3d_config.hpp"
 #include "test_paths.hpp"
@@ -21,6 +22,7 @@ namespace {
 using namespace ascentopt;
 using ascentopt::testing::run;
 using ascentopt::testing::source_path;
+namespace check = ascentopt::testing;
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -89,8 +91,13 @@ TEST(Launch3d, JacobianAndHessianMatchCentralDifferences) {
   // Every defect, path, linkage and terminal row of the Delta III NLP on a
   // 1-interval-per-phase mesh (node, midpoint, node: every row type, 124
   // variables, quick under the sanitizers), at the cold-start guess perturbed by 1e-3
-  // (scaled). Steps 1e-6 in scaled units; the error bound 1e-6 of the
-  // largest entry (truncation ~1e-12 x third derivatives, round-off ~1e-10).
+  // (scaled). Steps 1e-6 in scaled units, errors in the model's units; the
+  // gradient within 1e-6 of its largest entry, each Jacobian and Hessian
+  // entry (every column) within 1e-6 of the largest of one and the entries
+  // of its row and column (the position entries reach 4e4), above the
+  // differences' error: measured 1e-7 of the entry (truncation of the step
+  // on the gravity and drag terms; round-off ~1e-10). A difference above
+  // 1e-8 of the same reference must be declared.
   const problems::LoadedLaunch3d cfg = problems::load_launch3d(source_path("configs/delta3_betts.yaml"));
   problems::Launch3dSettings st = cfg.settings;
   st.intervals_per_phase = 1;
@@ -102,55 +109,15 @@ TEST(Launch3d, JacobianAndHessianMatchCentralDifferences) {
   std::normal_distribution<double> noise(0.0, 1.0);
   Eigen::VectorXd x = nlp.initial_guess();
   for (int i = 0; i < n; ++i) x[i] += 1e-3 * noise(rng) / xs[i];
-  const auto& jp = nlp.jacobian_pattern();
-  std::vector<double> jv(jp.size());
-  nlp.jacobian_values(x.data(), jv.data());
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
-  for (std::size_t e = 0; e < jp.size(); ++e) J(jp.rows[e], jp.cols[e]) += jv[e];
-  Eigen::MatrixXd Jfd(m, n);
-  Eigen::VectorXd gp(m), gm(m);
-  for (int i = 0; i < n; ++i) {
-    const double h = 1e-6 / xs[i];
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    nlp.constraints(xp.data(), gp.data());
-    nlp.constraints(xm.data(), gm.data());
-    Jfd.col(i) = (gp - gm) / (2 * h);
-  }
-  const double jscale = Jfd.cwiseAbs().maxCoeff();
-  EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff() / jscale, 1e-6);
-
-  Eigen::VectorXd lambda(m);
-  for (int r = 0; r < m; ++r) lambda[r] = noise(rng);
-  const double sigma = 0.7;
-  auto lagrangian_gradient = [&](const Eigen::VectorXd& xx) {
-    Eigen::VectorXd grad(n);
-    nlp.objective_gradient(xx.data(), grad.data());
-    grad *= sigma;
-    std::vector<double> v(jp.size());
-    nlp.jacobian_values(xx.data(), v.data());
-    for (std::size_t e = 0; e < jp.size(); ++e) grad[jp.cols[e]] += lambda[jp.rows[e]] * v[e];
-    return grad;
-  };
-  const auto& hp = nlp.hessian_pattern();
-  std::vector<double> hv(hp.size());
-  nlp.hessian_values(x.data(), sigma, lambda.data(), hv.data());
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
-  for (std::size_t e = 0; e < hp.size(); ++e) {
-    H(hp.rows[e], hp.cols[e]) += hv[e];
-    if (hp.rows[e] != hp.cols[e]) H(hp.cols[e], hp.rows[e]) += hv[e];
-  }
-  Eigen::MatrixXd Hfd(n, n);
-  for (int i = 0; i < n; ++i) {
-    const double h = 1e-6 / xs[i];
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    Hfd.col(i) = (lagrangian_gradient(xp) - lagrangian_gradient(xm)) / (2 * h);
-  }
-  const double hscale = Hfd.cwiseAbs().maxCoeff();
-  EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff() / hscale, 1e-6);
+  check::DerivativeCheckOptions o;
+  o.step_units = check::StepUnits::scaled;
+  o.gradient.of = check::Tolerance::Of::largest_entry;
+  o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
+  o.multipliers.resize(m);
+  for (int r = 0; r < m; ++r) o.multipliers[r] = noise(rng);
+  o.sigma = 0.7;
+  check::name_ocp_layout(nlp, o);
+  EXPECT_EQ(check::expect_nlp_derivatives(nlp, x, o).variables, 124);
 }
 
 TEST(Launch3d, CircularTarget) {
