@@ -35,7 +35,8 @@ namespace check = ascentopt::testing;
 //   would weight the altitude defects 1e5 times the mass rows and bury the
 //   latter): each entry within 1e-6 of the largest of one and the entries
 //   of its row and column (entries span 1 to 3e5 here, the launch point's
-//   largest, so one bound for all would pass any error below 0.3 elsewhere).
+//   largest, so one bound for all would pass any error below 0.3
+//   elsewhere), plus 4 times the estimated round-off of its difference.
 //   Measured: 1e-8 of the entry at the launch (truncation, (step / V)^2),
 //   2e-7 at the impulsive terminal point (round-off of its large terminal
 //   terms; it grows as the step shrinks), 8 times below the bound. An entry
@@ -51,6 +52,7 @@ void check_ascent_derivatives(const core::Mission& m, const problems::OptimizeSe
   o.gradient = o.jacobian = {1e-6, check::Tolerance::Of::one};
   o.jacobian_sparsity = 1e-6;
   o.hessian = {1e-6, check::Tolerance::Of::largest_in_its_row_or_column_or_one};
+  o.hessian_roundoff = 4.0;
   o.hessian_sparsity = 1e-8;
   o.sigma = 1.0;
   o.multipliers = Eigen::VectorXd::LinSpaced(nlp.num_constraints(), -1.0, 1.0).cwiseProduct(nlp.constraint_scaling());

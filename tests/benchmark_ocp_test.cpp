@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "nlp_derivative_check.hpp"
 #include "optim/ipopt_solver.hpp"
 
 namespace {
 using namespace ascentopt;
+namespace check = ascentopt::testing;
 
 struct SstoSolution {
   optim::SolveResult result;
@@ -59,10 +61,19 @@ SstoSolution solve_ssto(const problems::SstoParameters& p, int intervals) {
   return s;
 }
 
-// The NLP's exact Jacobian and Hessian of the Lagrangian (Jets) against
-// central differences at a perturbed guess, in the scaled variables (the
-// states span 1e-1 to 1e5): relative 1e-6 of the largest entry (the
-// truncation error of the 1e-6 relative step is ~1e-10).
+// The NLP's exact gradient, Jacobian and Hessian of the Lagrangian (Jets)
+// against central differences at a perturbed guess (the shared check,
+// every Hessian column), compared per unit of each variable's relative step
+// 1e-6 (1 + |x|) (d g / d x times the variable's magnitude, so the mass and
+// range columns, the states spanning 1e-1 to 1e5, do not hide the angle
+// columns). The gradient within 1e-6 of its largest entry; each Jacobian
+// and Hessian entry within 1e-6 of the largest of one and the entries of
+// its row and column (they span 1e-3 to 5e5), the Hessian's plus 4 times
+// the round-off of its difference (the altitude at the last point: linear
+// defect terms of O(lambda) in its gradient entry, round-off 4e-5 against
+// a second derivative of 2e-3; measured error 1/3 of the estimate). The
+// truncation error of the 1e-6 relative step is ~1e-9 of an entry. A
+// difference above 1e-8 of the same reference must be declared.
 TEST(Ssto, DerivativesMatchCentralDifferences) {
   for (bool vacuum : {false, true}) {
     problems::SstoParameters p;
@@ -73,66 +84,16 @@ TEST(Ssto, DerivativesMatchCentralDifferences) {
     const int n = nlp.num_variables(), m = nlp.num_constraints();
     Eigen::VectorXd x = nlp.initial_guess();
     for (int i = 0; i < n; ++i) x[i] *= 1.0 + 0.01 * std::sin(1.0 + i);  // away from the guess's symmetries
-    const auto& jp = nlp.jacobian_pattern();
-    std::vector<double> jv(jp.size());
-    nlp.jacobian_values(x.data(), jv.data());
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n), Jfd(m, n);
-    for (std::size_t e = 0; e < jp.size(); ++e) J(jp.rows[e], jp.cols[e]) += jv[e];
-    Eigen::VectorXd gp(m), gm(m);
-    for (int i = 0; i < n; ++i) {
-      const double h = 1e-6 * (1.0 + std::abs(x[i]));
-      Eigen::VectorXd xp = x, xm = x;
-      xp[i] += h;
-      xm[i] -= h;
-      nlp.constraints(xp.data(), gp.data());
-      nlp.constraints(xm.data(), gm.data());
-      Jfd.col(i) = (gp - gm) / (2 * h);
-    }
-    // Compare column-scaled (d g / d x times the variable's magnitude) so the
-    // mass and range columns do not hide the angle columns.
-    Eigen::VectorXd mag(n);
-    for (int i = 0; i < n; ++i) mag[i] = 1.0 + std::abs(x[i]);
-    const Eigen::MatrixXd Js = J * mag.asDiagonal(), Jfds = Jfd * mag.asDiagonal();
-    const double jscale = Jfds.cwiseAbs().maxCoeff();
-    EXPECT_LT((Js - Jfds).cwiseAbs().maxCoeff() / jscale, 1e-6) << "vacuum " << vacuum;
-    Eigen::MatrixXi declared = Eigen::MatrixXi::Zero(m, n);
-    for (std::size_t e = 0; e < jp.size(); ++e) declared(jp.rows[e], jp.cols[e]) = 1;
-    for (int r = 0; r < m; ++r)
-      for (int c = 0; c < n; ++c)
-        if (std::abs(Jfds(r, c)) > 1e-8 * jscale) {
-          EXPECT_EQ(declared(r, c), 1) << "row " << r << " col " << c;
-        }
-
-    // Hessian of sigma f + lambda' g from differences of its gradient.
-    Eigen::VectorXd lambda(m);
-    for (int r = 0; r < m; ++r) lambda[r] = std::cos(0.3 * r);
-    const double sigma = 0.7;
-    auto grad_l = [&](const Eigen::VectorXd& xx) {
-      Eigen::VectorXd g(n);
-      nlp.objective_gradient(xx.data(), g.data());
-      g *= sigma;
-      std::vector<double> v(jp.size());
-      nlp.jacobian_values(xx.data(), v.data());
-      for (std::size_t e = 0; e < jp.size(); ++e) g[jp.cols[e]] += lambda[jp.rows[e]] * v[e];
-      return g;
-    };
-    const auto& hp = nlp.hessian_pattern();
-    std::vector<double> hv(hp.size());
-    nlp.hessian_values(x.data(), sigma, lambda.data(), hv.data());
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n), Hfd(n, n);
-    for (std::size_t e = 0; e < hp.size(); ++e) {
-      H(hp.rows[e], hp.cols[e]) += hv[e];
-      if (hp.rows[e] != hp.cols[e]) H(hp.cols[e], hp.rows[e]) += hv[e];
-    }
-    for (int i = 0; i < n; ++i) {
-      const double h = 1e-6 * (1.0 + std::abs(x[i]));
-      Eigen::VectorXd xp = x, xm = x;
-      xp[i] += h;
-      xm[i] -= h;
-      Hfd.col(i) = (grad_l(xp) - grad_l(xm)) / (2 * h);
-    }
-    const Eigen::MatrixXd Hs = mag.asDiagonal() * H * mag.asDiagonal(), Hfds = mag.asDiagonal() * Hfd * mag.asDiagonal();
-    EXPECT_LT((Hs - Hfds).cwiseAbs().maxCoeff() / Hfds.cwiseAbs().maxCoeff(), 1e-6) << "vacuum " << vacuum;
+    check::DerivativeCheckOptions o;
+    o.compare = check::CompareIn::step_units;
+    o.gradient.of = check::Tolerance::Of::largest_entry;
+    o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
+    o.hessian_roundoff = 4.0;
+    o.multipliers.resize(m);
+    for (int r = 0; r < m; ++r) o.multipliers[r] = std::cos(0.3 * r);
+    o.sigma = 0.7;
+    check::name_ocp_layout(nlp, o);
+    check::expect_nlp_derivatives(nlp, x, o, vacuum ? "vacuum" : "with drag");
   }
 }
 

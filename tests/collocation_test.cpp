@@ -25,7 +25,9 @@ namespace check = ascentopt::testing;
 // column) with each entry within 1e-6 of the largest of one and the entries
 // of its row and column (Goddard's drag exp(500 (1 - h)) puts 8e11 in the
 // altitude entries and O(1) elsewhere; one bound for all would hide any
-// error elsewhere). A wrong term shows far above it; the truncation of a
+// error elsewhere), the Hessian's plus 4 times the estimated round-off of
+// its difference (nlp_derivative_check.hpp). A wrong term shows far above
+// it; the truncation of a
 // 2e-6 step on exp(500 h) is (500 h)^2 / 6 = 2e-7 of the entry, 5 times
 // below, 1e-10 on the smoother models. A difference above 1e-8 of the same
 // reference must be declared.
@@ -38,6 +40,7 @@ void check_derivatives(optim::Collocation<Model>& nlp, unsigned seed) {
   for (int i = 0; i < n; ++i) x[i] += 1e-2 * noise(rng) * (1.0 + std::abs(x[i]));
   check::DerivativeCheckOptions o;  // relative steps 1e-6, model units
   o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
+  o.hessian_roundoff = 4.0;
   o.multipliers.resize(m);
   for (int r = 0; r < m; ++r) o.multipliers[r] = noise(rng);
   o.sigma = 0.7;

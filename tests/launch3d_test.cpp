@@ -94,7 +94,8 @@ TEST(Launch3d, JacobianAndHessianMatchCentralDifferences) {
   // (scaled). Steps 1e-6 in scaled units, errors in the model's units; the
   // gradient within 1e-6 of its largest entry, each Jacobian and Hessian
   // entry (every column) within 1e-6 of the largest of one and the entries
-  // of its row and column (the position entries reach 4e4), above the
+  // of its row and column (the position entries reach 4e4), the Hessian's
+  // plus 4 times the estimated round-off of its difference; above the
   // differences' error: measured 1e-7 of the entry (truncation of the step
   // on the gravity and drag terms; round-off ~1e-10). A difference above
   // 1e-8 of the same reference must be declared.
@@ -113,6 +114,7 @@ TEST(Launch3d, JacobianAndHessianMatchCentralDifferences) {
   o.step_units = check::StepUnits::scaled;
   o.gradient.of = check::Tolerance::Of::largest_entry;
   o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
+  o.hessian_roundoff = 4.0;
   o.multipliers.resize(m);
   for (int r = 0; r < m; ++r) o.multipliers[r] = noise(rng);
   o.sigma = 0.7;

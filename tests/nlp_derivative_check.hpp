@@ -59,8 +59,10 @@ enum class CompareIn { model_units, step_units, scaled_problem };
 // entry's own row and column (a model whose entries span decades, such as
 // the ascent's flight-path rates near the 1 m/s launch against the rest of
 // the flight, then has every entry held to its own scale rather than to the
-// largest one's). A difference above `sparsity` times the same reference
-// must be a declared entry.
+// largest one's; plus the Hessian's round-off allowance below, and never
+// more than `value` times the larger of one and the largest entry). A
+// difference above `sparsity` times the same reference must be a declared
+// entry.
 struct Tolerance {
   enum class Of { largest_entry, largest_entry_or_one, one, largest_in_its_row_or_column_or_one };
   double value = 1e-6;
@@ -74,6 +76,14 @@ struct DerivativeCheckOptions {
   CompareIn compare = CompareIn::model_units;
   Tolerance gradient, jacobian, hessian;
   double jacobian_sparsity = 1e-8, hessian_sparsity = 1e-8;  // fractions of the tolerance's reference
+  // Each Hessian entry's bound also admits this many times the round-off of
+  // its difference, eps S_r / h: S_r the sum of the magnitudes of the terms
+  // of the Lagrangian gradient's entry r (sigma |df/dx_r| + sum |lambda_k
+  // dg_k/dx_r|), h the step. A variable in linear rows (a defect's x_b -
+  // x_a) has a gradient entry of O(lambda) whose difference carries that
+  // round-off, however small its second derivatives; held to its own row
+  // and column it needs the allowance. Zero: none.
+  double hessian_roundoff = 0.0;
   double sigma = 1.0;            // objective factor of the Lagrangian
   Eigen::VectorXd multipliers;  // one per constraint; needed when the NLP has an exact Hessian
   // Names of variables and constraint rows in messages (index alone if unset).
@@ -127,12 +137,13 @@ inline std::vector<std::vector<std::pair<int, std::size_t>>> by_column(const opt
 class Comparison {
  public:
   Comparison(int rows, int cols) : row_max_(static_cast<std::size_t>(rows), 0.0), col_max_(static_cast<std::size_t>(cols), 0.0) {}
-  void add(int r, int c, double exact, double difference, bool declared) {
+  // allowance: added to the entry's bound (the differences' estimated round-off).
+  void add(int r, int c, double exact, double difference, bool declared, double allowance = 0.0) {
     const double a = std::abs(difference);
     largest_ = std::max(largest_, a);
     row_max_[static_cast<std::size_t>(r)] = std::max(row_max_[static_cast<std::size_t>(r)], a);
     col_max_[static_cast<std::size_t>(c)] = std::max(col_max_[static_cast<std::size_t>(c)], a);
-    if (exact != difference || (!declared && difference != 0.0)) entries_.push_back({r, c, exact, difference, declared});
+    if (exact != difference || (!declared && difference != 0.0)) entries_.push_back({r, c, exact, difference, allowance, declared});
   }
   DerivativeResult finish(const Tolerance& t, double sparsity, bool row_is_gradient) const {
     DerivativeResult d;
@@ -142,7 +153,10 @@ class Comparison {
     std::vector<EntryError> undeclared;
     for (const Entry& e : entries_) {
       const double ref = reference(t, e.r, e.c);
-      const double err = std::abs(e.exact - e.difference), bound = t.value * ref;
+      const double err = std::abs(e.exact - e.difference);
+      double bound = t.value * ref + e.allowance;
+      if (t.of == Tolerance::Of::largest_in_its_row_or_column_or_one)  // never above the whole derivative's
+        bound = std::min(bound, t.value * std::max(1.0, largest_));
       const EntryError out{row_is_gradient ? -1 : e.r, e.c, e.exact, e.difference, err, bound};
       if (!e.declared && std::abs(e.difference) > sparsity * ref) undeclared.push_back(out);
       if (err > bound) ++d.failing;
@@ -163,7 +177,7 @@ class Comparison {
  private:
   struct Entry {
     int r, c;
-    double exact, difference;
+    double exact, difference, allowance;
     bool declared;
   };
   double reference(const Tolerance& t, int r, int c) const {
@@ -252,6 +266,11 @@ inline DerivativeCheckReport check_nlp_derivatives(optim::Nlp& nlp, const Eigen:
     for (std::size_t e = 0; e < jp.size(); ++e) out[jp.cols[e]] += o.multipliers[jp.rows[e]] * jvt[e];
   };
 
+  Eigen::VectorXd terms = std::abs(o.sigma) * grad.cwiseAbs();  // S_r at x
+  if (hp)
+    for (std::size_t e = 0; e < jp.size(); ++e) terms[jp.cols[e]] += std::abs(o.multipliers[jp.rows[e]] * jv[e]);
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+
   Eigen::VectorXd gp(m), gm(m), lp(n), lm(n), exact_j = Eigen::VectorXd::Zero(m), exact_h = Eigen::VectorXd::Zero(n);
   std::vector<char> declared_j(static_cast<std::size_t>(m), 0), declared_h(static_cast<std::size_t>(n), 0);
   detail::Comparison cg(1, n), cj(m, n), ch(n, n);
@@ -302,7 +321,8 @@ inline DerivativeCheckReport check_nlp_derivatives(optim::Nlp& nlp, const Eigen:
     }
     for (int r = 0; r < n; ++r) {
       const double f = col_factor[r] * col_factor[i];
-      ch.add(r, i, exact_h[r] * f, (lp[r] - lm[r]) / (2 * hh) * f, declared_h[static_cast<std::size_t>(r)] != 0);
+      ch.add(r, i, exact_h[r] * f, (lp[r] - lm[r]) / (2 * hh) * f, declared_h[static_cast<std::size_t>(r)] != 0,
+             o.hessian_roundoff * kEps * terms[r] / hh * f);
     }
     for (const auto& [r, e] : hcols[static_cast<std::size_t>(i)]) {
       exact_h[r] = 0.0;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "problems/ascent_ocp.hpp"
@@ -253,6 +254,63 @@ TEST(NlpDerivativeCheck, RowAndColumnReferenceHoldsSmallEntriesToTheirOwnScale) 
   // The exact derivatives pass the stricter reference too.
   nlp.fault_size_ = 0.0;
   EXPECT_TRUE(check::check_nlp_derivatives(nlp, kPoint, o).passed());
+}
+
+// f = c x1^4, g = a x0 + b x0^3: the Lagrangian gradient's x0 entry is
+// lambda (a + 3 b x0^2) ~ 1e8, its second derivative 6 b x0 lambda ~ 6e-3;
+// c = 1e6 makes the largest Hessian entry 1.2e7.
+class LinearRowWithACurvedTerm final : public optim::Nlp {
+ public:
+  int num_variables() const override { return 2; }
+  int num_constraints() const override { return 1; }
+  void bounds(Eigen::VectorXd& xl, Eigen::VectorXd& xu, Eigen::VectorXd& gl, Eigen::VectorXd& gu) const override {
+    xl = Eigen::Vector2d::Constant(-1e19);
+    xu = Eigen::Vector2d::Constant(1e19);
+    gl = gu = Eigen::VectorXd::Zero(1);
+  }
+  Eigen::VectorXd initial_guess() const override { return Eigen::Vector2d(1.0, 1.0); }
+  double objective(const double* x) override { return kC * std::pow(x[1], 4); }
+  void objective_gradient(const double* x, double* g) override {
+    g[0] = 0.0;
+    g[1] = 4 * kC * std::pow(x[1], 3);
+  }
+  void constraints(const double* x, double* g) override { g[0] = kA * x[0] + kB * x[0] * x[0] * x[0]; }
+  const optim::SparsityPattern& jacobian_pattern() const override { return jac_; }
+  void jacobian_values(const double* x, double* v) override { v[0] = kA + 3 * kB * x[0] * x[0]; }
+  const optim::SparsityPattern& hessian_pattern() const override { return hess_; }
+  void hessian_values(const double* x, double sigma, const double* lambda, double* v) override {
+    v[0] = 6 * kB * x[0] * lambda[0] + fault;
+    v[1] = 12 * kC * x[1] * x[1] * sigma;
+  }
+  double fault = 0.0;
+
+ private:
+  static constexpr double kA = 1e8, kB = 1e-3, kC = 1e6;
+  optim::SparsityPattern jac_{{0}, {0}}, hess_{{0, 1}, {0, 1}};
+};
+
+TEST(NlpDerivativeCheck, RoundOffAllowanceAdmitsLinearTermsOnly) {
+  // The difference of the x0 gradient entry carries eps 1e8 / 2e-6 ~ 1e-2
+  // of round-off: held to its own row and column (one) the exact entry
+  // fails; with 4 times that estimate it passes, and a fault of 1 (which
+  // the bound of the whole matrix, 12, lets through) still fails.
+  LinearRowWithACurvedTerm nlp;
+  const Eigen::Vector2d x(1.3, 1.0);
+  DerivativeCheckOptions o;
+  o.multipliers = Eigen::VectorXd::Ones(1);
+  o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
+  const DerivativeCheckReport bare = check::check_nlp_derivatives(nlp, x, o);
+  EXPECT_FALSE(bare.hessian.passed()) << check::describe(bare, o);
+  EXPECT_EQ(bare.hessian.worst.row, 0);
+  EXPECT_GT(bare.hessian.worst.error, 1e-4);
+  o.hessian_roundoff = 4.0;
+  const DerivativeCheckReport allowed = check::check_nlp_derivatives(nlp, x, o);
+  EXPECT_TRUE(allowed.passed()) << check::describe(allowed, o);
+  nlp.fault = 1.0;
+  const DerivativeCheckReport faulty = check::check_nlp_derivatives(nlp, x, o);
+  EXPECT_FALSE(faulty.hessian.passed()) << check::describe(faulty, o);
+  o.hessian.of = check::Tolerance::Of::largest_entry_or_one;
+  EXPECT_TRUE(check::check_nlp_derivatives(nlp, x, o).hessian.passed());
 }
 
 TEST(NlpDerivativeCheck, NamesOfAnOcpLayoutFollowItsStructure) {

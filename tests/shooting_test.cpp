@@ -9,11 +9,13 @@
 #include <cstdio>
 #include <random>
 
+#include "nlp_derivative_check.hpp"
 #include "optim/ipopt_solver.hpp"
 #include "problems/benchmark_ocp.hpp"
 
 namespace {
 using namespace ascentopt;
+namespace check = ascentopt::testing;
 using Shooting = optim::MultipleShooting<problems::OrbitRaisingModel>;
 
 optim::ShootingOptions fixed_steps(int per_segment) {
@@ -40,41 +42,18 @@ Eigen::MatrixXd dense_jacobian(Shooting& nlp, const Eigen::VectorXd& x) {
   return J;
 }
 
-// The Jacobian and the objective gradient at x against central differences,
-// and the declared sparsity covering every entry the differences see.
+// The Jacobian and the objective gradient at x against central differences
+// (the shared check; shooting has no exact Hessian), relative steps 1e-6
+// (1 + |x|), in the model's units: the Jacobian within 1e-6 of its largest
+// entry (or of one), the gradient within 1e-8 absolute; the declared
+// sparsity covering every difference above 1e-9 of the Jacobian's
+// reference.
 void check_first_derivatives(Shooting& nlp, const Eigen::VectorXd& x) {
-  const Eigen::MatrixXd J = dense_jacobian(nlp, x);
-  const int n = nlp.num_variables(), m = nlp.num_constraints();
-  Eigen::MatrixXd Jfd(m, n);
-  Eigen::VectorXd gp(m), gm(m);
-  for (int i = 0; i < n; ++i) {
-    const double step = 1e-6 * (1.0 + std::abs(x[i]));
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += step;
-    xm[i] -= step;
-    nlp.constraints(xp.data(), gp.data());
-    nlp.constraints(xm.data(), gm.data());
-    Jfd.col(i) = (gp - gm) / (2 * step);
-  }
-  const double scale = std::max(1.0, Jfd.cwiseAbs().maxCoeff());
-  EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff() / scale, 1e-6);
-  Eigen::MatrixXi declared = Eigen::MatrixXi::Zero(m, n);
-  const auto& jp = nlp.jacobian_pattern();
-  for (std::size_t e = 0; e < jp.size(); ++e) declared(jp.rows[e], jp.cols[e]) = 1;
-  for (int r = 0; r < m; ++r)
-    for (int c = 0; c < n; ++c)
-      if (std::abs(Jfd(r, c)) > 1e-9 * scale) {
-        EXPECT_EQ(declared(r, c), 1) << "row " << r << " col " << c;
-      }
-  Eigen::VectorXd grad(n);
-  nlp.objective_gradient(x.data(), grad.data());
-  for (int i = 0; i < n; ++i) {
-    const double step = 1e-6 * (1.0 + std::abs(x[i]));
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += step;
-    xm[i] -= step;
-    EXPECT_NEAR(grad[i], (nlp.objective(xp.data()) - nlp.objective(xm.data())) / (2 * step), 1e-8);
-  }
+  check::DerivativeCheckOptions o;
+  o.gradient = {1e-8, check::Tolerance::Of::one};
+  o.jacobian_sparsity = 1e-9;
+  check::name_ocp_layout(nlp, o);
+  check::expect_nlp_derivatives(nlp, x, o);
 }
 
 TEST(MultipleShooting, FixedStepSensitivitiesAreTheExactDerivativeOfTheFlow) {
