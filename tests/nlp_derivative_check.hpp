@@ -15,9 +15,10 @@
 // Cost: per column two evaluations of f and g (and, with a Hessian, two of
 // the gradient and the Jacobian; one each per point when both steps agree,
 // a collocation NLP caching its point jets per x), and O(m + n) work to
-// compare: no dense matrix is formed, so an NLP of a few thousand variables
-// is checked whole; the tests keep n small (few intervals per phase) for
-// the sanitizer build instead of skipping columns.
+// compare; no dense matrix is formed (memory of the order of the nonzeros),
+// so an NLP of a few thousand variables is checked whole. The tests keep n
+// small (few intervals per phase) for the sanitizer build instead of
+// skipping columns.
 //
 // check_nlp_derivatives returns what it found (the checker's own tests feed
 // it wrong derivatives); expect_nlp_derivatives reports it through GoogleTest.
