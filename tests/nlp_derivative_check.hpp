@@ -160,9 +160,12 @@ class Comparison {
         bound = std::min(bound, t.value * std::max(1.0, largest_));
       const EntryError out{row_is_gradient ? -1 : e.r, e.c, e.exact, e.difference, err, bound};
       if (!e.declared && std::abs(e.difference) > sparsity * ref) undeclared.push_back(out);
-      if (err > bound) ++d.failing;
-      const double ratio = bound > 0.0 ? err / bound : (err > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
-      if (ratio > worst_ratio && err > 0.0) {
+      if (!(err <= bound)) ++d.failing;  // a NaN fails too
+      const double ratio = !std::isfinite(err) ? std::numeric_limits<double>::infinity()
+                           : bound > 0.0      ? err / bound
+                           : err > 0.0        ? std::numeric_limits<double>::infinity()
+                                              : 0.0;
+      if (ratio > worst_ratio && !(err == 0.0)) {
         worst_ratio = ratio;
         d.worst = out;
       }

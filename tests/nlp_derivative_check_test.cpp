@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "problems/ascent_ocp.hpp"
@@ -311,6 +312,20 @@ TEST(NlpDerivativeCheck, RoundOffAllowanceAdmitsLinearTermsOnly) {
   EXPECT_FALSE(faulty.hessian.passed()) << check::describe(faulty, o);
   o.hessian.of = check::Tolerance::Of::largest_entry_or_one;
   EXPECT_TRUE(check::check_nlp_derivatives(nlp, x, o).hessian.passed());
+}
+
+TEST(NlpDerivativeCheck, NonFiniteDerivativeFails) {
+  // A NaN compares false with every bound: it must count as a failure.
+  LinearRowWithACurvedTerm nlp;
+  nlp.fault = std::numeric_limits<double>::quiet_NaN();
+  DerivativeCheckOptions o;
+  o.multipliers = Eigen::VectorXd::Ones(1);
+  const DerivativeCheckReport r = check::check_nlp_derivatives(nlp, Eigen::Vector2d(1.3, 1.0), o);
+  EXPECT_FALSE(r.hessian.passed());
+  EXPECT_EQ(r.hessian.failing, 1);
+  EXPECT_EQ(r.hessian.worst.row, 0);
+  EXPECT_EQ(r.hessian.worst.col, 0);
+  EXPECT_TRUE(r.jacobian.passed());
 }
 
 TEST(NlpDerivativeCheck, NamesOfAnOcpLayoutFollowItsStructure) {
