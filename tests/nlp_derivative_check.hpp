@@ -137,14 +137,16 @@ inline std::vector<std::vector<std::pair<int, std::size_t>>> by_column(const opt
 // at the end once the references are known (O(nonzeros) memory).
 class Comparison {
  public:
-  Comparison(int rows, int cols) : row_max_(static_cast<std::size_t>(rows), 0.0), col_max_(static_cast<std::size_t>(cols), 0.0) {}
+  Comparison(int rows, int cols)
+      : row_max_(static_cast<std::size_t>(rows), 0.0), col_max_(static_cast<std::size_t>(cols), 0.0) {}
   // allowance: added to the entry's bound (the differences' estimated round-off).
   void add(int r, int c, double exact, double difference, bool declared, double allowance = 0.0) {
     const double a = std::abs(difference);
     largest_ = std::max(largest_, a);
     row_max_[static_cast<std::size_t>(r)] = std::max(row_max_[static_cast<std::size_t>(r)], a);
     col_max_[static_cast<std::size_t>(c)] = std::max(col_max_[static_cast<std::size_t>(c)], a);
-    if (exact != difference || (!declared && difference != 0.0)) entries_.push_back({r, c, exact, difference, allowance, declared});
+    if (exact != difference || (!declared && difference != 0.0))
+      entries_.push_back({r, c, exact, difference, allowance, declared});
   }
   DerivativeResult finish(const Tolerance& t, double sparsity, bool row_is_gradient) const {
     DerivativeResult d;
@@ -398,16 +400,19 @@ void name_ocp_layout(const optim::OcpTranscription<Model>& nlp, DerivativeCheckO
     const std::string ph = "phase " + std::to_string(p) + " ";
     vars.push_back({nlp.duration_var(p), ph + "duration"});
     for (int j = 0; j < nlp.points(p); ++j) {
-      for (int c = 0; c < T::NZ; ++c) vars.push_back({nlp.var(p, j, c), ph + "point " + std::to_string(j) + " z" + std::to_string(c)});
-      for (int c = 0; c < T::NU; ++c) vars.push_back({nlp.var(p, j, T::NZ + c), ph + "point " + std::to_string(j) + " u" + std::to_string(c)});
+      const std::string point = ph + "point " + std::to_string(j);
+      for (int c = 0; c < T::NZ; ++c) vars.push_back({nlp.var(p, j, c), point + " z" + std::to_string(c)});
+      for (int c = 0; c < T::NU; ++c) vars.push_back({nlp.var(p, j, T::NZ + c), point + " u" + std::to_string(c)});
     }
     const int k = nlp.intervals(p), per = (nlp.points(p) - 1) / k;  // defect blocks per interval
     for (int i = 0; i < k; ++i)
       for (int b = 0; b < per; ++b)
         for (int c = 0; c < T::NZ; ++c)
-          rows.push_back({row++, ph + "interval " + std::to_string(i) + " defect " + (b ? "(midpoint) " : "") + "z" + std::to_string(c)});
+          rows.push_back(
+              {row++, ph + "interval " + std::to_string(i) + " defect " + (b ? "(midpoint) " : "") + "z" + std::to_string(c)});
     for (int j = 0; j < nlp.points(p); ++j)
-      for (int c = 0; c < T::NC; ++c) rows.push_back({row++, ph + "point " + std::to_string(j) + " path c" + std::to_string(c)});
+      for (int c = 0; c < T::NC; ++c)
+        rows.push_back({row++, ph + "point " + std::to_string(j) + " path c" + std::to_string(c)});
     if (p > 0)
       for (int c = 0; c < T::NZ; ++c) rows.push_back({row++, ph + "linkage z" + std::to_string(c)});
   }
