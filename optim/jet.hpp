@@ -134,9 +134,17 @@ Jet<N> abs(const Jet<N>& x) {
 }
 template <int N>
 Jet<N> atan2(const Jet<N>& y, const Jet<N>& x) {
-  // atan(y/x) with the quadrant of the values.
-  Jet<N> r = atan(y / x);
-  if (x.v < 0.0) r.v += (y.v >= 0.0 ? core::kPi : -core::kPi);
+  // theta(y, x) by the chain rule of two arguments, with its own partials
+  // (theta_y = x / r^2, theta_x = -y / r^2), so it is smooth on the y axis
+  // where atan(y / x) would divide by zero; undefined only at the origin.
+  const double r2 = x.v * x.v + y.v * y.v, r4 = r2 * r2;
+  const double ty = x.v / r2, tx = -y.v / r2;
+  const double tyy = -2.0 * x.v * y.v / r4, txx = 2.0 * x.v * y.v / r4, txy = (y.v * y.v - x.v * x.v) / r4;
+  Jet<N> r;
+  r.v = std::atan2(y.v, x.v);
+  r.g = ty * y.g + tx * x.g;
+  r.h = ty * y.h + tx * x.h + tyy * y.g * y.g.transpose() + txx * x.g * x.g.transpose() +
+        txy * (y.g * x.g.transpose() + x.g * y.g.transpose());
   return r;
 }
 

@@ -155,12 +155,8 @@ TEST(Jet, Atan2InEveryQuadrant) {
 }
 
 TEST(Jet, Atan2OnTheYAxis) {
-  // jet.hpp's atan2 is atan(y / x): on the y axis (x = 0, y != 0) it
-  // divides by zero and its derivatives are NaN, though atan2 is smooth
-  // there. The models use core::smooth_atan2 (core/orbital_elements.hpp),
-  // which is finite everywhere but the origin. Kept, skipped, for whoever
-  // changes jet.hpp's atan2.
-  GTEST_SKIP() << "optim::atan2 of jets divides by x: NaN derivatives at x = 0 (core::smooth_atan2 is what models use)";
+  // atan2 is smooth on the y axis (x = 0, y != 0), where atan(y / x) would
+  // divide by zero: the jet carries theta's own partials there.
   const double x = 0.0, y = 1.3, r2 = y * y;
   Eigen::Matrix2d h;
   h << 0, 1 / r2, 1 / r2, 0;
