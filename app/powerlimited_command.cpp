@@ -14,14 +14,13 @@
 
 #include "problems/outputs.hpp"
 #include "problems/power_limited.hpp"
+#include "problems/report.hpp"
 
 namespace ascentopt::app {
 
 namespace {
 
 constexpr double kDay = 86400.0;
-
-bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 // Writes DIR/sweep.gp and renders DIR/sweep.png (mu_L or m_L/m_W against
 // alpha_W, one curve per trip time, as the note's Fig. 2). Returns the PNG,
@@ -48,11 +47,8 @@ std::string plot_sweep(const std::string& dir, const problems::PowerLimitedMissi
         i == 0 ? "" : ", \\\n     ", days - 1e-6, days + 1e-6, days);
   }
   script += "\n";
-  problems::write_file_atomically(dir + "/sweep.gp", script);
-  if (!gnuplot_available()) return {};
-  const std::string cmd = fmt::format("cd '{}' && gnuplot sweep.gp >/dev/null 2>&1", dir);
-  if (std::system(cmd.c_str()) != 0) return {};
-  return std::filesystem::exists(dir + "/sweep.png") ? dir + "/sweep.png" : std::string{};
+  const std::vector<std::string> made = problems::run_gnuplot(dir, "sweep.gp", script, {"sweep.png"});
+  return made.empty() ? std::string{} : made.front();
 }
 
 std::string or_dash(double x, const char* format_spec) {

@@ -7,6 +7,7 @@
 
 #include "problems/mission_config.hpp"
 #include "problems/outputs.hpp"
+#include "problems/report.hpp"
 
 namespace ascentopt::problems {
 
@@ -157,13 +158,7 @@ std::vector<std::string> plot_comparison(const std::string& dir, const Compariso
       "set ylabel 'energy (GJ)'\n{3}",
       c.hand_tuned.mission.name, plot({{"1:($3/1000)", "lw 2"}}), plot({{"1:4", "lw 2"}}),
       plot({{"1:($17/1e9)", "lw 2"}, {"1:($20/1e9)", "dt 2"}}));
-  write_file_atomically(dir + "/compare.gp", script);
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return {};
-  if (std::system(fmt::format("cd '{}' && gnuplot compare.gp >/dev/null 2>&1", dir).c_str()) != 0) return {};
-  std::vector<std::string> made;
-  for (const char* p : {"compare_altitude.png", "compare_speed.png", "compare_energy.png"})
-    if (std::filesystem::exists(dir + "/" + p)) made.push_back(dir + "/" + p);
-  return made;
+  return run_gnuplot(dir, "compare.gp", script, {"compare_altitude.png", "compare_speed.png", "compare_energy.png"});
 }
 
 }  // namespace ascentopt::problems

@@ -59,6 +59,26 @@ inline constexpr int kMaxConfigNesting = 64;    // maps and lists inside each ot
 inline constexpr std::size_t kMaxConfigIssues = 100;  // reported; the rest are counted
 inline constexpr std::size_t kMaxTextLength = 200;    // a name or other text value, bytes
 
+// Generous sanity bounds of every mission file's physical values: they
+// catch unit slips and keep sums and products of the inputs finite; the
+// physical checks are the lower ends of each key's range and the
+// cross-field checks.
+namespace sanity {
+inline constexpr double kMaxMass = 1e10;            // kg, per stage unit or payload
+inline constexpr double kMaxForce = 1e11;           // N
+inline constexpr double kMaxMassFlow = 1e8;         // kg/s
+inline constexpr double kMaxIsp = 1e6;              // s
+inline constexpr double kMaxExhaustSpeed = 1e7;     // m/s
+inline constexpr double kMaxAltitude = 1e9;         // m
+inline constexpr double kMaxLength = 1e10;          // m
+inline constexpr double kMaxSpeed = 1e5;            // m/s
+inline constexpr double kMaxDuration = 1e8;         // s
+inline constexpr double kMaxArea = 1e6;             // m^2
+inline constexpr double kMaxTemperature = 1e5;      // K
+inline constexpr double kMaxSpecificEnergy = 1e12;  // J/kg
+inline constexpr double kMaxRate = 360.0;           // deg/s
+}  // namespace sanity
+
 // A value quoted for a message: control characters and bytes that are not
 // UTF-8 escaped, long values cut, so a message is always one clean line.
 std::string quoted_value(std::string_view text, std::size_t max_bytes = 60);

@@ -16,13 +16,7 @@ using core::kDegToRad;
 
 namespace {
 
-// Generous sanity bounds (unit slips, finite sums), as in mission_config.cpp.
-constexpr double kMaxMass = 1e10;        // kg
-constexpr double kMaxForce = 1e11;       // N
-constexpr double kMaxIsp = 1e6;          // s
-constexpr double kMaxDuration = 1e6;     // s
-constexpr double kMaxLength = 1e10;      // m
-constexpr double kMaxArea = 1e6;         // m^2
+using namespace sanity;  // the bounds every mission file shares (config_reader.hpp)
 constexpr int kMaxCount = 1000;
 
 void read_earth(ConfigMap& root, Launch3dProblem& p, double& g0) {

@@ -15,22 +15,9 @@ using core::kDegToRad;
 
 namespace {
 
-// Upper sanity bounds. They are generous (a Saturn V is 3e6 kg and 3.5e7 N)
-// and exist to catch unit slips (grams for kilograms) and to keep every sum
-// and product of the inputs finite; the physical checks are the lower ends
-// of the ranges and the cross-field checks.
-constexpr double kMaxMass = 1e10;              // kg, per stage unit or payload
-constexpr double kMaxForce = 1e11;             // N
-constexpr double kMaxMassFlow = 1e8;           // kg/s
-constexpr double kMaxIsp = 1e6;                // s
-constexpr double kMaxExhaustSpeed = 1e7;       // m/s
-constexpr double kMaxAltitude = 1e9;           // m
-constexpr double kMaxSpeed = 1e5;              // m/s
-constexpr double kMaxDuration = 1e8;           // s
-constexpr double kMaxArea = 1e6;               // m^2
-constexpr double kMaxTemperature = 1e5;        // K
-constexpr double kMaxSpecificEnergy = 1e12;    // J/kg
-constexpr double kMaxRate = 360.0;             // deg/s
+// The shared sanity bounds (config_reader.hpp; a Saturn V is 3e6 kg and
+// 3.5e7 N): unit slips, grams for kilograms, are caught.
+using namespace sanity;
 constexpr double kMaxTrajectoryRows = 1e7;     // max_time_s / output_interval_s, a warning
 // core/simulate.cpp holds the engine flows of one phase in a fixed array of
 // this size (kMaxBurning there): more stages burning together would overrun it.

@@ -10,18 +10,21 @@
 
 namespace ascentopt::problems {
 
-namespace {
-bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
-
-std::vector<std::string> render(const std::string& dir, const std::string& script, const std::vector<std::string>& pngs) {
-  write_file_atomically(dir + "/report.gp", script);
-  if (!gnuplot_available()) return {};
-  const std::string cmd = fmt::format("cd '{}' && gnuplot report.gp >/dev/null 2>&1", dir);
+std::vector<std::string> run_gnuplot(const std::string& dir, const std::string& script_name, const std::string& script,
+                                     const std::vector<std::string>& pngs) {
+  write_file_atomically(dir + "/" + script_name, script);
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return {};
+  const std::string cmd = fmt::format("cd '{}' && gnuplot '{}' >/dev/null 2>&1", dir, script_name);
   if (std::system(cmd.c_str()) != 0) return {};
   std::vector<std::string> made;
   for (const auto& p : pngs)
     if (std::filesystem::exists(dir + "/" + p)) made.push_back(dir + "/" + p);
   return made;
+}
+
+namespace {
+std::vector<std::string> render(const std::string& dir, const std::string& script, const std::vector<std::string>& pngs) {
+  return run_gnuplot(dir, "report.gp", script, pngs);
 }
 }  // namespace
 

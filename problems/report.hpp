@@ -11,6 +11,12 @@
 
 namespace ascentopt::problems {
 
+// Writes DIR/SCRIPT_NAME and runs gnuplot on it in DIR; returns the paths of
+// the expected PNGs it made (none when gnuplot is missing or fails: the
+// script and the data stay for the user to run).
+std::vector<std::string> run_gnuplot(const std::string& dir, const std::string& script_name, const std::string& script,
+                                     const std::vector<std::string>& pngs);
+
 // Writes DIR/report.gp and renders DIR/trajectory.png, DIR/energy.png and
 // DIR/lambda.png from DIR/trajectory.csv. Returns the PNGs made (empty when
 // gnuplot is missing or fails).
