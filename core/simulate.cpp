@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <span>
 #include <cmath>
-#include <ranges>
 #include <sstream>
 
 #include "core/energy.hpp"
@@ -135,9 +135,6 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
     const std::vector<std::size_t>& burning = vehicle_.phases[mode.phase].burning;
     if (burning.size() > kMaxBurning)
       throw ModelDomainError("more than " + std::to_string(kMaxBurning) + " stages burn together", t);
-    auto kind_is = [this](EngineKind kind) {
-      return [this, kind](std::size_t s) { return vehicle_.stages[s].engine->kind == kind; };
-    };
     auto rocket = [&](std::size_t s) {
       const Stage& stage = vehicle_.stages[s];
       const RocketEngine& r = stage.engine->rocket;
@@ -150,10 +147,17 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
       const Stage& stage = vehicle_.stages[s];
       return AirBreatherBurn{stage.count, stage.engine->air_breather, static_cast<int>(s)};
     };
-    d.engines = engine_flows<kMaxBurning>(
-        burning | std::views::filter(kind_is(EngineKind::rocket)) | std::views::transform(rocket),
-        burning | std::views::filter(kind_is(EngineKind::air_breather)) | std::views::transform(air_breather), atm, speed,
-        d.mach, gamma, AirBreatherEngine::PastBurnerLimit::cut_off);
+    // Fixed arrays, not range adaptors: no allocation per right-hand side,
+    // and clang 14 (the fuzz build) cannot compile libstdc++ 12's views.
+    std::array<RocketBurn<double>, kMaxBurning> rockets;
+    std::array<AirBreatherBurn, kMaxBurning> airbreathers;
+    std::size_t n_rockets = 0, n_airbreathers = 0;
+    for (std::size_t s : burning) {
+      if (vehicle_.stages[s].engine->kind == EngineKind::rocket) rockets[n_rockets++] = rocket(s);
+      else airbreathers[n_airbreathers++] = air_breather(s);
+    }
+    d.engines = engine_flows<kMaxBurning>(std::span(rockets.data(), n_rockets), std::span(airbreathers.data(), n_airbreathers),
+                                          atm, speed, d.mach, gamma, AirBreatherEngine::PastBurnerLimit::cut_off);
     d.thrust = d.engines.thrust;
     d.mass_rate = -d.engines.mass_flow;
     d.air_breathing = d.engines.air_breathing;
