@@ -6,10 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "problems/config_reader.hpp"
-#include "problems/outputs.hpp"
 #include "optim/shooting.hpp"
+#include "problems/config_reader.hpp"
 #include "problems/optimize_section.hpp"
+#include "problems/outputs.hpp"
 
 namespace ascentopt::problems {
 
