@@ -46,36 +46,53 @@ add_library(ascentopt_optim optim/ipopt_solver.cpp optim/box_search.cpp)
 target_include_directories(ascentopt_optim PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${NLOPT_INCLUDE_DIR})
 target_link_libraries(ascentopt_optim PUBLIC ascentopt_core PkgConfig::IPOPT PRIVATE ${NLOPT_CXX_LIBRARY})
 
+# One folder per mission kind, plus the shared config reading and result
+# writing in problems/common/ (docs/design.md maps them). A benchmark is one
+# model file in problems/benchmarks/ plus its line in registry.cpp.
+file(GLOB ASCENTOPT_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/problems/benchmarks/*.cpp)
 add_library(ascentopt_problems
-  problems/config_reader.cpp
-  problems/mission_config.cpp
-  problems/outputs.cpp
-  problems/report.cpp
-  problems/power_limited.cpp
-  problems/benchmark_ocp.cpp
-  problems/benchmark_config.cpp
-  problems/bench_suite.cpp
-  problems/ascent_ocp.cpp
-  problems/optimize_section.cpp
-  problems/launch3d_ocp.cpp
-  problems/launch3d_config.cpp
-  problems/tune.cpp
-  problems/compare.cpp)
+  ${ASCENTOPT_BENCHMARK_SOURCES}
+  problems/common/config_reader.cpp
+  problems/common/optimize_section.cpp
+  problems/common/outputs.cpp
+  problems/common/report.cpp
+  problems/ascent/mission_config.cpp
+  problems/ascent/ascent_ocp.cpp
+  problems/ascent/compare.cpp
+  problems/launch3d/launch3d_config.cpp
+  problems/launch3d/launch3d_ocp.cpp
+  problems/power_limited/power_limited.cpp
+  problems/tuning/tune.cpp)
 target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 
-add_executable(ascentopt app/main.cpp app/powerlimited_command.cpp app/bench_command.cpp app/tune_command.cpp app/compare_command.cpp)
-target_link_libraries(ascentopt PRIVATE ascentopt_problems CLI11::CLI11 fmt::fmt)
+# The macro benchmark harness behind `ascentopt bench` (process isolation,
+# tables); the Google Benchmark micro benchmarks sit beside it.
+add_library(ascentopt_bench_suite bench/bench_suite.cpp)
+target_link_libraries(ascentopt_bench_suite PUBLIC ascentopt_problems)
+
+add_executable(ascentopt
+  app/main.cpp
+  app/interrupt.cpp
+  app/simulate_command.cpp
+  app/optimize_command.cpp
+  app/limits_command.cpp
+  app/powerlimited_command.cpp
+  app/bench_command.cpp
+  app/tune_command.cpp
+  app/compare_command.cpp)
+target_link_libraries(ascentopt PRIVATE ascentopt_bench_suite CLI11::CLI11 fmt::fmt)
 set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(ASCENTOPT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  file(GLOB ASCENTOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
+  # tests/ mirrors the source tree; each *_test.cpp is one executable.
+  file(GLOB_RECURSE ASCENTOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
   foreach(src ${ASCENTOPT_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE ascentopt_problems GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE ascentopt_bench_suite GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
       ASCENTOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       ASCENTOPT_BINARY="$<TARGET_FILE:ascentopt>")

@@ -1,9 +1,7 @@
 #pragma once
 // `ascentopt bench [--json FILE] [--quick] [--repeats N] [--configs DIR]
 // [--case NAME] [--scaling [--sizes N...]]`: the macro benchmark suite or the
-// Delta III scaling run (problems/bench_suite.hpp), and the
-// `ascentopt optimize` path for benchmark files (`kind: goddard`,
-// `orbit_raising`, `ssto`).
+// Delta III scaling run (bench/bench_suite.hpp).
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
@@ -25,11 +23,5 @@ struct BenchCommand {
 };
 
 void register_bench(CLI::App& app, BenchCommand& command);
-
-// `ascentopt optimize CONFIG` for a benchmark file: solves, prints, writes
-// DIR/summary.json and DIR/trajectory.csv; exit 0, or 1 when the solver did
-// not converge (the last point is still written). Bad input throws
-// problems::ConfigError (exit 2 in main).
-int run_benchmark_optimize(const std::string& config, const std::string& out_dir);
 
 }  // namespace ascentopt::app

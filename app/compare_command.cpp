@@ -10,8 +10,8 @@
 #include <filesystem>
 
 #include "app/tune_command.hpp"
-#include "problems/compare.hpp"
-#include "problems/outputs.hpp"
+#include "problems/ascent/compare.hpp"
+#include "problems/common/outputs.hpp"
 
 namespace ascentopt::app {
 
@@ -23,8 +23,9 @@ void register_compare(CLI::App& app, CompareCommand& command) {
 }
 
 int CompareCommand::run() const {
-  const problems::TuneInput input = problems::read_tune_input(config);
-  const problems::OptimizeSettings optimize = problems::load_optimize_settings(config);
+  problems::ConfigReader file(config);  // the one parse of the file
+  const problems::TuneInput input = problems::read_tune_input(file);
+  const problems::OptimizeSettings optimize = problems::load_optimize_settings(file);
   const problems::Comparison c = problems::compare_mission(input, optimize, tune_progress_printer(input.settings));
   print_tune_result(c.tune);
   if (c.optimum_error.empty()) {

@@ -1,6 +1,6 @@
 #pragma once
 // `ascentopt compare CONFIG [--out DIR]`: hand-tuned vs NLopt-tuned vs
-// Ipopt-optimal on one mission (problems/compare.hpp).
+// Ipopt-optimal on one mission (problems/ascent/compare.hpp).
 #include <CLI/CLI.hpp>
 #include <string>
 

@@ -12,9 +12,9 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "problems/outputs.hpp"
-#include "problems/power_limited.hpp"
-#include "problems/report.hpp"
+#include "problems/common/outputs.hpp"
+#include "problems/power_limited/power_limited.hpp"
+#include "problems/common/report.hpp"
 
 namespace ascentopt::app {
 

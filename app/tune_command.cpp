@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "problems/outputs.hpp"
+#include "problems/common/outputs.hpp"
 
 namespace ascentopt::app {
 
@@ -94,8 +94,8 @@ void write_tune_outputs(const std::string& dir, const problems::TuneResult& r) {
   fmt::print("wrote {0}/tuned.yaml, {0}/summary.json and {0}/tune_history.csv\n", dir);
 }
 
-core::Mission tune_for_optimize(const std::string& config) {
-  const problems::TuneInput input = problems::read_tune_input(config);
+core::Mission tune_for_optimize(problems::ConfigReader& file) {
+  const problems::TuneInput input = problems::read_tune_input(file);
   const problems::TuneResult r = problems::tune_mission(input, tune_progress_printer(input.settings));
   print_tune_result(r);
   return r.tuned_mission;

@@ -1,10 +1,10 @@
 #pragma once
 // `ascentopt tune CONFIG [--out DIR]`: NLopt outer tuning of the scalars the
-// mission's `tune:` section names (problems/tune.hpp), and the progress line.
+// mission's `tune:` section names (problems/tuning/tune.hpp), and the progress line.
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "problems/tune.hpp"
+#include "problems/tuning/tune.hpp"
 
 namespace ascentopt::app {
 
@@ -28,7 +28,7 @@ void print_tune_result(const problems::TuneResult& r);
 
 // For `optimize --from-tuned`: tunes the file (progress and outcome
 // printed) and returns the tuned mission.
-core::Mission tune_for_optimize(const std::string& config);
+core::Mission tune_for_optimize(problems::ConfigReader& file);
 
 // Writes DIR/tuned.yaml, DIR/summary.json and DIR/tune_history.csv.
 void write_tune_outputs(const std::string& dir, const problems::TuneResult& r);

@@ -16,10 +16,10 @@
 #include "core/aero.hpp"
 #include "core/atmosphere.hpp"
 #include "optim/jet.hpp"
-#include "problems/ascent_ocp.hpp"
-#include "problems/launch3d_config.hpp"
-#include "problems/launch3d_ocp.hpp"
-#include "problems/mission_config.hpp"
+#include "problems/ascent/ascent_ocp.hpp"
+#include "problems/launch3d/launch3d_config.hpp"
+#include "problems/launch3d/launch3d_ocp.hpp"
+#include "problems/ascent/mission_config.hpp"
 
 namespace {
 using namespace ascentopt;

@@ -299,7 +299,7 @@ T inverse_prandtl_meyer(const T& nu, double gamma) {
 // Thesis MPMF: piecewise exponential/logarithmic fits of M(nu) for gamma = 1.4,
 // breakpoints at nu(M = 5, 10, 15, 20, 25, 30). The fits are discontinuous at
 // the breakpoints and not within the 1% the thesis claims everywhere (see
-// tests/aero_test.cpp). Beyond nu(30) the thesis warns and keeps the log fit;
+// tests/core/aero_test.cpp). Beyond nu(30) the thesis warns and keeps the log fit;
 // it STOPs past 130.45 deg (nu_max), and so does this (ModelDomainError).
 inline double inverse_prandtl_meyer_thesis_fit(double nu_rad) {
   const double d = nu_rad * kRadToDeg;

@@ -16,8 +16,8 @@ set(ASCENTOPT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-omit-frame-poi
 add_executable(config_fuzzer
   config_fuzzer.cpp
   ${ASCENTOPT_FUZZ_CORE_SOURCES}
-  ${CMAKE_SOURCE_DIR}/problems/config_reader.cpp
-  ${CMAKE_SOURCE_DIR}/problems/mission_config.cpp)
+  ${CMAKE_SOURCE_DIR}/problems/common/config_reader.cpp
+  ${CMAKE_SOURCE_DIR}/problems/ascent/mission_config.cpp)
 target_include_directories(config_fuzzer PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_options(config_fuzzer PRIVATE ${ASCENTOPT_FUZZ_FLAGS})
 target_link_options(config_fuzzer PRIVATE ${ASCENTOPT_FUZZ_FLAGS})

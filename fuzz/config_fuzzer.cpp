@@ -3,13 +3,13 @@
 // ConfigError, never a crash, a hang or another exception, and every
 // reported issue is one clean printable line. Anything else aborts, which
 // libFuzzer records as a crash (build-fuzz/artifacts/); fixed inputs are
-// kept in fuzz/regressions/ and replayed by tests/bad_configs_test.cpp.
+// kept in fuzz/regressions/ and replayed by tests/app/bad_configs_test.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 
-#include "problems/mission_config.hpp"
+#include "problems/ascent/mission_config.hpp"
 
 namespace {
 

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <concepts>
 #include <functional>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -102,6 +103,12 @@ struct PhaseTrajectory {
   std::vector<double> tau;                 // normalised time in [0, 1]
   std::vector<Eigen::VectorXd> z, u;
 };
+
+// Ipopt's default "no bound", and a vector written out in a problem's spec.
+inline constexpr double kNoBound = 1e20;
+inline Eigen::VectorXd vector_of(std::initializer_list<double> v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.begin(), static_cast<Eigen::Index>(v.size()));
+}
 
 using GuessFunction = std::function<void(int phase, double tau, double* z, double* u)>;
 

@@ -1,0 +1,135 @@
+#include "app/optimize_command.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include "app/interrupt.hpp"
+#include "app/tune_command.hpp"
+#include "core/scalar.hpp"
+#include "problems/ascent/ascent_ocp.hpp"
+#include "problems/ascent/mission_config.hpp"
+#include "problems/benchmarks/benchmark.hpp"
+#include "problems/common/config_reader.hpp"
+#include "problems/common/outputs.hpp"
+#include "problems/common/report.hpp"
+#include "problems/launch3d/launch3d_config.hpp"
+
+namespace ascentopt::app {
+
+namespace {
+
+// `kind: launch3d`: the 3-D rotating-Earth launch (docs/launch3d.md).
+int run_launch3d(problems::ConfigReader& file, const std::string& out_dir) {
+  const problems::LoadedLaunch3d loaded = problems::load_launch3d(file);
+  for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
+  stop_solver_on_interrupt();
+  const problems::Launch3dResult r = problems::optimize_launch3d(loaded.problem, loaded.settings);
+  fmt::print("{}", problems::launch3d_report(loaded.problem, r));
+  if (!out_dir.empty() && !r.trajectory.empty()) {
+    std::filesystem::create_directories(out_dir);
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::launch3d_trajectory_csv(r));
+    problems::write_file_atomically(out_dir + "/summary.json", problems::launch3d_summary_json(loaded.problem, loaded.settings, r));
+    fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+  }
+  return r.success ? 0 : 1;
+}
+
+// A registered benchmark.
+int run_benchmark(problems::ConfigReader& file, const std::string& out_dir) {
+  const problems::BenchmarkConfig cfg = problems::load_benchmark_config(file);
+  stop_solver_on_interrupt();
+  const problems::BenchmarkResult r = problems::solve_benchmark(cfg);
+  fmt::print("benchmark: {} ({})\n", cfg.name, cfg.kind());
+  fmt::print("solver: {} after {} iterations, {} mesh iteration(s), {} intervals ({} points), max violation {:.2e}, "
+             "wall {:.3f} s (evaluations {:.3f} s), max interval error {:.2e}\n",
+             r.solver.status, r.solver.iterations, r.mesh_iterations, r.intervals, r.nodes, r.solver.max_violation,
+             r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
+  if (!r.mesh_converged)
+    fmt::print("note: the largest interval error {:.2e} is above the mesh tolerance {:.2e} after {} mesh iteration(s)\n",
+               r.max_defect_error, cfg.optimize.mesh_tolerance, r.mesh_iterations);
+  fmt::print("objective {} = {:.9g}", r.objective_name, r.objective);
+  if (cfg.reference_objective)
+    fmt::print(" (reference {:.9g}, relative difference {:.2e})", *cfg.reference_objective,
+               std::abs(r.objective - *cfg.reference_objective) / std::abs(*cfg.reference_objective));
+  fmt::print("\n");
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::benchmark_trajectory_csv(r));
+    problems::write_file_atomically(out_dir + "/summary.json", problems::benchmark_summary_json(cfg, r).dump(2) + "\n");
+    fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+  }
+  return r.solver.success ? 0 : 1;
+}
+
+
+// A thesis mission.
+int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const std::string& warm_dir, bool from_tuned) {
+  problems::LoadedMission loaded = problems::load_mission(file);
+  const problems::OptimizeSettings settings = problems::load_optimize_settings(file);
+  if (from_tuned) loaded.mission = tune_for_optimize(file);  // seeds Ipopt with the tuned flight
+  std::optional<problems::WarmStart> warm;
+  if (!warm_dir.empty()) warm = problems::load_warm_start(warm_dir);
+  stop_solver_on_interrupt();
+  const problems::OptimizeResult r = problems::optimize_ascent(loaded.mission, settings, warm ? &*warm : nullptr);
+  fmt::print("mission: {}\n", loaded.mission.name);
+  fmt::print("solver: {} after {} iterations, {} mesh iterations (intervals per phase:", r.solver.status, r.solver.iterations,
+             r.mesh_iterations);
+  for (int k : r.intervals) fmt::print(" {}", k);
+  fmt::print("), max violation {:.2e}, wall {:.3f} s (evaluations {:.3f} s), max defect error {:.2e}\n",
+             r.solver.max_violation, r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
+  fmt::print("final mass in orbit: optimal {:.2f} kg, {} {:.2f} kg ({:+.2f} kg)\n", r.final_mass,
+             from_tuned ? "tuned seed" : "hand-tuned",
+             r.hand_tuned_final_mass, r.final_mass - r.hand_tuned_final_mass);
+  double t = 0.0;
+  for (std::size_t p = 0; p < r.trajectory.size(); ++p) {
+    t += r.trajectory[p].duration;
+    const auto& z = r.trajectory[p].z.back();
+    fmt::print("  phase {:<44} {:8.2f} s, ends at {:8.2f} s: h {:9.0f} m, V {:8.2f} m/s, gamma {:7.3f} deg, m {:10.1f} kg\n",
+               r.phase_names[p], r.trajectory[p].duration, t, z[0], z[1], z[2] * core::kRadToDeg, z[3]);
+  }
+  fmt::print("lambda at the optimum: P {:.4f} (KE {:.4f}, PE {:.4f}, LOSS {:.4f}), UP {:.4f}, D {:.4f}, PL {:.4f}\n",
+             r.lambda.P, r.lambda.P_KE, r.lambda.P_PE, r.lambda.P_LOSS, r.lambda.UP, r.lambda.D, r.lambda.PL);
+  fmt::print("re-simulation with the exact models: altitude error {:.1f} m, speed error {:.3f} m/s, final mass {:+.2f} kg\n",
+             r.resim_altitude_error, r.resim_speed_error, r.resim_mass_difference);
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    nlohmann::json j = problems::summary_json(loaded.mission, r.resimulation);
+    j["final_mass_kg"] = r.final_mass;
+    j["objective"] = r.final_mass;
+    j["hand_tuned_final_mass_kg"] = r.hand_tuned_final_mass;
+    j["lambda_optimal_nlp"] = {{"P", r.lambda.P}, {"P_KE", r.lambda.P_KE}, {"P_PE", r.lambda.P_PE},
+                               {"P_LOSS", r.lambda.P_LOSS}, {"UP", r.lambda.UP}, {"D", r.lambda.D}, {"PL", r.lambda.PL}};
+    j["solver"] = problems::optimum_solver_json(r, settings);
+    j["resimulation"] = {{"altitude_error_m", r.resim_altitude_error}, {"speed_error_m_s", r.resim_speed_error},
+                         {"final_mass_difference_kg", r.resim_mass_difference}};
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(r.resimulation));
+    problems::write_file_atomically(out_dir + "/solution.json", problems::solution_json(r).dump() + "\n");
+    problems::write_file_atomically(out_dir + "/summary.json", j.dump(2) + "\n");
+    fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+    for (const auto& png : problems::plot_mission_report(out_dir, r.resimulation)) fmt::print("plot: {}\n", png);
+  }
+  return r.solver.success ? 0 : 1;
+}
+
+}  // namespace
+
+void register_optimize(CLI::App& app, OptimizeCommand& c) {
+  c.subcommand = app.add_subcommand("optimize", "Optimal ascent with Ipopt (multi-phase direct collocation)");
+  c.subcommand->add_option("config", c.config, "Mission YAML file (its optimize: section)")->required();
+  c.subcommand->add_option("--out", c.out_dir, "Directory for summary.json, trajectory.csv and solution.json");
+  c.subcommand->add_option("--warm", c.warm_dir, "Start from an earlier solution: a directory with solution.json");
+  c.subcommand->add_flag("--from-tuned", c.from_tuned, "Run the tune: section first and seed Ipopt with the tuned flight");
+}
+
+int OptimizeCommand::run() const {
+  problems::ConfigReader file(config);  // the one parse of the file; every loader reads it
+  const std::string kind = problems::file_kind(file);
+  if (kind == "launch3d") return run_launch3d(file, out_dir);
+  if (problems::find_benchmark(kind)) return run_benchmark(file, out_dir);
+  return run_ascent(file, out_dir, warm_dir, from_tuned);
+}
+
+}  // namespace ascentopt::app

@@ -1,0 +1,70 @@
+#include "app/simulate_command.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "core/simulate.hpp"
+#include "problems/ascent/mission_config.hpp"
+#include "problems/common/outputs.hpp"
+#include "problems/common/report.hpp"
+
+namespace ascentopt::app {
+
+namespace {
+
+void print_summary(const core::Mission& mission, const core::SimulationResult& r) {
+  fmt::print("mission: {}\n", mission.name);
+  for (const auto& e : r.events) {
+    fmt::print("  {:>9.2f} s  {:<40} h = {:>10.1f} m  V = {:>8.1f} m/s  m = {:>11.1f} kg\n", e.time, e.name,
+               e.altitude, e.speed, e.mass);
+  }
+  if (r.reached_orbit) {
+    fmt::print("reached the {:.0f} m circular orbit: final mass {:.1f} kg (payload {:.1f} kg, margin {:+.1f} kg)\n",
+               mission.target.orbital_altitude, r.final_mass, mission.vehicle.payload_mass, r.payload_margin);
+    fmt::print("circularisation dV {:.1f} m/s using {:.1f} kg; burnout at {:.1f} s, {:.0f} m, {:.1f} m/s\n",
+               r.circularisation_delta_v, r.circularisation_propellant, r.burnout_time, r.burnout_altitude,
+               r.burnout_speed);
+  } else {
+    fmt::print("FAILED: {}\n  advice: {}\n", r.failure_message, core::failure_advice(r.failure));
+  }
+  fmt::print("max q {:.0f} Pa, max axial acceleration {:.2f} g; {} RHS evaluations, {} steps, {:.3f} s\n",
+             r.max_dynamic_pressure, r.max_axial_accel_g, r.stats.rhs_evaluations, r.stats.accepted_steps,
+             r.wall_seconds);
+  const core::EnergyReport& e = r.energy;
+  fmt::print("energy: fuel {:.4e} J = kinetic {:.4e} + potential {:.4e} + lost work {:.4e} + dropped {:.4e} (closure {:.1e})\n",
+             e.fuel, e.kinetic, e.potential, e.lost_work, e.dropped, e.closure_rel);
+  fmt::print("lambda: P {:.4f} (KE {:.4f}, PE {:.4f}, LOSS {:.4f}), UP {:.4f}, D {:.4f}, PL {:.4f}; eta_mission {:.3f}\n",
+             e.lambda.P, e.lambda.P_KE, e.lambda.P_PE, e.lambda.P_LOSS, e.lambda.UP, e.lambda.D, e.lambda.PL, e.eta_mission);
+  fmt::print("losses: exhaust {:.3e} J, drag {:.3e} J, steering {:.3e} J, air-breather cycle {:.3e} J, accelerator {:.3e} J\n",
+             e.exhaust, e.drag, e.steering, e.airbreather_cycle, e.accelerator);
+  fmt::print("delta-v: ideal {:.1f} = achieved {:.1f} + gravity {:.1f} + drag {:.1f} + steering {:.1f} m/s\n", e.dv_ideal,
+             e.dv_achieved, e.dv_gravity, e.dv_drag, e.dv_steering);
+  for (const auto& w : r.warnings) fmt::print("warning: {}\n", w);
+}
+
+}  // namespace
+
+void register_simulate(CLI::App& app, SimulateCommand& command) {
+  command.subcommand = app.add_subcommand("simulate", "Fly a mission under its hand-tuned guidance (thesis models)");
+  command.subcommand->add_option("config", command.config, "Mission YAML file")->required();
+  command.subcommand->add_option("--out", command.out_dir, "Directory for summary.json and trajectory.csv");
+}
+
+int SimulateCommand::run() const {
+  const problems::LoadedMission loaded = problems::load_mission(config);
+  for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
+  const core::SimulationResult result = core::simulate(loaded.mission);
+  print_summary(loaded.mission, result);
+  if (!out_dir.empty()) {
+    std::filesystem::create_directories(out_dir);
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(result));
+    problems::write_file_atomically(out_dir + "/summary.json",
+                                    problems::summary_json(loaded.mission, result).dump(2) + "\n");
+    fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
+    for (const auto& png : problems::plot_mission_report(out_dir, result)) fmt::print("plot: {}\n", png);
+  }
+  return result.reached_orbit ? 0 : 1;
+}
+
+}  // namespace ascentopt::app

@@ -1,0 +1,738 @@
+#include "problems/ascent/ascent_ocp.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+#include "optim/shooting.hpp"
+#include "problems/common/config_reader.hpp"
+#include "problems/common/outputs.hpp"
+#include "problems/common/optimize_section.hpp"
+
+namespace ascentopt::problems {
+
+namespace {
+
+constexpr double kInf = 1e20;  // Ipopt's "no bound"
+using Model = AscentModel;
+using Nlp = optim::Collocation<Model>;
+constexpr int NZ = Model::NX + Model::NQ;
+
+struct Built {
+  Model model;
+  optim::OcpSpec spec;
+  std::vector<double> hand_start, hand_end;  // hand-tuned phase windows for the guess
+  bool rise_phase = false;                   // NLP phase 0 is the vertical rise of vehicle phase 0
+  // The variable-flow states at each NLP phase's start in the hand-tuned
+  // flight, for the guess.
+  std::vector<std::array<double, Model::kVariableFlowSlots>> slot_at_start;
+  // The stages dropped on the way, for the propellant they carry off
+  // unburned: what they were loaded with less what they burned, at their
+  // rated flow over the NLP phases they burn in (a variable-flow stage: its
+  // state at the drop). This bookkeeping is independent of the mass jumps
+  // the linkage rows impose, so lambda's P + UP + D + PL = 1 checks them.
+  struct DroppedStage {
+    double propellant = 0.0;                               // kg loaded
+    std::vector<std::pair<std::size_t, double>> burns;     // NLP phase, kg/s (fixed-thrust rockets)
+    int slot = -1;                                         // variable-flow state, if any
+    std::size_t dropped_after = 0;                         // NLP phase at whose end it goes
+  };
+  std::vector<DroppedStage> dropped_stages;
+  double attached_inert = 0.0;  // kg, the stages still attached at the orbit
+};
+
+constexpr int kSlots = Model::kVariableFlowSlots;
+constexpr int kSlot0 = Model::kFirstSlotState;
+
+// Phase windows of the hand-tuned run, from its "<phase> start/end" events.
+void hand_tuned_windows(const core::Mission& m, const core::SimulationResult& sim, Built& b) {
+  const std::size_t np = m.vehicle.phases.size();
+  double t = 0.0;
+  for (std::size_t p = 0; p < np; ++p) {
+    const std::string& name = m.vehicle.phases[p].name;
+    double start = t, end = -1.0;
+    for (const auto& e : sim.events) {
+      if (e.name == name + " start") start = e.time;
+      if (e.name == name + " end") end = e.time;
+    }
+    if (end < 0.0) {  // reached orbit (or failed) during this phase
+      end = sim.events.empty() ? start + b.spec.phases[p].duration_guess : sim.events.back().time;
+    }
+    b.hand_start.push_back(start);
+    b.hand_end.push_back(std::max(end, start));
+    t = b.hand_end.back();
+  }
+  const double orbit_time = sim.events.empty() ? t : sim.events.back().time;
+  b.hand_start.push_back(t);
+  b.hand_end.push_back(std::max(orbit_time, t + 1.0));
+  if (b.rise_phase) {
+    const double rise = b.spec.phases.front().duration_lo;
+    b.hand_start.insert(b.hand_start.begin() + 1, rise);
+    b.hand_end.insert(b.hand_end.begin(), rise);
+  }
+}
+
+void hand_tuned_slot_starts(Built& b, const core::SimulationResult& sim);
+
+Built build(const core::Mission& mission, const OptimizeSettings& st, const core::SimulationResult& hand) {
+  Built b;
+  Model& model = b.model;
+  model.models = mission.models;
+  model.models.atmosphere.smooth = true;  // C1 inside the NLP
+  model.models.aero.regime_blend = st.mach_blend;
+  model.vehicle = mission.vehicle;
+  // A wing held at zero incidence gives no lift and (eq 59's zero-incidence
+  // rule) no drag: leave it out rather than carry its round-off.
+  if (st.min_wing_angle == 0.0 && st.max_wing_angle == 0.0) model.vehicle.geometry.wing_area = 0.0;
+  model.earth_radius = mission.models.constants.earth_radius;
+  model.mu = mission.models.constants.mu();
+  model.orbit_radius = model.earth_radius + mission.target.orbital_altitude;
+  model.terminal_condition = st.terminal;
+  const core::Vehicle& v = mission.vehicle;
+  const core::Stage& circ = v.stages[v.circularisation_stage];
+  model.circularisation_exhaust_speed = circ.engine->rocket.exhaust_speed;
+  model.propellant_tiebreak = 1e-4 / circ.engine->rocket.heating_value() * 1e9;
+
+  const std::size_t np = v.phases.size();
+  std::vector<double> used_fixed(v.stages.size(), 0.0);
+  std::vector<int> free_phase(v.stages.size(), -1);
+  std::vector<bool> dropped(v.stages.size(), false), burned(v.stages.size(), false);
+  std::vector<std::vector<std::pair<std::size_t, double>>> burns(v.stages.size());  // Built::DroppedStage::burns
+  std::vector<std::size_t> dropped_after(v.stages.size(), 0);
+  const double m0 = v.liftoff_mass();
+  // Variable-flow stages (an air-breather, whose fuel flow follows the air,
+  // and throttleable rockets) book their propellant on a state each, so
+  // the phases they burn in need not have a fixed length.
+  std::vector<int> slot(v.stages.size(), -1);
+  std::array<double, kSlots> slot_propellant{};
+  int slots = 0;
+  {
+    std::string first;
+    for (std::size_t s = 0; s < v.stages.size(); ++s) {
+      const auto& engine = v.stages[s].engine;
+      const bool burns = std::any_of(v.phases.begin(), v.phases.end(), [s](const core::Phase& ph) {
+        return std::find(ph.burning.begin(), ph.burning.end(), s) != ph.burning.end();
+      });
+      if (!engine || !burns) continue;
+      if (engine->kind == core::EngineKind::rocket && !engine->rocket.throttleable()) continue;
+      if (slots == kSlots)
+        throw UnsupportedMission(fmt::format("vehicle.stages[{}]", s), fmt::format(
+            "optimize: at most {} burning stage may have a variable flow (an air-breather or a rocket with "
+            "min_throttle < 1); '{}' and '{}' both do",
+            kSlots, first, v.stages[s].name));
+      if (first.empty()) first = v.stages[s].name;
+      slot_propellant[static_cast<std::size_t>(slots)] = v.stages[s].total_propellant();
+      slot[s] = slots++;
+    }
+  }
+
+  // k: the mission phase (np: the closing coast), for its first mesh.
+  auto base_phase = [&](std::size_t k) {
+    optim::PhaseSpec p;
+    p.intervals = st.first_intervals(k);
+    p.z_lo = Eigen::VectorXd::Constant(NZ, -kInf);
+    p.z_hi = Eigen::VectorXd::Constant(NZ, kInf);
+    p.z_lo.head(4) << std::min(0.0, mission.launch.altitude), 0.5, -core::kPi / 2, 1.0;
+    p.z_hi.head(4) << st.max_altitude, 2.0e4, core::kPi / 2, m0;
+    p.z_scale = Eigen::VectorXd(NZ);
+    const double energy_ref = std::max(1e-3, m0 * 4.0e6 * 1e-9);  // GJ
+    p.z_scale.head(kSlot0) << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
+    // An unused slot stays at zero through its defects alone: bounds fixing
+    // it would leave those rows without a free variable, a rank-deficient
+    // Jacobian that slowed RABCC's solves threefold.
+    for (int k = 0; k < kSlots; ++k) {
+      p.z_lo[kSlot0 + k] = 0.0;
+      p.z_hi[kSlot0 + k] = k < slots ? slot_propellant[static_cast<std::size_t>(k)] : kInf;
+      p.z_scale[kSlot0 + k] = 1.0 / m0;
+    }
+    // The throttle is held at full thrust unless a throttleable rocket burns.
+    p.u_lo = Eigen::Vector3d(-st.max_thrust_angle, st.min_wing_angle, 1.0);
+    p.u_hi = Eigen::Vector3d(st.max_thrust_angle, st.max_wing_angle, 1.0);
+    p.u_scale = Eigen::Vector3d(1.0, 1.0, 1.0);
+    p.c_lo = Eigen::Vector4d(-kInf, -kInf, -kInf, -st.max_q_alpha);
+    p.c_hi = Eigen::Vector4d(st.max_dynamic_pressure, st.max_axial_accel_g, kInf, st.max_q_alpha);
+    p.c_scale = Eigen::Vector4d(1e-4, 0.1, 1.0, 1e-4);
+    p.jump_per_previous_state = Eigen::MatrixXd::Zero(NZ, NZ);
+    p.jump = Eigen::VectorXd::Zero(NZ);
+    p.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
+    p.duration_scale = 1e-2;
+    p.control_smoothing = Eigen::Vector3d::Constant(st.control_smoothing);
+    p.u_rate_max = Eigen::Vector3d(st.max_thrust_angle_rate, st.max_wing_rate, std::numeric_limits<double>::infinity());
+    return p;
+  };
+
+  double pending_drop = 0.0, pending_rate = 0.0;  // mass jump into the next phase
+  std::vector<int> pending_slot_drops;             // variable-flow stages dropped: their burned propellant stays
+  auto apply_pending = [&](optim::PhaseSpec& spec, AscentPhase& ap) {
+    spec.jump[3] = -pending_drop;
+    spec.jump_per_previous_duration[3] = pending_rate;
+    for (int k : pending_slot_drops) {  // its state restarts from zero
+      spec.jump_per_previous_state(3, kSlot0 + k) = 1.0;
+      spec.jump_per_previous_state(kSlot0 + k, kSlot0 + k) = -1.0;
+    }
+    ap.mass_drop_at_start = pending_drop;
+    ap.mass_drop_per_previous_second = pending_rate;
+    pending_drop = 0.0;
+    pending_rate = 0.0;
+    pending_slot_drops.clear();
+  };
+  for (std::size_t p = 0; p < np; ++p) {
+    const core::Phase& ph = v.phases[p];
+    AscentPhase ap;
+    ap.name = ph.name;
+    double depletion = kInf;            // the fixed-thrust rockets' propellant at their rated flow
+    double throttled_endurance = kInf;  // the throttleable rockets' at their lowest throttle
+    double min_throttle = 0.0;          // one throttle for the phase: within every throttled engine's range
+    bool fixed_thrust = false, throttled = false;
+    for (std::size_t s : ph.burning) {
+      const core::Stage& stage = v.stages[s];
+      burned[s] = true;
+      if (stage.engine->kind == core::EngineKind::air_breather) {
+        // Its fuel flow follows the air: the phase is free in length and
+        // the propellant bound is on its variable-flow state.
+        ap.airbreathers.push_back({stage.count, stage.engine->air_breather, slot[s]});
+        ap.body_factor = v.airbreather_body_factor;
+        continue;
+      }
+      const core::RocketEngine& rocket = stage.engine->rocket;
+      const double mdot = stage.count * rocket.mass_flow;
+      if (ap.rockets.size() == 8)
+        throw UnsupportedMission(fmt::format("vehicle.phases[{}].burn", p), "optimize: at most 8 stages may burn together");
+      ap.rockets.push_back({mdot, rocket.exhaust_speed, rocket.accelerator_efficiency, slot[s]});
+      if (slot[s] >= 0) {
+        throttled = true;
+        min_throttle = std::max(min_throttle, rocket.min_throttle);
+        throttled_endurance = std::min(throttled_endurance, stage.total_propellant() / (rocket.min_throttle * mdot));
+        continue;
+      }
+      if (free_phase[s] >= 0)
+        throw UnsupportedMission(fmt::format("vehicle.phases[{}].burn", p),
+                                 "optimize: stage '" + stage.name + "' burns after a free-length phase");
+      fixed_thrust = true;
+      depletion = std::min(depletion, (stage.total_propellant() - used_fixed[s]) / mdot);
+    }
+    // Solid boosters and timed legs keep the hand-tuned length; the last burn
+    // (the upper stage) may shut down early; other legs ended by a state
+    // condition (altitude, Mach, angle, speed), and depletion-ended legs of
+    // throttleable rockets alone, are free within the propellant.
+    const bool last = p + 1 == np;
+    const bool state_ended = ph.end.altitude_above || ph.end.mach_above || ph.end.horizon_angle_below ||
+                             ph.end.horizon_angle_above || ph.end.speed_above;
+    const bool air_breathing = !ap.airbreathers.empty();
+    const bool free_length = last || air_breathing || (state_ended && !ph.end.duration) ||
+                             (throttled && !fixed_thrust && !ph.end.duration);
+    double fixed = ph.end.duration ? std::min(*ph.end.duration, depletion) : depletion;
+    optim::PhaseSpec spec = base_phase(p);
+    // A phase's min_altitude is the thesis's "dropped below the transition
+    // altitude" failure, a falling crossing the re-simulation checks; it is
+    // not a bound (the hand-tuned RABCC starts its air-breathing leg below).
+    if (air_breathing) {
+      spec.u_lo[0] = spec.u_hi[0] = 0.0;  // air-breathers do not gimbal
+      spec.c_hi[2] = st.max_inlet_temperature_ratio;  // inlet Tt0 <= burner Tt4
+    }
+    if (throttled) spec.u_lo[2] = min_throttle;
+    if (free_length) {
+      spec.duration_lo = 0.0;
+      spec.duration_hi = std::min({depletion, throttled_endurance, mission.simulation.max_time});
+      for (std::size_t s : ph.burning)
+        if (slot[s] < 0) free_phase[s] = static_cast<int>(p);
+    } else {
+      if (!(fixed < kInf))
+        throw UnsupportedMission(fmt::format("vehicle.phases[{}].end", p), "optimize: phase '" + ph.name + "' has no fixed length");
+      spec.duration_lo = spec.duration_hi = fixed;
+      for (std::size_t s : ph.burning)
+        if (slot[s] < 0) used_fixed[s] += fixed * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
+    }
+    apply_pending(spec, ap);
+    for (std::size_t s : ph.drop_at_end) {
+      const core::Stage& stage = v.stages[s];
+      pending_drop += stage.total_inert() + stage.total_propellant() - used_fixed[s];
+      if (slot[s] >= 0) {
+        pending_slot_drops.push_back(slot[s]);
+      } else if (free_phase[s] == static_cast<int>(p)) {
+        pending_rate += stage.count * stage.engine->rocket.mass_flow;  // less left to drop the longer it burned
+      } else if (free_phase[s] >= 0) {
+        throw UnsupportedMission(fmt::format("vehicle.phases[{}].drop", p),
+                                 "optimize: stage '" + stage.name + "' is dropped after a free-length phase");
+      }
+      dropped[s] = true;
+    }
+    spec.duration_guess = std::clamp(spec.duration_hi < kInf ? spec.duration_hi : 100.0, spec.duration_lo, spec.duration_hi);
+    if (p == 0 && st.vertical_rise > 0.0) {
+      if (!(spec.duration_hi > st.vertical_rise))
+        throw UnsupportedMission("optimize.vertical_rise_s", fmt::format(
+            "optimize: vertical_rise_s ({} s) must be shorter than the first phase (at most {} s); set "
+            "optimize.vertical_rise_s: 0 to start from the launch state with a free launch angle",
+            st.vertical_rise, spec.duration_hi));
+      optim::PhaseSpec rise = spec;
+      rise.duration_lo = rise.duration_hi = rise.duration_guess = st.vertical_rise;
+      rise.z_lo[2] = rise.z_hi[2] = core::kPi / 2;
+      rise.u_lo[0] = rise.u_hi[0] = 0.0;
+      rise.u_lo[1] = rise.u_hi[1] = 0.0;
+      // Full thrust off the pad: a throttle-down there only adds gravity
+      // loss, and a free throttle against the rise's pinned flight-path
+      // angle leaves Ipopt taking 1e4-sized steps it cannot use.
+      rise.u_lo[2] = rise.u_hi[2] = 1.0;
+      rise.intervals = std::max(2, st.first_intervals(0) / 4);
+      spec.duration_lo = std::max(0.0, spec.duration_lo - st.vertical_rise);  // a free first phase lasts at least the rise
+      spec.duration_hi -= st.vertical_rise;
+      // A free first phase's stages, dropped at its end, burned through the
+      // rise too: the drop's per-second part counts only the rest of the phase.
+      pending_drop -= pending_rate * st.vertical_rise;
+      spec.duration_guess = spec.duration_lo;
+      AscentPhase rise_phase = ap;
+      rise_phase.name = ph.name + " (vertical rise)";
+      b.spec.phases.push_back(rise);
+      model.phases.push_back(rise_phase);
+      b.rise_phase = true;
+    }
+    b.spec.phases.push_back(spec);
+    model.phases.push_back(ap);
+    const std::size_t nlp_phase = model.phases.size() - 1;
+    for (std::size_t s : ph.burning) {
+      if (slot[s] >= 0) continue;
+      const double flow = v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
+      burns[s].push_back({nlp_phase, flow});
+      if (p == 0 && b.rise_phase) burns[s].push_back({nlp_phase - 1, flow});
+    }
+    for (std::size_t s : ph.drop_at_end) dropped_after[s] = nlp_phase;
+  }
+  for (std::size_t s = 0; s < v.stages.size(); ++s) {
+    if (dropped[s]) {
+      b.dropped_stages.push_back({v.stages[s].total_propellant(), burns[s], slot[s], dropped_after[s]});
+    } else {
+      b.attached_inert += v.stages[s].total_inert();
+    }
+  }
+  // Coast to the orbit after the last burn.
+  {
+    optim::PhaseSpec spec = base_phase(np);
+    spec.duration_lo = 0.0;
+    spec.duration_hi = st.max_coast;
+    spec.u_lo[0] = spec.u_hi[0] = 0.0;
+    AscentPhase coast;
+    coast.name = "coast";
+    coast.coast = true;
+    apply_pending(spec, coast);
+    b.spec.phases.push_back(spec);
+    model.phases.push_back(coast);
+  }
+  // What must remain after the circularisation burn: the payload, the inert
+  // mass still attached, and propellant no phase can burn.
+  model.mass_floor = v.payload_mass;
+  for (std::size_t s = 0; s < v.stages.size(); ++s) {
+    if (dropped[s]) continue;
+    model.mass_floor += v.stages[s].total_inert();
+    if (s != v.circularisation_stage && !burned[s]) model.mass_floor += v.stages[s].total_propellant();
+  }
+
+  optim::OcpSpec& spec = b.spec;
+  spec.transcription = st.transcription;
+  spec.initial_lo = Eigen::VectorXd::Zero(NZ);
+  spec.initial_hi = Eigen::VectorXd::Zero(NZ);
+  spec.initial_lo.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
+  spec.initial_hi.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
+  if (!b.rise_phase) spec.initial_lo[2] = 0.0;  // without a vertical rise the launch angle is free
+  const bool circular = st.terminal == TerminalCondition::circular;
+  spec.terminal_lo = Eigen::Vector4d(0.0, circular ? 0.0 : -kInf, circular ? 0.0 : -kInf, 0.0);
+  spec.terminal_hi = Eigen::Vector4d(0.0, circular ? 0.0 : kInf, circular ? 0.0 : kInf, kInf);
+  spec.terminal_scale = Eigen::Vector4d(1e-5, 1e-3, 1.0, 1.0 / m0);
+  spec.maximize = true;
+  spec.objective_scale = 1.0 / std::max(1.0, hand.reached_orbit ? hand.final_mass : 0.02 * m0);
+  hand_tuned_windows(mission, hand, b);
+  hand_tuned_slot_starts(b, hand);
+  // Guess durations: the hand-tuned windows, within the bounds.
+  for (std::size_t p = 0; p < spec.phases.size(); ++p) {
+    auto& ph = spec.phases[p];
+    ph.duration_guess = std::clamp(b.hand_end[p] - b.hand_start[p], ph.duration_lo, ph.duration_hi);
+  }
+  return b;
+}
+
+// Propellant a variable-flow slot burned in NLP phase p of the hand-tuned
+// flight up to time t: its rockets at full throttle, and for an
+// air-breather the mass the phase lost beyond the rockets' flow.
+double hand_tuned_slot_burn(const Built& b, const core::SimulationResult& sim, std::size_t p, int k, double t) {
+  const AscentPhase& ph = b.model.phases[p];
+  const double dt = std::clamp(t, b.hand_start[p], b.hand_end[p]) - b.hand_start[p];
+  double burned = 0.0, rocket_flow = 0.0;
+  for (const auto& r : ph.rockets) {
+    rocket_flow += r.mass_flow;
+    if (r.slot == k) burned += r.mass_flow * dt;
+  }
+  for (const auto& a : ph.airbreathers) {
+    if (a.slot != k) continue;
+    // The mass just after the phase's start: a drop happens at the start.
+    const double start_mass = core::trajectory_at(sim.trajectory, std::min(b.hand_start[p] + 1e-3, b.hand_start[p] + dt)).mass;
+    burned += std::max(0.0, start_mass - core::trajectory_at(sim.trajectory, b.hand_start[p] + dt).mass - rocket_flow * dt);
+  }
+  return burned;
+}
+
+void hand_tuned_slot_starts(Built& b, const core::SimulationResult& sim) {
+  std::array<double, kSlots> value{};
+  b.slot_at_start.clear();
+  for (std::size_t p = 0; p < b.model.phases.size(); ++p) {
+    for (int k = 0; k < kSlots; ++k)
+      if (b.spec.phases[p].jump_per_previous_state(kSlot0 + k, kSlot0 + k) == -1.0) value[static_cast<std::size_t>(k)] = 0.0;
+    b.slot_at_start.push_back(value);
+    for (int k = 0; k < kSlots; ++k) value[static_cast<std::size_t>(k)] += hand_tuned_slot_burn(b, sim, p, k, b.hand_end[p]);
+  }
+}
+
+optim::GuessFunction guess_from_simulation(const Built& b, const core::SimulationResult& sim, double re) {
+  return [&b, &sim, re](int p, double tau, double* z, double* u) {
+    const std::size_t pi = static_cast<std::size_t>(p);
+    const double t = b.hand_start[pi] + tau * (b.hand_end[pi] - b.hand_start[pi]);
+    const core::TrajectoryRow r = core::trajectory_at(sim.trajectory, t);
+    z[0] = std::max(r.altitude, 0.0);
+    z[1] = std::max(r.speed, 1.0);
+    z[2] = r.flight_path_angle;
+    z[3] = r.mass;
+    z[4] = r.downrange / re;
+    z[5] = r.fuel_energy * 1e-9;
+    z[6] = r.lost_work * 1e-9;
+    z[7] = 0.0;
+    z[8] = 0.0;
+    const auto& spec = b.spec.phases[pi];
+    for (int k = 0; k < kSlots; ++k)
+      z[kSlot0 + k] = std::clamp(b.slot_at_start[pi][static_cast<std::size_t>(k)] + hand_tuned_slot_burn(b, sim, pi, k, t),
+                                 0.0, spec.z_hi[kSlot0 + k]);
+    u[0] = std::clamp(r.thrust_angle, spec.u_lo[0], spec.u_hi[0]);
+    u[1] = std::clamp(r.angle_of_attack, spec.u_lo[1], spec.u_hi[1]);
+    u[2] = spec.u_hi[2];  // the hand-tuned flight is at full thrust
+  };
+}
+
+template <class NlpT>
+NlpT make_nlp(const Model& model, const optim::OcpSpec& spec, const OptimizeSettings&) {
+  return NlpT(model, spec);
+}
+template <>
+optim::MultipleShooting<Model> make_nlp<optim::MultipleShooting<Model>>(const Model& model, const optim::OcpSpec& spec,
+                                                                       const OptimizeSettings& st) {
+  optim::ShootingOptions o;
+  o.integrator.relative_tolerance = st.shooting_tolerance;
+  return optim::MultipleShooting<Model>(model, spec, o);
+}
+
+// Solve on the mesh, refine where the local error is large, re-solve warm;
+// the first mesh from the warm start or from the hand-tuned flight.
+template <class NlpT>
+std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSettings& settings,
+                                                    const core::SimulationResult& hand, const WarmStart* warm,
+                                                    OptimizeResult& out) {
+  auto first_guess = [&](NlpT& nlp) {
+    std::vector<double> durations;
+    if (warm) {
+      for (std::size_t p = 0; p < b.spec.phases.size(); ++p)
+        durations.push_back(std::clamp(warm->phases[p].duration, b.spec.phases[p].duration_lo, b.spec.phases[p].duration_hi));
+      nlp.set_guess(durations, optim::guess_from_trajectory(warm->phases, false));
+    } else {
+      for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
+      nlp.set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
+    }
+  };
+  auto make = [&](const optim::OcpSpec& spec) { return make_nlp<NlpT>(b.model, spec, settings); };
+  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess, warm != nullptr);
+  out.solver = std::move(r.solver);
+  out.mesh_iterations = r.mesh_iterations;
+  out.iterations_per_mesh = std::move(r.iterations_per_mesh);
+  out.intervals = std::move(r.intervals);
+  out.points = r.points;
+  out.max_defect_error = r.max_defect_error;
+  return std::move(r.trajectory);
+}
+
+}  // namespace
+
+nlohmann::json optimum_solver_json(const OptimizeResult& r, const OptimizeSettings& settings) {
+  int iterations = 0;
+  for (int k : r.iterations_per_mesh) iterations += k;
+  return solver_json({.solver = r.solver,
+                      .iterations = iterations,
+                      .iterations_per_mesh = r.iterations_per_mesh,
+                      .wall_seconds = r.solver.wall_seconds,
+                      .eval_seconds = r.solver.eval_seconds,
+                      .mesh_iterations = r.mesh_iterations,
+                      .intervals = r.intervals,
+                      .points = r.points,
+                      .variables = 0,
+                      .constraints = 0,
+                      .max_defect_error = r.max_defect_error,
+                      .mesh_converged = r.solver.success && r.max_defect_error <= settings.mesh_tolerance,
+                      .settings = settings});
+}
+
+namespace {
+OptimizeSettings read_optimize_settings(ConfigReader& reader) {
+  ConfigMap root = reader.root();
+  OptimizeSettings st;
+  auto o = root.map("optimize", false);
+  if (!o) return st;
+  std::vector<std::string> keys = solve_setting_keys();
+  for (const char* k : {"max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg", "max_dynamic_pressure_pa",
+                        "max_axial_accel_g", "max_q_alpha_pa_deg", "max_thrust_angle_rate_deg_s", "max_wing_rate_deg_s",
+                        "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio",
+                        "control_smoothing_kg", "mach_blend", "terminal"})
+    keys.push_back(k);
+  o->only_keys(keys);
+  // A per-phase `intervals` list: one count per mission phase and one for
+  // the closing coast.
+  const YAML::Node vehicle = root.node()["vehicle"];
+  const YAML::Node phases = vehicle.IsMap() ? vehicle["phases"] : YAML::Node();
+  read_solve_settings(*o, st, (phases.IsSequence() ? phases.size() : 0) + 1);
+  st.max_thrust_angle = o->number("max_thrust_angle_deg", Range::closed(0.0, 90.0, "deg"), 30.0) * core::kDegToRad;
+  st.min_wing_angle = o->number("min_wing_angle_deg", Range::closed(-45.0, 45.0, "deg"), 0.0) * core::kDegToRad;
+  st.max_wing_angle = o->number("max_wing_angle_deg", Range::closed(-45.0, 45.0, "deg"), 0.0) * core::kDegToRad;
+  if (st.max_wing_angle < st.min_wing_angle) o->error("max_wing_angle_deg", "must not be below min_wing_angle_deg");
+  st.max_dynamic_pressure = o->number("max_dynamic_pressure_pa", Range::positive("Pa"), kInf);
+  st.max_axial_accel_g = o->number("max_axial_accel_g", Range::positive("g"), kInf);
+  if (const double qa = o->number("max_q_alpha_pa_deg", Range::positive("Pa deg"), kInf); qa < kInf)
+    st.max_q_alpha = qa * core::kDegToRad;
+  for (auto [key, rate] : {std::pair{"max_thrust_angle_rate_deg_s", &st.max_thrust_angle_rate},
+                           std::pair{"max_wing_rate_deg_s", &st.max_wing_rate}}) {
+    if (!o->has(key)) continue;
+    *rate = o->number(key, Range::positive("deg/s"), 0.0) * core::kDegToRad;
+  }
+  st.max_coast = o->number("max_coast_s", Range::non_negative("s"), st.max_coast);
+  st.vertical_rise = o->number("vertical_rise_s", Range::non_negative("s"), st.vertical_rise);
+  st.max_altitude = o->number("max_altitude_m", Range::positive("m"), st.max_altitude);
+  st.max_inlet_temperature_ratio = o->number("max_inlet_temperature_ratio", Range::positive_up_to(1.0), st.max_inlet_temperature_ratio);
+  st.control_smoothing = o->number("control_smoothing_kg", Range::non_negative("kg"), st.control_smoothing);
+  st.mach_blend = o->number("mach_blend", {1e-3, 0.1, false, false, ""}, st.mach_blend);
+  st.terminal = o->choice("terminal", {"impulsive", "circular"}, "impulsive") == "circular" ? TerminalCondition::circular
+                                                                                          : TerminalCondition::impulsive;
+  reader.throw_if_errors();
+  return st;
+}
+}  // namespace
+
+OptimizeSettings load_optimize_settings(ConfigReader& file) { return read_guarded(file, read_optimize_settings); }
+
+OptimizeSettings load_optimize_settings(const std::string& path) { return read_file_guarded(path, read_optimize_settings); }
+
+std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const OptimizeSettings& settings) {
+  const core::SimulationResult hand = core::simulate(mission);
+  const Built b = build(mission, settings, hand);
+  auto out = std::make_unique<AscentNlp>();
+  out->model = b.model;
+  out->nlp = std::make_unique<Nlp>(out->model, b.spec);
+  std::vector<double> durations;
+  for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
+  out->nlp->set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
+  return out;
+}
+
+OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings, const WarmStart* warm) {
+  const auto start = std::chrono::steady_clock::now();
+  OptimizeResult out;
+  const core::SimulationResult hand = core::simulate(mission);
+  out.hand_tuned_final_mass = hand.reached_orbit ? hand.final_mass : 0.0;
+  Built b = build(mission, settings, hand);
+  for (const auto& p : b.model.phases) out.phase_names.push_back(p.name);
+  if (warm && warm->phase_names != out.phase_names) {
+    std::string have, want;
+    for (const auto& n : warm->phase_names) have += (have.empty() ? "" : ", ") + n;
+    for (const auto& n : out.phase_names) want += (want.empty() ? "" : ", ") + n;
+    throw ConfigError(warm->source, {{"phases", 0, 0,
+                                      "the warm start's phases (" + have + ") are not this mission's (" + want +
+                                          "); it must come from the same vehicle and optimize settings"}});
+  }
+
+  std::vector<optim::PhaseTrajectory> previous =
+      settings.transcription == optim::Transcription::multiple_shooting
+          ? solve_on_meshes<optim::MultipleShooting<Model>>(b, settings, hand, warm, out)
+          : solve_on_meshes<Nlp>(b, settings, hand, warm, out);
+  out.trajectory = previous;
+  if (previous.empty()) {
+    out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+
+  // The optimum, and its lambda breakdown from the ledger states.
+  const Eigen::VectorXd zf = previous.back().z.back();
+  out.final_mass = b.model.mass_in_orbit(zf.data());
+  const core::Vehicle& v = mission.vehicle;
+  const double m0 = v.liftoff_mass();
+  double dropped = 0.0;  // the mass jumps between phases
+  for (std::size_t p = 1; p < previous.size(); ++p) dropped += previous[p - 1].z.back()[3] - previous[p].z.front()[3];
+  const core::ImpulseLedger imp =
+      settings.terminal == TerminalCondition::impulsive
+          ? core::impulse_ledger(zf[3], zf[1], zf[2], b.model.circular_speed(zf[0]), b.model.circularisation_exhaust_speed,
+                                 v.stages[v.circularisation_stage].engine->rocket.accelerator_efficiency)
+          : core::ImpulseLedger{};
+  double dropped_propellant = 0.0;  // from the stages' bookkeeping, not from the jumps
+  for (const auto& d : b.dropped_stages) {
+    double burned = d.slot >= 0 ? previous[d.dropped_after].z.back()[kSlot0 + d.slot] : 0.0;
+    for (const auto& [p, flow] : d.burns) burned += flow * previous[p].duration;
+    dropped_propellant += d.propellant - burned;
+  }
+  core::MassBudget budget;
+  budget.liftoff = m0;
+  budget.propellant_burned = m0 - out.final_mass - dropped;
+  budget.propellant_to_kinetic = zf[7] + imp.propellant_to_kinetic;
+  budget.propellant_to_potential = zf[8];
+  budget.unused_propellant = out.final_mass - v.payload_mass - b.attached_inert + dropped_propellant;
+  budget.structural = v.structural_mass();
+  budget.payload = v.payload_mass;
+  out.lambda = core::lambda_breakdown(budget);
+
+  // Fly the optimal controls with the exact thesis models.
+  core::Mission resim = mission;
+  core::ControlSchedule sc;
+  const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
+  auto add_sample = [&sc](double t, const double* u) {
+    // A phase boundary may carry a control step: keep both sides.
+    if (!sc.time.empty() && t <= sc.time.back()) t = sc.time.back() + 1e-6;
+    sc.time.push_back(t);
+    sc.thrust_angle.push_back(u[0]);
+    sc.wing_angle.push_back(u[1]);
+    sc.throttle.push_back(u[2]);
+  };
+  for (const auto& ph : previous) {
+    // Sample the controls as the transcription interpolates them (quadratic
+    // through node, midpoint, node for Hermite-Simpson; linear otherwise).
+    const std::size_t step = hs ? 2 : 1;
+    constexpr int kSamples = 8;
+    for (std::size_t j0 = 0; j0 + step < ph.tau.size(); j0 += step) {
+      const std::size_t j1 = j0 + step;
+      for (int n = 0; n < kSamples; ++n) {
+        const double sfrac = static_cast<double>(n) / kSamples;
+        double u[Model::NU];
+        for (int i = 0; i < Model::NU; ++i) {
+          const double a = ph.u[j0][i], b = ph.u[j1][i];
+          u[i] = hs ? a * (1 - sfrac) * (1 - 2 * sfrac) + 4 * ph.u[j0 + 1][i] * sfrac * (1 - sfrac) + b * sfrac * (2 * sfrac - 1)
+                    : a + sfrac * (b - a);
+        }
+        const double tau = ph.tau[j0] + sfrac * (ph.tau[j1] - ph.tau[j0]);
+        add_sample(ph.start_time + tau * ph.duration, u);
+      }
+    }
+    add_sample(ph.start_time + ph.duration, ph.u.back().data());
+  }
+  for (std::size_t p = 0; p + 1 < previous.size(); ++p) sc.phase_durations.push_back(previous[p].duration);
+  if (b.rise_phase) {  // the rise is part of the first vehicle phase
+    sc.phase_durations[1] += sc.phase_durations[0];
+    sc.phase_durations.erase(sc.phase_durations.begin());
+  }
+  sc.end_time = previous.back().start_time + previous.back().duration;
+  sc.launch_angle = previous.front().z.front()[2];
+  resim.schedule = sc;
+  resim.simulation.max_time = sc.end_time + 10.0;
+  out.resimulation = core::simulate(resim);
+  for (const auto& e : out.resimulation.events) {
+    if (e.name == "orbital altitude reached") {
+      out.resim_altitude_error = e.altitude - zf[0];
+      out.resim_speed_error = e.speed - zf[1];
+    }
+  }
+  out.resim_mass_difference = out.resimulation.final_mass - out.final_mass;
+  out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+nlohmann::json solution_json(const OptimizeResult& r) {
+  nlohmann::json phases = nlohmann::json::array();
+  for (std::size_t p = 0; p < r.trajectory.size(); ++p) {
+    const optim::PhaseTrajectory& ph = r.trajectory[p];
+    nlohmann::json z = nlohmann::json::array(), u = nlohmann::json::array();
+    for (const auto& v : ph.z) z.push_back(std::vector<double>(v.data(), v.data() + v.size()));
+    for (const auto& v : ph.u) u.push_back(std::vector<double>(v.data(), v.data() + v.size()));
+    phases.push_back({{"name", p < r.phase_names.size() ? r.phase_names[p] : ""},
+                      {"start_time_s", ph.start_time},
+                      {"duration_s", ph.duration},
+                      {"tau", ph.tau},
+                      {"states", std::move(z)},
+                      {"controls", std::move(u)}});
+  }
+  return {{"format", "ascentopt solution 2"},
+          {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad", "fuel_energy_GJ",
+                      "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg",
+                      "variable_flow_stage_burned_kg"}},
+          {"controls", {"thrust_angle_rad", "wing_angle_rad", "throttle"}},
+          {"phases", std::move(phases)}};
+}
+
+WarmStart load_warm_start(const std::string& dir) {
+  WarmStart w;
+  w.source = dir + "/solution.json";
+  auto fail = [&](const std::string& path, const std::string& message) {
+    throw ConfigError(w.source, {{path, 0, 0, message}});
+  };
+  std::ifstream in(w.source);
+  if (!in) fail("", "cannot read the warm start (write one with `ascentopt optimize CONFIG --out DIR`)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    fail("", std::string("not valid JSON: ") + e.what());
+  }
+  // Format 1 (before throttling) had no throttle: it reads as full thrust.
+  const std::string format = j.is_object() ? j.value("format", "") : "";
+  if (format != "ascentopt solution 2" && format != "ascentopt solution 1")
+    fail("format", "expected \"ascentopt solution 2\" (or 1)");
+  const bool format1 = format == "ascentopt solution 1";
+  if (!j.contains("phases") || !j["phases"].is_array() || j["phases"].empty()) fail("phases", "expected a non-empty list");
+  for (std::size_t p = 0; p < j["phases"].size(); ++p) {
+    const nlohmann::json& ph = j["phases"][p];
+    const std::string at = "phases[" + std::to_string(p) + "]";
+    auto number = [&](const char* key) {
+      if (!ph.contains(key) || !ph[key].is_number() || !std::isfinite(ph[key].get<double>()))
+        fail(at + "." + key, "expected a finite number");
+      return ph[key].get<double>();
+    };
+    optim::PhaseTrajectory tr;
+    if (!ph.contains("name") || !ph["name"].is_string()) fail(at + ".name", "expected a string");
+    w.phase_names.push_back(ph["name"].get<std::string>());
+    tr.start_time = number("start_time_s");
+    tr.duration = number("duration_s");
+    if (tr.duration < 0.0) fail(at + ".duration_s", "must not be negative");
+    auto rows = [&](const char* key, std::size_t width) {
+      std::vector<Eigen::VectorXd> out;
+      if (!ph.contains(key) || !ph[key].is_array()) fail(at + "." + key, "expected a list");
+      for (std::size_t k = 0; k < ph[key].size(); ++k) {
+        const nlohmann::json& row = ph[key][k];
+        const std::string rat = at + "." + key + "[" + std::to_string(k) + "]";
+        if (!row.is_array() || row.size() != width) fail(rat, "expected " + std::to_string(width) + " numbers");
+        Eigen::VectorXd v(static_cast<Eigen::Index>(width));
+        for (std::size_t i = 0; i < width; ++i) {
+          if (!row[i].is_number() || !std::isfinite(row[i].get<double>())) fail(rat, "expected finite numbers");
+          v[static_cast<Eigen::Index>(i)] = row[i].get<double>();
+        }
+        out.push_back(std::move(v));
+      }
+      return out;
+    };
+    tr.z = rows("states", NZ);
+    tr.u = rows("controls", format1 ? Model::NU - 1 : Model::NU);
+    if (format1) {
+      for (auto& u : tr.u) {
+        u.conservativeResize(Model::NU);
+        u[Model::NU - 1] = 1.0;
+      }
+    }
+    if (!ph.contains("tau") || !ph["tau"].is_array()) fail(at + ".tau", "expected a list");
+    for (const auto& t : ph["tau"]) {
+      if (!t.is_number() || !(t.get<double>() >= 0.0 && t.get<double>() <= 1.0)) fail(at + ".tau", "expected numbers in [0, 1]");
+      if (!tr.tau.empty() && t.get<double>() < tr.tau.back()) fail(at + ".tau", "must not decrease");
+      tr.tau.push_back(t.get<double>());
+    }
+    if (tr.tau.size() < 2 || tr.z.size() != tr.tau.size() || tr.u.size() != tr.tau.size())
+      fail(at, "tau, states and controls need the same length, at least 2");
+    w.phases.push_back(std::move(tr));
+  }
+  return w;
+}
+
+}  // namespace ascentopt::problems
+

@@ -1,0 +1,271 @@
+#pragma once
+// The optimal ascent: a mission's point-mass dynamics and energy ledger as a
+// multi-phase collocation model (maximise the final mass in orbit), built
+// from the same templated core models the simulator flies, in their smooth
+// variants (C1 atmosphere, blended body-drag regime switch).
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <ranges>
+#include <string>
+#include <vector>
+
+#include "core/aero.hpp"
+#include "core/dynamics.hpp"
+#include "core/energy.hpp"
+#include "core/engine_flows.hpp"
+#include "core/mission.hpp"
+#include "core/simulate.hpp"
+#include "optim/collocation.hpp"
+#include "optim/ipopt_solver.hpp"
+#include "optim/mesh_refinement.hpp"
+#include "problems/common/config_reader.hpp"
+
+namespace ascentopt::problems {
+
+enum class TerminalCondition { impulsive, circular };
+
+// The mission's optimize section: the shared transcription, mesh and Ipopt
+// settings (optim::OcpSolveSettings: 20 intervals per phase, three solves,
+// every interval of a phase doubled up to 320) and the ascent's own bounds.
+struct OptimizeSettings : optim::OcpSolveSettings {
+  double max_thrust_angle = 0.5;       // rad
+  double min_wing_angle = 0.0, max_wing_angle = 0.0;  // rad; [0, 0] keeps the wing at zero incidence
+  double max_dynamic_pressure = 1e20;  // Pa
+  double max_axial_accel_g = 1e20;
+  double max_q_alpha = 1e20;           // Pa rad, |q alpha| (AscentModel::path c[3])
+  // rad/s; infinite: none (optim::PhaseSpec::u_rate_max)
+  double max_thrust_angle_rate = std::numeric_limits<double>::infinity();
+  double max_wing_rate = std::numeric_limits<double>::infinity();
+  double max_coast = 1000.0;           // s, the coast to the orbit after the last burn
+  double max_altitude = 2.0e6;         // m, a ceiling on the whole ascent (no lofting above it)
+  // Air-breathing legs: Tt0/Tt4 at most this. At the burner limit eq 54
+  // still gives thrust (the free stream's static enthalpy) for no fuel, so a
+  // leg flown on it is a free-energy cruise whose length the optimum cannot
+  // fix; a margin keeps each second of it costing fuel.
+  double max_inlet_temperature_ratio = 1.0;
+  // kg per rad^2 of the integral of (du/dtau)^2 over each phase's normalised
+  // time, for the thrust and wing angles (optim::PhaseSpec::control_smoothing).
+  double control_smoothing = 0.0;
+  // Half-width (in Mach number) of the C1 blends across the aerodynamic
+  // regime edges inside the NLP (core::AeroOptions::regime_blend). The
+  // re-simulation flies the thesis's switches: a vehicle that crosses the
+  // transonic bands at several g feels the difference.
+  double mach_blend = 0.1;
+  // A vertical rise opens the first burn: the flight-path dynamics are
+  // singular at the launch speed (dgamma/dt ~ g/V), so the pitch-over starts
+  // from a vertical climb at a few tens of m/s, as real ascents do.
+  double vertical_rise = 10.0;         // s
+  TerminalCondition terminal = TerminalCondition::impulsive;
+};
+
+// One NLP phase: which engines burn (per-group flows), aerodynamic body
+// factor, and how its duration may vary.
+struct AscentPhase {
+  std::string name;
+  struct Rocket {
+    double mass_flow, exhaust_speed, accelerator_efficiency;  // mass_flow: the stage's, all its engines
+    // A throttleable stage (slot >= 0) flies at the phase's throttle u[2]
+    // and books its propellant on the variable-flow state z[9 + slot]; a
+    // fixed-thrust one burns at mass_flow (its propellant follows from the
+    // durations).
+    int slot = -1;
+    bool throttled() const { return slot >= 0; }
+    template <class T>
+    T throttle(const T* u) const { return throttled() ? u[2] : T(1.0); }
+    // As the engine-flow builder takes it: one group whose flow is the stage's.
+    template <class T>
+    core::RocketBurn<T> burn(const T* u) const {
+      return {1.0, mass_flow, exhaust_speed, accelerator_efficiency, throttle(u), slot};
+    }
+  };
+  std::vector<Rocket> rockets;
+  // Air-breathers (eq 54): thrust and fuel flow follow the air state, so the
+  // phase's mass rate is not constant; the fuel they burn is a
+  // variable-flow state too (slot).
+  std::vector<core::AirBreatherBurn> airbreathers;
+  double body_factor = 1.0;  // eq 65 while an air-breather burns
+  bool coast = false;
+  double duration_lo = 0, duration_hi = 0, duration_guess = 0;
+  double mass_drop_at_start = 0;         // constant part of the mass jump into this phase
+  double mass_drop_per_previous_second = 0;  // + this times the previous phase's duration
+};
+
+// Collocation model: x = (h, V, gamma, m), q = (range angle, fuel energy GJ,
+// lost work GJ, dm_KE, dm_PE, and per variable-flow stage (an air-breather
+// or a throttleable rocket, kVariableFlowSlots of them) the propellant it
+// burned since its stage was last dropped, kg), u = (thrust angle, wing
+// angle, throttle: the fraction of the rated mass flow of the phase's
+// throttleable rockets, 1 where none burns), c = (q_dyn, axial
+// acceleration in g, inlet total temperature over the burner exit
+// temperature while an air-breather burns, q times the angle of attack:
+// the wing angle on a winged vehicle, else the thrust angle, the body being
+// aligned with its engines), psi = (h - h_orbit, V - V_circ,
+// gamma, final mass above the floor).
+struct AscentModel {
+  // One variable-flow stage per vehicle. A second state, even unused, made
+  // delta2 2.1 and apollo11 3 times slower (more iterations and a costlier
+  // factorisation); vehicles with two such stages need the model templated
+  // on the count.
+  static constexpr int kVariableFlowSlots = 1;
+  static constexpr int kFirstSlotState = 9;  // z index of slot 0
+  static constexpr int NX = 4, NQ = 5 + kVariableFlowSlots, NU = 3, NC = 4, NT = 4;
+  // The NLP bounds Tt0/Tt4 itself (path constraint c[2]).
+  static constexpr auto kExtend = core::AirBreatherEngine::PastBurnerLimit::extend;
+  core::Models models;
+  core::Vehicle vehicle;
+  std::vector<AscentPhase> phases;
+  double earth_radius = 6378137.0, mu = 3.98e14;
+  double orbit_radius = 0.0;
+  double circularisation_exhaust_speed = 3000.0;
+  double mass_floor = 0.0;  // what must remain after the circularisation burn
+  TerminalCondition terminal_condition = TerminalCondition::impulsive;
+
+  // The engines of a phase at (h, V) = x[0], x[1] under the throttle u[2].
+  template <class T>
+  core::EngineFlows<T, 9> engines(const AscentPhase& ph, const core::AtmosphereState<T>& atm, const T* x,
+                                  const T* u) const {
+    const T mach = ph.airbreathers.empty() ? T(0.0)
+                                           : x[1] / models.atmosphere.speed_of_sound(atm.temperature, models.aero.gamma);
+    return core::engine_flows<9>(ph.rockets | std::views::transform([u](const AscentPhase::Rocket& r) { return r.burn(u); }),
+                                 ph.airbreathers, atm, x[1], mach, models.aero.gamma, kExtend);  // 8 rockets, one air-breather
+  }
+
+  template <class T>
+  void rates(int phase, const T* x, const T* u, T* dx, T* dq) const {
+    const AscentPhase& ph = phases[static_cast<std::size_t>(phase)];
+    const T& h = x[0];
+    const T& speed = x[1];
+    const T& path = x[2];
+    const T& mass = x[3];
+    const core::AtmosphereState<T> atm = models.atmosphere.at(h);
+    const T g = models.gravity.at(h);
+    const core::EngineFlows<T, 9> flows = engines(ph, atm, x, u);
+    const core::AeroForces<T> aero = core::aero_forces(atm, speed, u[1], vehicle.geometry, ph.body_factor, models.aero);
+    const core::PlanarState<T> s{T(earth_radius) + h, T(0.0), speed, path, mass};
+    const core::PlanarForces<T> f{flows.thrust, u[0], aero.lift, aero.drag, g, -flows.mass_flow};
+    const core::PlanarState<T> d = core::planar_rhs(s, f, models.earth, earth_radius);
+    dx[0] = d.radius;
+    dx[1] = d.speed;
+    dx[2] = d.flight_path_angle;
+    dx[3] = d.mass;
+    const core::EnergyRates<T> e = core::energy_rates(mass, speed, d.radius, d.speed, g, u[0], aero.drag, flows);
+    // Energies in GJ: in joules (~1e12) their defects would carry round-off
+    // larger than any absolute constraint tolerance.
+    dq[0] = d.range_angle;
+    dq[1] = e.fuel_power * 1e-9;
+    dq[2] = e.lost_work_rate * 1e-9;
+    dq[3] = e.propellant_to_kinetic;
+    dq[4] = e.propellant_to_potential;
+    for (int k = 0; k < kVariableFlowSlots; ++k) dq[5 + k] = flows.slot_flow(k);
+  }
+
+  template <class T>
+  void path(int phase, const T* x, const T* u, T* c) const {
+    using std::cos;
+    const AscentPhase& ph = phases[static_cast<std::size_t>(phase)];
+    const core::AtmosphereState<T> atm = models.atmosphere.at(x[0]);
+    const core::AeroForces<T> aero = core::aero_forces(atm, x[1], u[1], vehicle.geometry, ph.body_factor, models.aero);
+    const core::EngineFlows<T, 9> flows = engines(ph, atm, x, u);
+    c[0] = aero.dynamic_pressure;
+    c[1] = (flows.thrust * cos(u[0]) - aero.drag) / x[3] / models.constants.g0;
+    // Past Tt0 = Tt4 the burner can add no heat and eq 54 gives no thrust:
+    // the flight stays where the engine works.
+    c[2] = flows.air_breathing ? flows.inlet_total_temperature / flows.burner_exit_temperature : T(0.0);
+    c[3] = aero.dynamic_pressure * (vehicle.geometry.wing_area > 0.0 ? u[1] : u[0]);
+  }
+
+  template <class T>
+  T circular_speed(const T& h) const {
+    using std::sqrt;
+    return sqrt(mu / (T(earth_radius) + h));
+  }
+  // Eq 78: the impulse that turns (V, gamma) into the circular velocity.
+  template <class T>
+  T circularisation_delta_v(const T* z) const {
+    using std::cos;
+    using std::sqrt;
+    const T vc = circular_speed(z[0]);
+    return sqrt(vc * vc + z[1] * z[1] - 2.0 * vc * z[1] * cos(z[2]) + 1e-6);
+  }
+  template <class T>
+  T mass_in_orbit(const T* z) const {
+    using std::exp;
+    if (terminal_condition == TerminalCondition::circular) return z[3];
+    return z[3] * exp(-circularisation_delta_v(z) / circularisation_exhaust_speed);  // eq 79
+  }
+  template <class T>
+  void terminal(const T* z, T* psi) const {
+    psi[0] = z[0] + earth_radius - orbit_radius;
+    psi[1] = z[1] - circular_speed(z[0]);
+    psi[2] = z[2];
+    psi[3] = mass_in_orbit(z) - mass_floor;
+  }
+  // Once the orbit can be reached without the circularisation burn the final
+  // mass saturates and the optimum is a flat manifold; this tie-breaker
+  // (1e-4 kg per kg of propellant burned) picks the solution that burns least.
+  // The same holds for a coast along the circular orbit; a second tie-breaker
+  // (1e-3 kg per radian of range) prefers the earliest insertion.
+  double propellant_tiebreak = 0.0;  // kg per GJ of fuel energy
+  double range_tiebreak = 1e-3;      // kg per rad
+  template <class T>
+  T objective(const T* z) const {
+    return mass_in_orbit(z) - propellant_tiebreak * z[5] - range_tiebreak * z[4];
+  }
+};
+
+struct OptimizeResult {
+  optim::SolveResult solver;
+  int mesh_iterations = 0;
+  std::vector<int> iterations_per_mesh;  // Ipopt iterations of each solve
+  std::vector<int> intervals;            // final mesh, per phase
+  int points = 0;                        // collocation points or shooting nodes of the final mesh
+  double final_mass = 0.0;               // in orbit, from the NLP
+  double hand_tuned_final_mass = 0.0;
+  std::vector<optim::PhaseTrajectory> trajectory;
+  std::vector<std::string> phase_names;
+  core::SimulationResult resimulation;   // the optimal controls flown with the exact models
+  double resim_altitude_error = 0.0, resim_speed_error = 0.0, resim_mass_difference = 0.0;
+  core::LambdaBreakdown lambda;          // from the NLP's ledger states
+  double max_defect_error = 0.0;
+  double total_seconds = 0.0;
+};
+
+// Reads the mission's `optimize:` section (defaults when absent); errors are
+// ConfigError with the key path.
+// The `optimize:` section of a parsed mission file, or of a file by its path.
+OptimizeSettings load_optimize_settings(ConfigReader& file);
+OptimizeSettings load_optimize_settings(const std::string& path);
+
+// The `solver` block of an optimum's summary.json (problems::solver_json).
+nlohmann::json optimum_solver_json(const OptimizeResult& result, const OptimizeSettings& settings);
+
+// The first-mesh NLP of a mission seeded with its hand-tuned flight, for
+// derivative checks and inspection. The NLP refers to the model it owns.
+struct AscentNlp {
+  AscentModel model;
+  std::unique_ptr<optim::Collocation<AscentModel>> nlp;
+};
+std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const OptimizeSettings& settings);
+
+// An earlier solution to start from (`optimize --warm DIR`): the NLP's
+// phases as written to DIR/solution.json.
+struct WarmStart {
+  std::string source;                     // the file, for messages
+  std::vector<std::string> phase_names;
+  std::vector<optim::PhaseTrajectory> phases;
+};
+// The solution file of a result: phase names, durations, and the states and
+// controls at the collocation points (or shooting nodes).
+nlohmann::json solution_json(const OptimizeResult& result);
+// Reads DIR/solution.json; a missing, unreadable or malformed file is a
+// ConfigError naming the file and the JSON path.
+WarmStart load_warm_start(const std::string& dir);
+
+// Builds the model from the mission, seeds it with the hand-tuned
+// simulation (or the warm start, whose phases must be this mission's),
+// solves with mesh refinement and re-simulates the optimum.
+OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings,
+                               const WarmStart* warm = nullptr);
+
+}  // namespace ascentopt::problems

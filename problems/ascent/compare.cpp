@@ -1,0 +1,164 @@
+#include "problems/ascent/compare.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "problems/ascent/mission_config.hpp"
+#include "problems/common/outputs.hpp"
+#include "problems/common/report.hpp"
+
+namespace ascentopt::problems {
+
+namespace {
+
+double flight_time(const core::SimulationResult& r) { return r.trajectory.empty() ? 0.0 : r.trajectory.back().time; }
+
+ComparisonColumn simulated_column(const std::string& name, const core::Mission& m, const core::SimulationResult& r) {
+  ComparisonColumn c;
+  c.name = name;
+  c.mission = m;
+  c.flight = r;
+  c.reached_orbit = r.reached_orbit;
+  c.stranded = r.reached_orbit ? stranded_mass(m, r) : 0.0;
+  c.final_mass = r.reached_orbit ? r.final_mass - c.stranded : 0.0;
+  c.payload_margin = r.payload_margin;
+  c.lambda = r.energy.lambda;
+  c.time_to_orbit = flight_time(r);
+  return c;
+}
+
+std::string cell(double v, const char* spec) { return fmt::format(fmt::runtime(spec), v); }
+
+}  // namespace
+
+Comparison compare_mission(const TuneInput& input, const OptimizeSettings& optimize, const TuneProgress& progress) {
+  Comparison out;
+  out.optimize_settings = optimize;
+  out.tune = tune_mission(input, progress);
+  const core::Mission& hand_mission = input.mission;
+  out.hand_tuned = simulated_column("hand_tuned", hand_mission, out.tune.hand_tuned);
+  out.tuned = simulated_column("tuned", out.tune.tuned_mission, out.tune.tuned);
+  ComparisonColumn& o = out.optimal;
+  try {
+    out.optimum = optimize_ascent(out.tune.tuned_mission, optimize);
+  } catch (const std::exception& e) {
+    out.optimum_error = e.what();
+    o = simulated_column("optimal", out.tune.tuned_mission, core::SimulationResult{});
+    o.reached_orbit = false;
+    return out;
+  }
+  const OptimizeResult& r = out.optimum;
+  o = simulated_column("optimal", out.tune.tuned_mission, r.resimulation);
+  o.reached_orbit = r.solver.success;
+  o.final_mass = r.solver.success ? r.final_mass : 0.0;
+  o.stranded = 0.0;  // the NLP drops every stage its phase plan drops
+  o.lambda = r.lambda;
+  double t = 0.0;
+  for (const auto& p : r.trajectory) t += p.duration;
+  o.time_to_orbit = t;
+  return out;
+}
+
+std::string comparison_table(const Comparison& c) {
+  const ComparisonColumn* cols[3] = {&c.hand_tuned, &c.tuned, &c.optimal};
+  std::string out = fmt::format("{:<38}{:>16}{:>16}{:>16}\n", "", "hand-tuned", "NLopt-tuned", "Ipopt-optimal");
+  const auto row = [&](const std::string& label, auto value, const char* spec) {
+    out += fmt::format("{:<38}", label);
+    for (const ComparisonColumn* col : cols) out += fmt::format("{:>16}", col->reached_orbit ? cell(value(*col), spec) : "-");
+    out += "\n";
+  };
+  out += fmt::format("{:<38}", "reached orbit");
+  for (const ComparisonColumn* col : cols) out += fmt::format("{:>16}", col->reached_orbit ? "yes" : "no");
+  out += "\n";
+  row("final mass in orbit (kg)", [](const ComparisonColumn& x) { return x.final_mass; }, "{:.2f}");
+  row("  gain over hand-tuned (kg)", [&](const ComparisonColumn& x) { return x.final_mass - c.hand_tuned.final_mass; }, "{:+.2f}");
+  row("payload margin (kg)", [](const ComparisonColumn& x) { return x.payload_margin; }, "{:.2f}");
+  row("lambda_P", [](const ComparisonColumn& x) { return x.lambda.P; }, "{:.4f}");
+  row("  lambda_P,KE", [](const ComparisonColumn& x) { return x.lambda.P_KE; }, "{:.4f}");
+  row("  lambda_P,PE", [](const ComparisonColumn& x) { return x.lambda.P_PE; }, "{:.4f}");
+  row("  lambda_P,LOSS", [](const ComparisonColumn& x) { return x.lambda.P_LOSS; }, "{:.4f}");
+  row("lost work: exhaust (GJ)", [](const ComparisonColumn& x) { return x.flight.energy.exhaust * 1e-9; }, "{:.1f}");
+  row("lost work: drag (GJ)", [](const ComparisonColumn& x) { return x.flight.energy.drag * 1e-9; }, "{:.1f}");
+  row("lost work: steering (GJ)", [](const ComparisonColumn& x) { return x.flight.energy.steering * 1e-9; }, "{:.1f}");
+  row("lost work: air-breather cycle (GJ)", [](const ComparisonColumn& x) { return x.flight.energy.airbreather_cycle * 1e-9; }, "{:.1f}");
+  row("lost work: accelerator (GJ)", [](const ComparisonColumn& x) { return x.flight.energy.accelerator * 1e-9; }, "{:.1f}");
+  row("delta-v ideal (m/s)", [](const ComparisonColumn& x) { return x.flight.energy.dv_ideal; }, "{:.1f}");
+  row("delta-v loss: gravity (m/s)", [](const ComparisonColumn& x) { return x.flight.energy.dv_gravity; }, "{:.1f}");
+  row("delta-v loss: drag (m/s)", [](const ComparisonColumn& x) { return x.flight.energy.dv_drag; }, "{:.1f}");
+  row("delta-v loss: steering (m/s)", [](const ComparisonColumn& x) { return x.flight.energy.dv_steering; }, "{:.1f}");
+  row("time to orbit (s)", [](const ComparisonColumn& x) { return x.time_to_orbit; }, "{:.1f}");
+  row("max dynamic pressure (kPa)", [](const ComparisonColumn& x) { return x.flight.max_dynamic_pressure * 1e-3; }, "{:.2f}");
+  row("max axial acceleration (g)", [](const ComparisonColumn& x) { return x.flight.max_axial_accel_g; }, "{:.2f}");
+  return out;
+}
+
+nlohmann::json comparison_json(const Comparison& c) {
+  nlohmann::json j;
+  j["mission"] = c.hand_tuned.mission.name;
+  for (const ComparisonColumn* col : {&c.hand_tuned, &c.tuned, &c.optimal}) {
+    nlohmann::json s = summary_json(col->mission, col->flight);
+    s["reached_orbit"] = col->reached_orbit;
+    s["final_mass_kg"] = col->final_mass;
+    s["simulated_final_mass_kg"] = col->flight.final_mass;
+    s["stranded_mass_kg"] = col->stranded;
+    s["time_to_orbit_s"] = col->time_to_orbit;
+    s["lambda"] = {{"P", col->lambda.P}, {"P_KE", col->lambda.P_KE}, {"P_PE", col->lambda.P_PE},
+                   {"P_LOSS", col->lambda.P_LOSS}, {"UP", col->lambda.UP}, {"D", col->lambda.D}, {"PL", col->lambda.PL}};
+    j[col->name] = s;
+  }
+  if (!c.optimum_error.empty()) {
+    j["optimal"]["error"] = c.optimum_error;
+    j["optimal"]["final_mass_kg"] = nullptr;
+  } else {
+    j["optimal"]["solver"] = optimum_solver_json(c.optimum, c.optimize_settings);
+  }
+  nlohmann::json tuned = nlohmann::json::object();
+  for (std::size_t i = 0; i < c.tune.settings.parameters.size(); ++i)
+    tuned[c.tune.settings.parameters[i].key_path] = c.tune.best.x[i];
+  j["tuned"]["tuned"] = tuned;
+  j["tuned"]["evaluations"] = c.tune.history.size();
+  j["tuned"]["algorithm"] = to_string(c.tune.settings.algorithm);
+  return j;
+}
+
+std::vector<std::string> plot_comparison(const std::string& dir, const Comparison& c) {
+  struct Curve {
+    const ComparisonColumn* col;
+    const char* title;
+    int color;
+  };
+  std::vector<Curve> curves;
+  for (const Curve& k : {Curve{&c.hand_tuned, "hand-tuned", 1}, Curve{&c.tuned, "NLopt-tuned", 2},
+                         Curve{&c.optimal, "Ipopt-optimal", 3}}) {
+    write_file_atomically(dir + "/" + k.col->name + ".csv", trajectory_csv(k.col->flight));
+    if (!k.col->flight.trajectory.empty()) curves.push_back(k);  // no optimum: two curves
+  }
+  // Column numbers follow problems/common/outputs.cpp trajectory_csv(): 1 time,
+  // 3 altitude, 4 speed, 17 fuel energy, 20 lost work.
+  const auto plot = [&](const std::vector<std::pair<std::string, std::string>>& series) {
+    std::string cmd = "plot ";
+    bool first = true;
+    for (const auto& [using_spec, style] : series)
+      for (const Curve& k : curves) {
+        cmd += fmt::format("{}'{}.csv' every ::1 using {} with lines {} lc {} title '{}{}'", first ? "" : ", \\\n     ",
+                           k.col->name, using_spec, style, k.color, series.size() > 1 ? style == "lw 2" ? "fuel, " : "lost work, " : "",
+                           k.title);
+        first = false;
+      }
+    return cmd + "\n";
+  };
+  const std::string script = fmt::format(
+      "set datafile separator ','\nset terminal pngcairo size 1000,650 font ',10'\nset grid\nset key top left\n"
+      "set xlabel 'time (s)'\n"
+      "set output 'compare_altitude.png'\nset title \"{0}: altitude\"\nset ylabel 'altitude (km)'\n{1}"
+      "set output 'compare_speed.png'\nset title \"{0}: speed\"\nset ylabel 'speed (m/s)'\n{2}"
+      "set output 'compare_energy.png'\nset title \"{0}: on-board energy used (solid: fuel energy; dashed: lost work)\"\n"
+      "set ylabel 'energy (GJ)'\n{3}",
+      c.hand_tuned.mission.name, plot({{"1:($3/1000)", "lw 2"}}), plot({{"1:4", "lw 2"}}),
+      plot({{"1:($17/1e9)", "lw 2"}, {"1:($20/1e9)", "dt 2"}}));
+  return run_gnuplot(dir, "compare.gp", script, {"compare_altitude.png", "compare_speed.png", "compare_energy.png"});
+}
+
+}  // namespace ascentopt::problems

@@ -1,0 +1,143 @@
+// The ascentopt binary end to end: exit codes 0 (success), 1 (mission
+// failure), 2 (bad input or usage), and the files it writes.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <algorithm>
+#include <sys/wait.h>
+
+#include "tests/support/test_paths.hpp"
+
+namespace {
+using ascentopt::testing::binary_path;
+using ascentopt::testing::source_path;
+
+using ascentopt::testing::CommandResult;
+using ascentopt::testing::run;
+
+std::string temp_dir(const std::string& tag) {
+  const auto dir = ascentopt::testing::scratch_path(tag);
+  return dir.string();
+}
+
+TEST(Cli, HelpListsSubcommands) {
+  const CommandResult r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("simulate"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorExitsTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("simulate").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+TEST(Cli, SimulateWritesSummaryAndTrajectory) {
+  const std::string dir = temp_dir("ok");
+  const CommandResult r = run("simulate " + source_path("configs/delta2.yaml") + " --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("reached the 189000 m circular orbit"), std::string::npos) << r.output;
+  std::ifstream in(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["orbit"]["reached"].get<bool>());
+  EXPECT_GT(j["final_mass_kg"].get<double>(), 2032.1);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/trajectory.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, BadConfigExitsTwoWithKeyPath) {
+  const std::string dir = temp_dir("bad");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/bad.yaml") << "name: x\ntarget: {orbital_altitude_m: -5}\n";
+  const CommandResult r = run("simulate " + dir + "/bad.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("target.orbital_altitude_m"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(":2:"), std::string::npos) << r.output;  // the line
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/summary.json"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, LimitsPrintsTheSstoMinimumAndWritesTheBreakdown) {
+  // Thesis 3.4: H2-O2 rocket (H = 1.34e7 J/kg) to 300 km at 7900 m/s needs at
+  // least lambda_P = 0.7411 (thesis_data.yaml ssto_limit).
+  const std::string dir = temp_dir("limits");
+  const CommandResult r = run("limits --h-prop 1.34e7 --altitude 300000 --speed 7900 --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("0.7411"), std::string::npos) << r.output;
+  std::ifstream in(dir + "/lambda_breakdown.csv");
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header, "lambda_P,lambda_P_KE,lambda_P_PE,lambda_P_LOSS");
+  EXPECT_EQ(first.substr(0, 6), "0.7411");  // the first row is the minimum, where LOSS = 0
+  EXPECT_NE(first.find(",0.000000"), std::string::npos) << first;
+  EXPECT_EQ(run("limits --h-prop -1 --altitude 300000 --speed 7900").code, 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, InterruptedOptimizeKeepsTheBestPointAndWholeFiles) {
+  // Ctrl-C during optimize stops the solve at its next iteration, writes the
+  // best point and exits 1; the files are whole (written to a temporary and
+  // renamed). The interrupt is the real SIGINT and handler, sent by the
+  // process itself at Ipopt iteration 5 (ASCENTOPT_INTERRUPT_AT_ITERATION),
+  // so the test does not depend on the machine's speed.
+  const std::string dir = temp_dir("sigint");
+  std::filesystem::create_directories(dir);
+  const std::string cmd = "ASCENTOPT_INTERRUPT_AT_ITERATION=5 " + binary_path() + " optimize " +
+                          source_path("configs/delta2.yaml") + " --out " + dir + "/out > " + dir + "/log.txt 2>&1";
+  const int status = std::system(cmd.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream log(dir + "/log.txt");
+  const std::string output((std::istreambuf_iterator<char>(log)), {});
+  ASSERT_EQ(code, 1) << output;
+  EXPECT_NE(output.find("user requested stop"), std::string::npos) << output;
+  std::ifstream s(dir + "/out/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(s);  // throws on a truncated file
+  EXPECT_EQ(j["solver"]["status"].get<std::string>(), "user requested stop");
+  EXPECT_EQ(j["solver"]["iterations"].get<int>(), 5);
+  std::ifstream solution_file(dir + "/out/solution.json");
+  const nlohmann::json solution = nlohmann::json::parse(solution_file);
+  EXPECT_FALSE(solution["phases"].empty());
+  // trajectory.csv whole: a header, rows of the header's width, a final newline.
+  std::ifstream csv_file(dir + "/out/trajectory.csv");
+  const std::string csv((std::istreambuf_iterator<char>(csv_file)), {});
+  ASSERT_FALSE(csv.empty());
+  EXPECT_EQ(csv.back(), '\n');
+  std::istringstream lines(csv);
+  std::string header, line;
+  std::getline(lines, header);
+  const auto columns = std::count(header.begin(), header.end(), ',');
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << "row " << rows;
+    ++rows;
+  }
+  EXPECT_GT(rows, 10);
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/out"))
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+}
+
+TEST(Cli, MissionFailureExitsOneWithAdvice) {
+  const std::string dir = temp_dir("fail");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("configs/delta2.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text.replace(text.find("launch_angle_deg: 89.983"), 24, "launch_angle_deg: 80.000");
+  std::ofstream(dir + "/fail.yaml") << text;
+  const CommandResult r = run("simulate " + dir + "/fail.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("advice"), std::string::npos) << r.output;
+  std::ifstream s(dir + "/out/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(s);
+  EXPECT_FALSE(j["orbit"]["reached"].get<bool>());
+  EXPECT_FALSE(j["failure"]["reason"].get<std::string>().empty());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,428 @@
+// Whole-mission checks of the forward simulator against the thesis
+// (section 5, Tables 5.1-5.7) and against identities that must hold exactly.
+#include "core/simulate.hpp"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "problems/ascent/mission_config.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace {
+using namespace ascentopt;
+using ascentopt::testing::test_data_path;
+using ascentopt::testing::source_path;
+
+core::Mission load(const std::string& name) { return problems::load_mission(source_path("configs/" + name)).mission; }
+
+const core::MissionEvent* find_event(const core::SimulationResult& r, const std::string& name) {
+  for (const auto& e : r.events)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+// Mass bookkeeping: what reaches orbit is the payload, the inert mass still
+// attached and the propellant left unused; nothing else (exact identity).
+void expect_mass_closure(const core::Mission& m, const core::SimulationResult& r) {
+  EXPECT_NEAR(r.final_mass, m.vehicle.payload_mass + r.attached_inert_mass + r.unused_propellant, 1e-6 * r.final_mass);
+}
+
+TEST(DeltaII, ReachesThe189kmOrbitWithThePayload) {
+  // Thesis 5.2.3: "Both vehicle configurations were able to deliver the 2032 kg
+  // payload successfully to a circular orbit of 189000 m".
+  const core::Mission m = load("delta2.yaml");
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  EXPECT_GE(r.final_mass - r.attached_inert_mass, 2032.0);
+  EXPECT_GE(r.payload_margin, 0.0);
+  expect_mass_closure(m, r);
+  std::printf("Delta II: final mass %.1f kg, margin %.1f kg, %ld RHS evaluations\n", r.final_mass, r.payload_margin,
+              r.stats.rhs_evaluations);
+}
+
+TEST(DeltaII, MassFractionsAsReported) {
+  // Thesis 5.2.3 / Fig 5.16: structural fraction 8.2 %, propellant "nearly 91 %"
+  // (thesis_data.yaml delta_ii_reported). Tolerance: the thesis rounds to
+  // three and two digits.
+  const YAML::Node ref = YAML::LoadFile(test_data_path("thesis_data.yaml"))["delta_ii_reported"];
+  const core::Vehicle& v = load("delta2.yaml").vehicle;
+  EXPECT_NEAR(v.structural_mass() / v.liftoff_mass(), ref["structural_fraction"].as<double>(), 5e-4);
+  EXPECT_NEAR(v.propellant_mass() / v.liftoff_mass(), ref["propellant_fraction"].as<double>(), 5e-3);
+}
+
+TEST(DeltaII, PhaseEndsAtTheClosedFormBurnTimes) {
+  // eq 53: constant mass flow, so a GEM burns m_p / (T / (Isp g0)) seconds;
+  // the event is located to the integrator's event tolerance (1e-6 s here).
+  const core::Mission m = load("delta2.yaml");
+  const core::SimulationResult r = core::simulate(m);
+  const core::Stage& gem = m.vehicle.stages[0];
+  const double burn = gem.propellant_mass / gem.engine->rocket.mass_flow;
+  const core::MissionEvent* first = find_event(r, "ground-lit GEMs + RS-27A end");
+  const core::MissionEvent* second = find_event(r, "air-lit GEMs + RS-27A end");
+  ASSERT_NE(first, nullptr);
+  ASSERT_NE(second, nullptr);
+  EXPECT_NEAR(first->time, burn, 1e-6);
+  EXPECT_NEAR(second->time, 2 * burn, 1e-6);
+  EXPECT_NEAR(burn, 63.32, 0.01);  // Table 5.6 data; thesis: "approximately 60 seconds"
+}
+
+TEST(Rabcc, ReachesOrbitWithTheThesisStructuralFraction) {
+  // Thesis 5.2.3 / Fig 5.17: 40 % of the RABCC's mass is structural, nearly
+  // 60 % propellant (two digits reported).
+  const YAML::Node ref = YAML::LoadFile(test_data_path("thesis_data.yaml"))["rabcc_reported"];
+  const core::Mission m = load("rabcc.yaml");
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  EXPECT_GE(r.final_mass - r.attached_inert_mass, 2032.0);
+  expect_mass_closure(m, r);
+  EXPECT_NEAR(m.vehicle.structural_mass() / m.vehicle.liftoff_mass(), ref["structural_fraction"].as<double>(), 5e-3);
+  EXPECT_NEAR(m.vehicle.propellant_mass() / m.vehicle.liftoff_mass(), ref["propellant_fraction"].as<double>(), 1e-2);
+  std::printf("RABCC: final mass %.1f kg, max q %.0f Pa\n", r.final_mass, r.max_dynamic_pressure);
+}
+
+TEST(Apollo11, FollowsTheFlightEventsOfTable52) {
+  // Table 5.2 (press kit) altitude and range at each event time, compared with
+  // the simulated trajectory at the same times. Bounds: altitude within
+  // 31 km, the thesis's own simulation error at the stage-1/2 transition
+  // (Table 5.5 hf = 98.2 km against Table 5.4 67.6 km); range within 10 % of
+  // the event's range plus 50 km, since the planar non-rotating model cannot
+  // carry the 409 m/s of Earth rotation the real ascent had.
+  const core::Mission m = load("apollo11.yaml");
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  const YAML::Node events = YAML::LoadFile(test_data_path("thesis_data.yaml"))["apollo11_events"];
+  ASSERT_EQ(events.size(), 14u);
+  double worst_h = 0.0, worst_range = 0.0;
+  for (const auto& e : events) {
+    const double t = e["t"].as<double>();
+    if (t <= 0.0) continue;
+    const core::TrajectoryRow row = core::trajectory_at(r.trajectory, t);
+    const double dh = row.altitude - e["h"].as<double>();
+    const double dr = row.downrange - e["range"].as<double>();
+    std::printf("  %-30s t %6.1f s  h %8.0f m (%+7.0f)  range %9.0f m (%+8.0f)\n", e["event"].as<std::string>().c_str(), t,
+                row.altitude, dh, row.downrange, dr);
+    EXPECT_LT(std::abs(dh), 31000.0) << e["event"].as<std::string>();
+    EXPECT_LT(std::abs(dr), 0.1 * e["range"].as<double>() + 50000.0) << e["event"].as<std::string>();
+    worst_h = std::max(worst_h, std::abs(dh));
+    worst_range = std::max(worst_range, std::abs(dr));
+  }
+  std::printf("Apollo 11: worst altitude error %.0f m, worst range error %.0f m\n", worst_h, worst_range);
+  // Parking orbit insertion at 710.1 s (Table 5.2); the simulated insertion
+  // must be within the same minute.
+  EXPECT_NEAR(find_event(r, "orbital altitude reached")->time, 710.1, 60.0);
+}
+
+struct ModeComparison {
+  double adaptive_mass, fixed_mass;
+  long adaptive_rhs, fixed_rhs;
+};
+
+ModeComparison compare_modes(const std::string& config) {
+  core::Mission m = load(config);
+  m.simulation.integrator.method = core::IntegrationMethod::adaptive;
+  const core::SimulationResult a = core::simulate(m);
+  m.simulation.integrator.method = core::IntegrationMethod::fixed_step;
+  m.simulation.integrator.fixed_step = 0.01;  // the thesis's dt
+  const core::SimulationResult f = core::simulate(m);
+  EXPECT_TRUE(a.reached_orbit) << a.failure_message;
+  EXPECT_TRUE(f.reached_orbit) << f.failure_message;
+  return {a.final_mass, f.final_mass, a.stats.rhs_evaluations, f.stats.rhs_evaluations};
+}
+
+TEST(Integration, AdaptiveAndFixedStepAgree) {
+  // Final masses within 0.1 %. Both integrate the same
+  // equations; the bound is far above either method's truncation error, so a
+  // failure means an event or mode switch is handled differently.
+  for (const std::string cfg : {"delta2.yaml", "rabcc.yaml", "apollo11.yaml"}) {
+    const ModeComparison c = compare_modes(cfg);
+    std::printf("%s: adaptive %.3f kg (%ld RHS), fixed dt=0.01 s %.3f kg (%ld RHS)\n", cfg.c_str(), c.adaptive_mass,
+                c.adaptive_rhs, c.fixed_mass, c.fixed_rhs);
+    EXPECT_NEAR(c.adaptive_mass, c.fixed_mass, 1e-3 * c.fixed_mass) << cfg;
+    EXPECT_LT(c.adaptive_rhs, c.fixed_rhs) << cfg;
+  }
+}
+
+TEST(Integration, FinalMassConvergesWithTheTolerance) {
+  // Tightening the adaptive tolerance must not move the final mass by more
+  // than the coarser run's error scale (1e-6 relative between 1e-8 and 1e-11).
+  core::Mission m = load("delta2.yaml");
+  m.simulation.integrator.relative_tolerance = 1e-8;
+  const double coarse = core::simulate(m).final_mass;
+  m.simulation.integrator.relative_tolerance = 1e-11;
+  const double fine = core::simulate(m).final_mass;
+  EXPECT_NEAR(coarse, fine, 1e-6 * fine);
+}
+
+TEST(Failures, SteepTipOverDropsBelowNinetyPercent) {
+  // Appendix A: "DROPPED BELOW 90% OF HIGHEST ATTAINED ALTITUDE" with its advice.
+  core::Mission m = load("delta2.yaml");
+  m.guidance.thrust_vector.reset();
+  m.guidance.launch_angle = 89.0 * core::kDegToRad;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  EXPECT_EQ(r.failure, core::FailureReason::below_90_percent_of_max_altitude);
+  EXPECT_NE(core::failure_advice(r.failure).find("launch angle may be too small"), std::string::npos);
+}
+
+TEST(Failures, StagesAloneCannotCircularise) {
+  // A pure gravity turn reaching 189 km at 5.3 km/s leaves a circularisation
+  // the Star-48B cannot pay for (eq 79).
+  core::Mission m = load("delta2.yaml");
+  m.guidance.thrust_vector.reset();
+  m.guidance.launch_angle = 89.988 * core::kDegToRad;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_EQ(r.failure, core::FailureReason::circularisation_propellant);
+  EXPECT_GT(r.circularisation_propellant, m.vehicle.stages[m.vehicle.circularisation_stage].total_propellant());
+}
+
+TEST(Failures, BoostersOnlyRunOutOfFuel) {
+  // Appendix A "OUT OF FUEL!": the GEM phases alone cannot reach orbit.
+  core::Mission m = load("delta2.yaml");
+  m.vehicle.phases.resize(2);
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  EXPECT_TRUE(r.failure == core::FailureReason::out_of_fuel ||
+              r.failure == core::FailureReason::below_90_percent_of_max_altitude)
+      << core::to_string(r.failure);
+  EXPECT_NE(find_event(r, "propellant exhausted"), nullptr);
+}
+
+TEST(Failures, NoWingAngleBalancesTheWeightAtLiftoff) {
+  // Appendix A: "WING ANGLE TOO LARGE! CONSIDER INCREASING AREA OF WING!" when
+  // the weight-balancing law demands more than the maximum wing angle: at
+  // liftoff speed the dynamic pressure is nearly zero, so no angle suffices.
+  core::Mission m = load("delta2.yaml");
+  m.vehicle.phases[0].wing.law = core::WingLaw::balance_weight;
+  m.vehicle.phases[0].wing.rate = 20.0 * core::kDegToRad;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_EQ(r.failure, core::FailureReason::wing_angle_too_large);
+  EXPECT_NE(core::failure_advice(r.failure).find("increasing the area of the wing"), std::string::npos);
+  // The run stops when the angle reaches the limit (30 deg at 20 deg/s).
+  EXPECT_LT(r.events.back().time, 3.0);
+}
+
+TEST(Failures, CoolBurnerOverheatsBeforeTransitionMach) {
+  // eq 54 burner balance: with Tt4 = 2500 K the inlet total temperature
+  // reaches Tt4 near Mach 7, before the Mach-10 transition.
+  core::Mission m = load("rabcc.yaml");
+  m.vehicle.stages[1].engine->air_breather.burner_exit_temperature = 2500.0;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_EQ(r.failure, core::FailureReason::burner_overheated);
+  const core::TrajectoryRow last = r.trajectory.back();
+  EXPECT_LT(last.mach, 10.0);
+}
+
+TEST(Failures, WeakRocketHitsTheGround) {
+  core::Mission m = load("delta2.yaml");
+  m.guidance.thrust_vector.reset();
+  m.guidance.launch_angle = 5.0 * core::kDegToRad;
+  m.guidance.min_horizon_angle = -10.0 * core::kDegToRad;
+  m.vehicle.geometry.wing_area = 0.0;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  EXPECT_TRUE(r.failure == core::FailureReason::ground_impact ||
+              r.failure == core::FailureReason::below_90_percent_of_max_altitude)
+      << core::to_string(r.failure);
+}
+
+class EnergyLedger : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EnergyLedger, Eq14ClosesAndTheBreakdownsAreConsistent) {
+  // Eq 14 is a check, not a definition: fuel energy = kinetic + potential +
+  // lost work + energy carried off by dropped masses, each integrated on its
+  // own. With the default tolerance (rtol 1e-10) closure must be below 1e-8.
+  const core::Mission m = load(GetParam());
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  const core::EnergyReport& e = r.energy;
+  EXPECT_LT(e.closure_rel, 1e-8);
+  // The mechanisms are named physical terms that add up to the lost work.
+  EXPECT_NEAR(e.exhaust + e.drag + e.steering + e.airbreather_cycle + e.accelerator, e.lost_work, 1e-9 * e.fuel);
+  // The fractions of Fig 5.7 sum to one: every kilogram of propellant
+  // loaded was burned, is left in an attached stage or was dropped unburned
+  // (the stage states, read with the convention that a dropped stage's state
+  // says "all used"). The mass state, integrated on its own, is checked below.
+  const core::LambdaBreakdown& l = e.lambda;
+  EXPECT_NEAR(l.P + l.UP + l.D + l.PL, 1.0, 1e-12);
+  EXPECT_NEAR(l.P_KE + l.P_PE + l.P_LOSS, l.P, 1e-12);
+  EXPECT_GT(l.P_KE, 0.0);
+  EXPECT_GT(l.P_PE, 0.0);
+  EXPECT_GT(l.P_LOSS, 0.0);
+  // lambda_P from the ledger equals the propellant actually burned (mass balance).
+  const double dropped_inert = m.vehicle.structural_mass() - r.attached_inert_mass;
+  const double burned = m.vehicle.liftoff_mass() - r.final_mass - dropped_inert - r.dropped_propellant;
+  EXPECT_NEAR(l.P * m.vehicle.liftoff_mass(), burned, 1e-6 * burned);
+  // Delta-v budget identity: ideal = achieved + gravity + drag + steering.
+  EXPECT_NEAR(e.dv_ideal, e.dv_achieved + e.dv_gravity + e.dv_drag + e.dv_steering, 1e-6);
+  EXPECT_GT(e.dv_gravity, 0.0);
+  EXPECT_GT(e.dv_drag, 0.0);
+  // Eq 20 and eq 18.
+  EXPECT_NEAR(e.vehicle_exergy, e.fuel - e.lost_work, 1e-6 * e.fuel);
+  EXPECT_NEAR(e.eta_mission, 1.0 - e.lost_work / e.fuel, 1e-15);
+  // Eq 81 from each stage's end states against the integrated lost work: the
+  // thesis found them close (Table 5.5 vs 5.3); eq 81's potential term
+  // assumes constant mass flow and g, so 10 % on stages that lose > 1 % of the total.
+  for (const auto& st : e.stages) {
+    std::printf("  %-42s H %.4e dm %10.1f kg  LW integrated %.4e J  eq 81 %.4e J\n", st.name.c_str(), st.heating_value,
+                st.propellant_used, st.lost_work_integrated, st.lost_work_eq81);
+    if (st.lost_work_integrated > 0.01 * e.lost_work) {
+      EXPECT_NEAR(st.lost_work_eq81, st.lost_work_integrated, 0.1 * st.lost_work_integrated) << st.name;
+    }
+  }
+  std::printf("%s: closure %.2e, lambda P %.4f = KE %.4f + PE %.4f + LOSS %.4f; eta %.3f\n", GetParam().c_str(),
+              e.closure_rel, l.P, l.P_KE, l.P_PE, l.P_LOSS, e.eta_mission);
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedMissions, EnergyLedger,
+                         ::testing::Values("delta2.yaml", "apollo11.yaml", "rabcc.yaml", "rabcc_constant_altitude.yaml"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string n = info.param.substr(0, info.param.find('.'));
+                           return n;
+                         });
+
+TEST(EnergyLedger, ClosureFallsWithTheTolerance) {
+  // The closure error is integration error of m V^2/2 (a quadratic function
+  // of the states), so it must shrink as the tolerance tightens.
+  core::Mission m = load("delta2.yaml");
+  double previous = 1.0;
+  for (double rtol : {1e-6, 1e-8, 1e-10}) {
+    m.simulation.integrator.relative_tolerance = rtol;
+    const core::SimulationResult r = core::simulate(m);
+    ASSERT_TRUE(r.reached_orbit);
+    std::printf("rtol %.0e: closure %.2e, %ld RHS\n", rtol, r.energy.closure_rel, r.stats.rhs_evaluations);
+    EXPECT_LT(r.energy.closure_rel, previous);
+    previous = r.energy.closure_rel;
+  }
+  EXPECT_LT(previous, 1e-8);
+}
+
+// A throttled schedule (the optimiser's replay): a throttleable rocket burns
+// throttle * its rated flow (thrust with it, eq 53 at a fixed C), held within
+// its range; fixed-thrust engines ignore the throttle. Against the same
+// schedule at full thrust the RS-27A (made throttleable, 50 %) must be
+// lighter by exactly (1 - throttle) * mdot * its burn time when it is
+// dropped; the GEMs' part is the same in both runs.
+TEST(Schedule, ThrottleScalesOnlyTheThrottleableRocketsFlow) {
+  core::Mission base = load("delta2.yaml");
+  const core::SimulationResult hand = core::simulate(base);
+  ASSERT_TRUE(hand.reached_orbit);
+  base.vehicle.stages[2].engine->rocket.min_throttle = 0.5;
+  core::ControlSchedule sc;
+  for (const char* name : {"ground-lit GEMs + RS-27A", "air-lit GEMs + RS-27A", "RS-27A", "AJ10-118K"}) {
+    const core::MissionEvent* start = find_event(hand, std::string(name) + " start");
+    const core::MissionEvent* end = find_event(hand, std::string(name) + " end");
+    ASSERT_NE(end, nullptr) << name;
+    sc.phase_durations.push_back(end->time - (start ? start->time : 0.0));
+  }
+  const double burn = sc.phase_durations[0] + sc.phase_durations[1] + sc.phase_durations[2];  // the RS-27A's
+  sc.end_time = burn + sc.phase_durations[3] + 1.0;
+  sc.launch_angle = core::kPi / 2;  // straight up: a lower thrust must not fall over
+  sc.time = {0.0, sc.end_time};
+  sc.thrust_angle = {0.0, 0.0};
+  sc.wing_angle = {0.0, 0.0};
+  auto fly = [&](double throttle) {
+    core::Mission m = base;
+    core::ControlSchedule s = sc;
+    if (throttle < 1.0) s.throttle = {throttle, throttle};
+    m.schedule = s;
+    m.simulation.max_time = sc.end_time + 10.0;
+    return core::simulate(m);
+  };
+  const double mdot = base.vehicle.stages[2].engine->rocket.mass_flow;
+  const core::SimulationResult full = fly(1.0);
+  const core::MissionEvent* full_end = find_event(full, "RS-27A end");
+  ASSERT_NE(full_end, nullptr);
+  for (auto [commanded, flown] : {std::pair{0.7, 0.7}, std::pair{0.3, 0.5}}) {  // 0.3 is below the range
+    const core::SimulationResult r = fly(commanded);
+    const core::MissionEvent* end = find_event(r, "RS-27A end");
+    ASSERT_NE(end, nullptr) << commanded << ": " << r.failure_message;
+    // 1e-9 relative: the event times are located to ~1e-10 s.
+    EXPECT_NEAR(end->mass - full_end->mass, (1.0 - flown) * mdot * burn, 1e-9 * full_end->mass) << commanded;
+    EXPECT_NEAR(r.dropped_propellant - full.dropped_propellant, (1.0 - flown) * mdot * burn, 1e-6) << commanded;
+    // Eq 14 closes with the throttled flows as it does at full thrust.
+    EXPECT_LT(r.energy.closure_rel, 1e-8) << commanded;
+  }
+  // The AJ10-118K is fixed-thrust: its phase burns the same mass in both.
+  const core::SimulationResult throttled = fly(0.7);
+  const core::MissionEvent* a = find_event(throttled, "AJ10-118K start");
+  const core::MissionEvent* b = find_event(throttled, "AJ10-118K end");
+  const core::MissionEvent* fa = find_event(full, "AJ10-118K start");
+  const core::MissionEvent* fb = find_event(full, "AJ10-118K end");
+  ASSERT_TRUE(a && b && fa && fb);
+  EXPECT_NEAR(a->mass - b->mass, fa->mass - fb->mass, 1e-6);
+}
+
+// The mass fractions of a flight computed by hand: Delta II flown straight
+// up on a schedule whose phases all end before their stages run dry (40, 40,
+// 100 and 50 s), each stage dropped with what it did not burn; the Star-48B
+// cannot circularise from there, so it keeps all its propellant. At constant
+// flows (eq 53) the burned propellant is sum mdot t, the unused propellant
+// the rest, whatever the trajectory.
+TEST(Schedule, MassFractionsOfStagesDroppedUnburnedAreTheHandComputedOnes) {
+  core::Mission m = load("delta2.yaml");
+  core::ControlSchedule sc;
+  sc.phase_durations = {40.0, 40.0, 100.0, 50.0};
+  sc.end_time = 231.0;
+  sc.launch_angle = core::kPi / 2;
+  sc.time = {0.0, sc.end_time};
+  sc.thrust_angle = {0.0, 0.0};
+  sc.wing_angle = {0.0, 0.0};
+  m.schedule = sc;
+  m.simulation.max_time = 300.0;
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_EQ(r.failure, core::FailureReason::circularisation_propellant) << r.failure_message;
+  const auto& st = m.vehicle.stages;  // gem_ground, gem_air, stage1, stage2, star48b
+  auto flow = [&](std::size_t s) { return st[s].count * st[s].engine->rocket.mass_flow; };
+  const double burned = flow(0) * 40.0 + flow(1) * 40.0 + flow(2) * 180.0 + flow(3) * 50.0;
+  double loaded = 0.0;
+  for (const auto& stage : st) loaded += stage.total_propellant();
+  const double unused = loaded - burned;
+  ASSERT_GT(st[0].total_propellant() - flow(0) * 40.0, 0.0);  // each stage is dropped with propellant left
+  ASSERT_GT(st[2].total_propellant() - flow(2) * 180.0, 0.0);
+  ASSERT_GT(st[3].total_propellant() - flow(3) * 50.0, 0.0);
+  const double m0 = m.vehicle.liftoff_mass();
+  const core::LambdaBreakdown& l = r.energy.lambda;
+  // 1e-7 kg: the phase ends are located to ~1e-10 s at ~1000 kg/s.
+  EXPECT_NEAR(l.P * m0, burned, 1e-7);
+  EXPECT_NEAR(l.UP * m0, unused, 1e-7);
+  EXPECT_NEAR(r.dropped_propellant, unused - st[4].total_propellant(), 1e-7);
+  EXPECT_EQ(l.D, m.vehicle.structural_mass() / m0);
+  EXPECT_EQ(l.PL, m.vehicle.payload_mass / m0);
+  EXPECT_NEAR(l.P + l.UP + l.D + l.PL, 1.0, 1e-12);
+  // The mass state, integrated apart from the stage states, agrees: what is
+  // left is the Star-48B, loaded, and the payload.
+  EXPECT_NEAR(r.trajectory.back().mass, m.vehicle.payload_mass + st[4].total_inert() + st[4].total_propellant(), 1e-6);
+}
+
+TEST(Failures, ModelDomainErrorEndsTheRunKeepingThePartialTrajectory) {
+  // A model evaluated outside its domain raises a typed error with
+  // the time; the run ends as a failure (exit 1 in the CLI) and keeps what
+  // it flew. Here an air-breather body factor outside eq 65's [0, 1], set
+  // past the loader, trips the aerodynamics when the air-breather lights.
+  core::Mission m = load("rabcc.yaml");
+  m.vehicle.airbreather_body_factor = 2.0;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  EXPECT_EQ(r.failure, core::FailureReason::model_domain);
+  EXPECT_NE(r.failure_message.find("F_ab"), std::string::npos) << r.failure_message;
+  EXPECT_NE(r.failure_message.find("at t = "), std::string::npos) << r.failure_message;
+  ASSERT_GT(r.trajectory.size(), 50u);  // the rocket leg up to the air-breather is kept
+  EXPECT_GT(r.trajectory.back().altitude, 5000.0);
+}
+
+TEST(Trajectory, RowsAreTimeOrderedAndPhysical) {
+  const core::SimulationResult r = core::simulate(load("delta2.yaml"));
+  ASSERT_GT(r.trajectory.size(), 100u);
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+    EXPECT_GE(r.trajectory[i].time, r.trajectory[i - 1].time);
+    EXPECT_LE(r.trajectory[i].mass, r.trajectory[i - 1].mass + 1e-9);
+    EXPECT_GE(r.trajectory[i].altitude, -1.0);
+  }
+  EXPECT_GT(r.max_dynamic_pressure, 1e4);
+  EXPECT_GT(r.max_axial_accel_g, 1.0);
+}
+
+}  // namespace

@@ -1,0 +1,140 @@
+// The collocation NLP: exact derivatives against finite differences, and the
+// published optima of the Goddard rocket (COPS 10) and the orbit-raising
+// problem (Bryson and Ho).
+#include "optim/collocation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "tests/support/nlp_derivative_check.hpp"
+#include "optim/ipopt_solver.hpp"
+#include "problems/benchmarks/goddard.hpp"
+#include "problems/benchmarks/orbit_raising.hpp"
+
+namespace {
+using namespace ascentopt;
+namespace check = ascentopt::testing;
+
+// The shared check (tests/nlp_derivative_check.hpp) at a perturbed guess,
+// relative steps 1e-6 (1 + |x|), in the model's units: the gradient from
+// differences of the objective within 1e-6 of its largest entry (or of
+// one); the Jacobian of the constraints and the Hessian of 0.7 f + lambda' g
+// (lambda normal; differences of the exact gradient and Jacobian, every
+// column) with each entry within 1e-6 of the largest of one and the entries
+// of its row and column (Goddard's drag exp(500 (1 - h)) puts 8e11 in the
+// altitude entries and O(1) elsewhere; one bound for all would hide any
+// error elsewhere), the Hessian's plus 4 times the estimated round-off of
+// its difference (nlp_derivative_check.hpp). A wrong term shows far above
+// it; the truncation of a
+// 2e-6 step on exp(500 h) is (500 h)^2 / 6 = 2e-7 of the entry, 5 times
+// below, 1e-10 on the smoother models. A difference above 1e-8 of the same
+// reference must be declared.
+template <class Model>
+void check_derivatives(optim::Collocation<Model>& nlp, unsigned seed) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  Eigen::VectorXd x = nlp.initial_guess();
+  for (int i = 0; i < n; ++i) x[i] += 1e-2 * noise(rng) * (1.0 + std::abs(x[i]));
+  check::DerivativeCheckOptions o;  // relative steps 1e-6, model units
+  o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
+  o.hessian_roundoff = 4.0;
+  o.multipliers.resize(m);
+  for (int r = 0; r < m; ++r) o.multipliers[r] = noise(rng);
+  o.sigma = 0.7;
+  check::name_ocp_layout(nlp, o);
+  check::expect_nlp_derivatives(nlp, x, o);
+}
+
+TEST(CollocationDerivatives, GoddardHermiteSimpsonAndTrapezoid) {
+  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+    problems::GoddardModel model;
+    optim::Collocation<problems::GoddardModel> nlp(model, problems::goddard_spec(6, tr));
+    nlp.set_guess({0.2}, problems::goddard_guess);
+    check_derivatives(nlp, 3);
+  }
+}
+
+TEST(CollocationDerivatives, OrbitRaising) {
+  problems::OrbitRaisingModel model;
+  optim::Collocation<problems::OrbitRaisingModel> nlp(model, problems::orbit_raising_spec(5, optim::Transcription::hermite_simpson));
+  nlp.set_guess({3.32}, problems::orbit_raising_guess);
+  check_derivatives(nlp, 5);
+}
+
+TEST(CollocationDerivatives, UnequalMeshControlSmoothingAndRateBounds) {
+  // Interval widths enter every defect row and the duration derivatives;
+  // the smoothing penalty adds couplings between neighbouring controls.
+  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+    problems::GoddardModel model;
+    optim::OcpSpec spec = problems::goddard_spec(5, tr);
+    spec.phases[0].mesh = {0.0, 0.1, 0.15, 0.5, 0.8, 1.0};
+    spec.phases[0].control_smoothing = Eigen::VectorXd::Constant(1, 0.3);
+    spec.phases[0].u_rate_max = Eigen::VectorXd::Constant(1, 5.0);  // rows linear in u and T
+    optim::Collocation<problems::GoddardModel> nlp(model, spec);
+    const bool hs = tr == optim::Transcription::hermite_simpson;
+    EXPECT_DOUBLE_EQ(nlp.tau(0, 2), hs ? 0.1 : 0.15);  // HS: node, midpoint, node, ...
+    if (hs) {
+      EXPECT_DOUBLE_EQ(nlp.tau(0, 3), 0.125);
+    }
+    nlp.set_guess({0.2}, problems::goddard_guess);
+    check_derivatives(nlp, 7);
+  }
+}
+
+TEST(CollocationMesh, RejectsAMeshThatDoesNotSpanThePhase) {
+  problems::GoddardModel model;
+  for (const std::vector<double>& mesh : {std::vector<double>{0.0, 0.5, 1.0}, std::vector<double>{0.0, 0.5, 0.4, 0.9, 1.0},
+                                          std::vector<double>{0.1, 0.3, 0.5, 0.7, 1.0}}) {
+    optim::OcpSpec spec = problems::goddard_spec(4, optim::Transcription::hermite_simpson);
+    spec.phases[0].mesh = mesh;
+    EXPECT_THROW((optim::Collocation<problems::GoddardModel>(model, spec)), std::invalid_argument);
+  }
+}
+
+TEST(Benchmarks, OrbitRaisingOnAGradedMesh) {
+  // The same optimum (1.5252777, 1e-5) from 60 intervals graded towards the
+  // end, where the thrust swings round: unequal intervals are exact, not an
+  // approximation of the uniform mesh.
+  problems::OrbitRaisingModel model;
+  optim::OcpSpec spec = problems::orbit_raising_spec(60, optim::Transcription::hermite_simpson);
+  for (int k = 0; k <= 60; ++k) spec.phases[0].mesh.push_back(std::sin(0.5 * 3.14159265358979 * k / 60.0));
+  spec.phases[0].mesh.back() = 1.0;
+  optim::Collocation<problems::OrbitRaisingModel> nlp(model, spec);
+  nlp.set_guess({3.32}, problems::orbit_raising_guess);
+  const optim::SolveResult r = optim::solve_with_ipopt(nlp, optim::IpoptOptions{});
+  ASSERT_TRUE(r.success) << r.status;
+  EXPECT_NEAR(-r.objective, 1.5252777, 1e-5);
+}
+
+TEST(Benchmarks, GoddardMaximumAltitude) {
+  // COPS 10: optimum about 1.01283 (finer meshes 1.012836); 1e-4, the
+  // published digits, with Hermite-Simpson on 200 intervals.
+  problems::GoddardModel model;
+  optim::Collocation<problems::GoddardModel> nlp(model, problems::goddard_spec(200, optim::Transcription::hermite_simpson));
+  nlp.set_guess({0.2}, problems::goddard_guess);
+  optim::IpoptOptions opt;
+  const optim::SolveResult r = optim::solve_with_ipopt(nlp, opt);
+  ASSERT_TRUE(r.success) << r.status;
+  const double hf = -r.objective;
+  std::printf("Goddard: h_f = %.7f, %d iterations, %.3f s (eval %.3f s)\n", hf, r.iterations, r.wall_seconds, r.eval_seconds);
+  EXPECT_NEAR(hf, 1.01283, 1e-4);
+  EXPECT_LT(r.max_violation, 1e-6);
+}
+
+TEST(Benchmarks, OrbitRaisingMaximumRadius) {
+  // Bryson and Ho: r(t_f) = 1.5252777; within 1e-5.
+  problems::OrbitRaisingModel model;
+  optim::Collocation<problems::OrbitRaisingModel> nlp(model, problems::orbit_raising_spec(100, optim::Transcription::hermite_simpson));
+  nlp.set_guess({3.32}, problems::orbit_raising_guess);
+  const optim::SolveResult r = optim::solve_with_ipopt(nlp, optim::IpoptOptions{});
+  ASSERT_TRUE(r.success) << r.status;
+  const double rf = -r.objective;
+  std::printf("orbit raising: r_f = %.8f, %d iterations, %.3f s\n", rf, r.iterations, r.wall_seconds);
+  EXPECT_NEAR(rf, 1.5252777, 1e-5);
+}
+
+}  // namespace

@@ -1,0 +1,466 @@
+// The optimal ascent: exact derivatives of the ascent NLP, the
+// optimum against the hand-tuned flight, and the optimal controls flown
+// through the exact thesis models.
+#include "problems/ascent/ascent_ocp.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "tests/support/nlp_derivative_check.hpp"
+#include "problems/ascent/mission_config.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace {
+using namespace ascentopt;
+using ascentopt::testing::source_path;
+namespace check = ascentopt::testing;
+
+// Every defect, path, linkage and terminal row of a mission's NLP at the
+// hand-tuned guess against central differences, every column of the
+// Hessian of the Lagrangian included (all phases, every point type, the
+// terminal rows; 3 intervals per phase keep n near 500, quick under the
+// sanitizers). In the scaled problem, as Ipopt sees it, with steps of 1e-7
+// in scaled units (the launch at 1 m/s makes the flight-path rates vary on
+// that scale: a 1e-6 step's truncation error there is 1e-6 of the entry):
+// - gradient and Jacobian from differences of the values: scaled error 1e-6
+//   absolute (a wrong term shows at 1e-3 or more; the differences' own
+//   error measured 2e-8 to 8e-8); a scaled entry above 1e-6 must be
+//   declared;
+// - the Hessian of f + lambda' g from differences of the exact gradient and
+//   Jacobian, with multipliers of one size in the scaled problem (lambda_r
+//   = s_r t_r, t from -1 to 1 over the rows, as Ipopt's are; unscaled ones
+//   would weight the altitude defects 1e5 times the mass rows and bury the
+//   latter): each entry within 1e-6 of the largest of one and the entries
+//   of its row and column (entries span 1 to 3e5 here, the launch point's
+//   largest, so one bound for all would pass any error below 0.3
+//   elsewhere), plus 4 times the estimated round-off of its difference.
+//   Measured: 1e-8 of the entry at the launch (truncation, (step / V)^2),
+//   2e-7 at the impulsive terminal point (round-off of its large terminal
+//   terms; it grows as the step shrinks), 8 times below the bound. An entry
+//   above 1e-8 of the same reference must be declared.
+void check_ascent_derivatives(const core::Mission& m, const problems::OptimizeSettings& st) {
+  const std::unique_ptr<problems::AscentNlp> problem = problems::build_ascent_nlp(m, st);
+  optim::Collocation<problems::AscentModel>& nlp = *problem->nlp;
+  check::DerivativeCheckOptions o;
+  o.step_units = check::StepUnits::scaled;
+  o.value_step = 1e-7;
+  o.derivative_step = 1e-7;
+  o.compare = check::CompareIn::scaled_problem;
+  o.gradient = o.jacobian = {1e-6, check::Tolerance::Of::one};
+  o.jacobian_sparsity = 1e-6;
+  o.hessian = {1e-6, check::Tolerance::Of::largest_in_its_row_or_column_or_one};
+  o.hessian_roundoff = 4.0;
+  o.hessian_sparsity = 1e-8;
+  o.sigma = 1.0;
+  o.multipliers = Eigen::VectorXd::LinSpaced(nlp.num_constraints(), -1.0, 1.0).cwiseProduct(nlp.constraint_scaling());
+  check::name_ocp_layout(nlp, o);
+  const check::DerivativeCheckReport r = check::expect_nlp_derivatives(nlp, nlp.initial_guess(), o);
+  std::printf("%s", check::describe(r, o).c_str());
+}
+
+void check_ascent_derivatives(const std::string& config, const problems::OptimizeSettings& st) {
+  check_ascent_derivatives(problems::load_mission(source_path("configs/" + config)).mission, st);
+}
+
+// Delta II with the AJ10-118K as the last stage, circularising itself
+// (the Star-48B's mass counted with the payload, so the mass in orbit is
+// the AJ10's propellant left: the objective does not saturate), and the
+// RS-27A throttleable down to min_throttle.
+core::Mission throttled_delta2(double min_throttle) {
+  core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  core::Vehicle& v = m.vehicle;
+  EXPECT_EQ(v.stages.back().name, "star48b");
+  v.payload_mass += v.stages.back().total_propellant() + v.stages.back().total_inert();
+  v.stages.pop_back();
+  v.circularisation_stage = 3;
+  v.phases.back().drop_at_end.clear();
+  v.stages[2].engine->rocket.min_throttle = min_throttle;
+  return m;
+}
+
+TEST(AscentNlp, JacobianAndHessianMatchCentralDifferences) {
+  problems::OptimizeSettings st;  // Delta II, 3 intervals per phase
+  st.intervals_per_phase = 3;
+  check_ascent_derivatives("delta2.yaml", st);
+}
+
+TEST(AscentNlp, ThrottledPhasesHaveExactDerivativesToo) {
+  // The throttle control in the rates and the axial-acceleration row, the
+  // RS-27A's propellant state across three phases and its add-back at the
+  // drop, the free RS-27A phase.
+  problems::OptimizeSettings st;
+  st.intervals_per_phase = 3;
+  st.terminal = problems::TerminalCondition::circular;
+  check_ascent_derivatives(throttled_delta2(0.4), st);
+}
+
+TEST(AscentNlp, AirBreathingPhasesHaveExactDerivativesToo) {
+  // The RABCC: eq 54's thrust and fuel flow in the rates, the fuel-burned
+  // state and its reset at the drop, the Tt0/Tt4 path row, the wing free.
+  problems::OptimizeSettings st;
+  st.intervals_per_phase = 3;
+  st.vertical_rise = 0.0;
+  st.min_wing_angle = -5.0 * core::kDegToRad;
+  st.max_wing_angle = 20.0 * core::kDegToRad;
+  st.terminal = problems::TerminalCondition::circular;
+  check_ascent_derivatives("rabcc.yaml", st);
+}
+
+struct Optimised {
+  core::Mission mission;
+  problems::OptimizeResult result;
+};
+
+Optimised optimise(const std::string& config, optim::Transcription tr = optim::Transcription::hermite_simpson) {
+  Optimised o;
+  o.mission = problems::load_mission(source_path("configs/" + config)).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/" + config));
+  st.transcription = tr;
+  o.result = problems::optimize_ascent(o.mission, st);
+  const auto& r = o.result;
+  std::printf("%s: %s, %d iterations, mesh %d, optimal %.2f kg vs hand-tuned %.2f kg; re-simulation dh %.1f m dV %.3f m/s "
+              "dm %.2f kg; lambda KE %.4f PE %.4f LOSS %.4f; %.2f s\n",
+              config.c_str(), r.solver.status.c_str(), r.solver.iterations, r.mesh_iterations, r.final_mass,
+              r.hand_tuned_final_mass, r.resim_altitude_error, r.resim_speed_error, r.resim_mass_difference, r.lambda.P_KE,
+              r.lambda.P_PE, r.lambda.P_LOSS, r.total_seconds);
+  return o;
+}
+
+TEST(OptimalAscent, DeltaIIBeatsHandTunedAndFliesTheExactModels) {
+  const Optimised o = optimise("delta2.yaml");
+  const auto& r = o.result;
+  ASSERT_TRUE(r.solver.success) << r.solver.status;
+  EXPECT_LT(r.solver.max_violation, 1e-6);
+  EXPECT_GE(r.final_mass, r.hand_tuned_final_mass);
+  // Bounds on re-simulating the optimal controls with the exact thesis
+  // models (1 km and 5 m/s: what a guidance designer could fly) (7-region atmosphere with its jumps, the Mach-4 body-drag switch).
+  EXPECT_LT(std::abs(r.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(r.resim_speed_error), 5.0);
+  ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
+  // The lambda breakdown at the optimum is a partition of the liftoff mass:
+  // P from the trajectory's mass jumps, UP from the stages' bookkeeping, so
+  // the sum checks that the drops remove what the dropped stages weigh.
+  EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
+  EXPECT_GT(r.lambda.P_KE, 0.0);
+  EXPECT_GT(r.lambda.P_LOSS, 0.0);
+  // Unused propellant by hand: the Star-48B's after the circularisation
+  // (the final mass less the payload and its 132 kg case) and what the
+  // AJ10-118K (6953 - 949 kg loaded) leaves when its free-length burn ends.
+  const core::Stage& aj10 = o.mission.vehicle.stages[3];
+  double aj10_burn = -1.0;
+  for (std::size_t p = 0; p < r.phase_names.size(); ++p)
+    if (r.phase_names[p] == "AJ10-118K") aj10_burn = r.trajectory[p].duration;
+  ASSERT_GT(aj10_burn, 0.0);
+  const double unused = (r.final_mass - 2032.1 - 132.0) + (6953.0 - 949.0 - aj10.engine->rocket.mass_flow * aj10_burn);
+  EXPECT_NEAR(r.lambda.UP * o.mission.vehicle.liftoff_mass(), unused, 1e-6);
+}
+
+TEST(OptimalAscent, RabccBeatsHandTunedWithAirBreathingLeg) {
+  // Rocket / air-breather / rocket (thesis Table 5.7) with the wing free:
+  // the air-breathing leg's fuel is a state, Tt0/Tt4 a path bound, the
+  // subsonic wing (linear in |alpha|) regularised by control smoothing.
+  const Optimised o = optimise("rabcc.yaml");
+  const auto& r = o.result;
+  ASSERT_TRUE(r.solver.success) << r.solver.status;
+  // max_violation is unscaled: the largest rows are in pascals (q <= 400 kPa).
+  EXPECT_LT(r.solver.max_violation, 1e-2);
+  EXPECT_GE(r.final_mass, r.hand_tuned_final_mass);
+  ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
+  EXPECT_LT(std::abs(r.resim_speed_error), 5.0);
+  // The replay needs a converged mesh: with intervals still above the
+  // tolerance it read 0.8-10 km, and with the coast's old 300 s bound 3-17
+  // km. Converged, it still depends on the round-off path to the optimum
+  // (the solution is a near-flat family): 0.16-1.24 km across MUMPS
+  // orderings and initial meshes (AMF, the default: 1.24 km, -3.1 m/s; AMD
+  // 0.94 km; PORD 0.37 km). Hence 2 km here; the speed meets the 5 m/s bound.
+  EXPECT_LT(r.max_defect_error, 1e-6);
+  EXPECT_LT(std::abs(r.resim_altitude_error), 2000.0);
+  // The initial rockets and the air-breather are dropped with propellant
+  // left: the sum checks the jumps against the rated flow over the free
+  // first leg and the air-breather's fuel state.
+  EXPECT_NEAR(r.lambda.P + r.lambda.UP + r.lambda.D + r.lambda.PL, 1.0, 1e-12);
+}
+
+// The largest |q alpha| (Pa rad) over a solution's points, from the model's
+// own path row.
+double peak_q_alpha(const problems::AscentModel& model, const problems::OptimizeResult& r) {
+  double peak = 0.0;
+  for (std::size_t p = 0; p < r.trajectory.size(); ++p)
+    for (std::size_t j = 0; j < r.trajectory[p].z.size(); ++j) {
+      double c[problems::AscentModel::NC];
+      model.path(static_cast<int>(p), r.trajectory[p].z[j].data(), r.trajectory[p].u[j].data(), c);
+      peak = std::max(peak, std::abs(c[3]));
+    }
+  return peak;
+}
+
+TEST(OptimalAscent, QAlphaLimitHoldsAtEveryPoint) {
+  const core::Mission mission = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const auto built = problems::build_ascent_nlp(mission, st);
+  const problems::OptimizeResult free = problems::optimize_ascent(mission, st);
+  ASSERT_TRUE(free.solver.success) << free.solver.status;
+  const double free_peak = peak_q_alpha(built->model, free);
+  ASSERT_GT(free_peak, 0.0);
+  st.max_q_alpha = 0.5 * free_peak;  // halve the free optimum's load: the row must be active
+  const problems::OptimizeResult held = problems::optimize_ascent(mission, st);
+  ASSERT_TRUE(held.solver.success) << held.solver.status;
+  std::printf("q alpha: free optimum %.0f Pa deg, %.2f kg; limited to %.0f Pa deg: %.2f kg\n", free_peak / core::kDegToRad,
+              free.final_mass, st.max_q_alpha / core::kDegToRad, held.final_mass);
+  // Met at every collocation point to Ipopt's tolerance (1e-6 scaled by 1e-4).
+  EXPECT_LT(peak_q_alpha(built->model, held), st.max_q_alpha * (1.0 + 1e-6) + 1e-2);
+  // A constraint on the optimum cannot raise the optimal mass.
+  EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
+}
+
+TEST(OptimalAscent, ThrustAngleRateBoundHoldsBetweenEveryPair) {
+  const core::Mission mission = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const problems::OptimizeResult free = problems::optimize_ascent(mission, st);
+  ASSERT_TRUE(free.solver.success) << free.solver.status;
+  auto peak_rate = [](const problems::OptimizeResult& r) {
+    double peak = 0.0;
+    for (const auto& ph : r.trajectory)
+      for (std::size_t j = 0; j + 1 < ph.tau.size(); ++j)
+        peak = std::max(peak, std::abs(ph.u[j + 1][0] - ph.u[j][0]) / ((ph.tau[j + 1] - ph.tau[j]) * ph.duration));
+    return peak;
+  };
+  const double free_rate = peak_rate(free);
+  st.max_thrust_angle_rate = 0.5 * free_rate;
+  const problems::OptimizeResult held = problems::optimize_ascent(mission, st);
+  ASSERT_TRUE(held.solver.success) << held.solver.status;
+  std::printf("thrust-angle rate: free optimum %.3f deg/s, %.2f kg; limited to %.3f deg/s: %.2f kg\n",
+              free_rate / core::kDegToRad, free.final_mass, st.max_thrust_angle_rate / core::kDegToRad, held.final_mass);
+  EXPECT_LT(peak_rate(held), st.max_thrust_angle_rate * (1.0 + 1e-6) + 1e-9);
+  EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
+}
+
+// A 4 g axial limit the fixed-thrust vehicle cannot meet (the RS-27A alone
+// at burn-out: thrust * cos(30 deg) over its mass is above 4 g, and the
+// drag at 115 km is nil), met by throttling the RS-27A (range 40-100 %).
+TEST(OptimalAscent, ThrottlingMeetsAnAxialLimitFixedThrustCannot) {
+  constexpr double kLimit = 4.0;  // g
+  const core::Mission fixed = throttled_delta2(1.0);
+  const core::Mission throttled = throttled_delta2(0.4);
+  const core::Vehicle& v = fixed.vehicle;
+  const double burnout_mass = v.payload_mass + v.stages[3].total_propellant() + v.stages[3].total_inert() +
+                              v.stages[2].total_inert();
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  ASSERT_GT(v.stages[2].engine->rocket.thrust() * std::cos(st.max_thrust_angle) / burnout_mass / fixed.models.constants.g0,
+            kLimit + 0.5);
+
+  const problems::OptimizeResult fixed_opt = problems::optimize_ascent(fixed, st);
+  const problems::OptimizeResult free = problems::optimize_ascent(throttled, st);
+  st.max_axial_accel_g = kLimit;
+  const problems::OptimizeResult held = problems::optimize_ascent(throttled, st);
+  for (const auto* r : {&fixed_opt, &free, &held}) ASSERT_TRUE(r->solver.success) << r->solver.status;
+  std::printf("throttle: fixed thrust %.2f kg, throttled %.2f kg, throttled with %.0f g %.2f kg; re-simulation dh %.1f m dV "
+              "%.3f m/s dm %.2f kg\n",
+              fixed_opt.final_mass, free.final_mass, kLimit, held.final_mass, held.resim_altitude_error,
+              held.resim_speed_error, held.resim_mass_difference);
+  // Full throttle is feasible for the throttled vehicle, and a limit cannot
+  // raise the optimum (1e-3 kg: Ipopt's tolerance on the objective).
+  EXPECT_GE(free.final_mass, fixed_opt.final_mass - 1e-3);
+  EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
+
+  // Met at every collocation point (1e-6 scaled by 0.1 g), by throttling.
+  const auto built = problems::build_ascent_nlp(throttled, st);
+  double peak_g = 0.0, lowest_throttle = 1.0;
+  for (std::size_t p = 0; p < held.trajectory.size(); ++p)
+    for (std::size_t j = 0; j < held.trajectory[p].z.size(); ++j) {
+      double c[problems::AscentModel::NC];
+      built->model.path(static_cast<int>(p), held.trajectory[p].z[j].data(), held.trajectory[p].u[j].data(), c);
+      peak_g = std::max(peak_g, c[1]);
+      lowest_throttle = std::min(lowest_throttle, held.trajectory[p].u[j][2]);
+    }
+  EXPECT_LT(peak_g, kLimit + 1e-5);
+  EXPECT_LT(lowest_throttle, 0.9);
+  EXPECT_GE(lowest_throttle, 0.4 - 1e-9);
+
+  // The throttled controls flown with the exact models: the 1 km / 5 m/s bounds,
+  // and the RS-27A's propellant booked right (a slip in the state or the
+  // drop would show as hundreds of kilograms). The flown peak may exceed the
+  // limit between points and through the exact models' differences: 1 %.
+  ASSERT_TRUE(held.resimulation.reached_orbit) << held.resimulation.failure_message;
+  EXPECT_LT(std::abs(held.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(held.resim_speed_error), 5.0);
+  EXPECT_LT(std::abs(held.resim_mass_difference), 5.0);
+  double flown_peak = 0.0;
+  for (const auto& row : held.resimulation.trajectory) flown_peak = std::max(flown_peak, row.axial_accel_g);
+  std::printf("flown peak axial acceleration %.4f g\n", flown_peak);
+  EXPECT_LT(flown_peak, kLimit * 1.01);
+}
+
+// A free first phase split by the vertical rise: the RABCC's initial
+// rockets (altitude-ended, so free in length) burn through the rise and the
+// rest of the phase, and are dropped at its end with what is left. The mass
+// jump into the air-breathing leg must remove their inert mass and that
+// leftover, loaded less mdot (rise + rest), for any length of the rest.
+TEST(AscentNlp, DropAfterAFreeFirstPhaseCountsThePropellantBurnedInTheRise) {
+  const core::Mission m = problems::load_mission(source_path("configs/rabcc.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/rabcc.yaml"));
+  st.vertical_rise = 10.0;
+  const auto built = problems::build_ascent_nlp(m, st);
+  const auto& phases = built->model.phases;
+  ASSERT_GE(phases.size(), 3u);
+  ASSERT_EQ(phases[0].name, "initial rockets (vertical rise)");
+  ASSERT_EQ(phases[1].name, "initial rockets");
+  const core::Stage& rockets = m.vehicle.stages[0];
+  const double mdot = rockets.count * rockets.engine->rocket.mass_flow;
+  const problems::AscentPhase& next = phases[2];
+  EXPECT_NEAR(next.mass_drop_per_previous_second, mdot, 1e-9 * mdot);
+  for (double rest : {20.0, 60.0}) {
+    const double jump = next.mass_drop_at_start - next.mass_drop_per_previous_second * rest;
+    EXPECT_NEAR(jump, rockets.total_inert() + rockets.total_propellant() - mdot * (st.vertical_rise + rest), 1e-6) << rest;
+  }
+}
+
+TEST(AscentNlp, TwoVariableFlowStagesAreRefusedByName) {
+  // One propellant state serves an air-breather or a throttleable rocket:
+  // RABCC with a throttleable final rocket has both.
+  core::Mission m = problems::load_mission(source_path("configs/rabcc.yaml")).mission;
+  m.vehicle.stages[2].engine->rocket.min_throttle = 0.5;
+  problems::OptimizeSettings st;
+  st.vertical_rise = 0.0;
+  try {
+    problems::build_ascent_nlp(m, st);
+    FAIL() << "expected the second variable-flow stage to be refused";
+  } catch (const problems::UnsupportedMission& e) {
+    EXPECT_NE(std::string(e.what()).find("'airbreather' and 'final_rocket'"), std::string::npos) << e.what();
+    EXPECT_EQ(e.key_path(), "vehicle.stages[2]");
+  }
+}
+
+TEST(AscentNlp, AMissionTheOptimiserCannotTakeIsAnInputErrorNamingItsKey) {
+  // The same two variable-flow stages through the CLI: a valid mission file
+  // the optimiser cannot take is an input error (exit 2) naming its key.
+  const std::string dir = ascentopt::testing::scratch_path("unsupported").string();
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("configs/rabcc.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_EQ(text.find("min_throttle"), std::string::npos) << "the shipped rabcc.yaml has a throttle already";
+  const std::size_t final_engine = text.find("type: rocket", text.find("name: final_rocket"));
+  ASSERT_NE(final_engine, std::string::npos);
+  text.insert(final_engine + std::string("type: rocket").size(), ", min_throttle: 0.5");
+  std::ofstream(dir + "/two_slots.yaml") << text;
+  const auto r = ascentopt::testing::run("optimize " + dir + "/two_slots.yaml");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("vehicle.stages[2]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cannot take this mission"), std::string::npos) << r.output;
+}
+
+TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
+  // Two transcriptions of the same problem: final masses within 0.1 % (each
+  // carries its own discretisation error, about 1 kg on this mesh).
+  const Optimised hs = optimise("delta2.yaml");
+  const Optimised tr = optimise("delta2.yaml", optim::Transcription::trapezoidal);
+  ASSERT_TRUE(hs.result.solver.success);
+  ASSERT_TRUE(tr.result.solver.success) << tr.result.solver.status;
+  EXPECT_NEAR(tr.result.final_mass, hs.result.final_mass, 1e-3 * hs.result.final_mass);
+}
+
+TEST(OptimalAscent, MultipleShootingAgreesWithCollocation) {
+  // Collocation and multiple shooting within 0.1 % of the
+  // final mass on delta2. Shooting flies each segment with the adaptive
+  // integrator, so its re-simulation differs only by the exact models.
+  const Optimised hs = optimise("delta2.yaml");
+  const Optimised ms = optimise("delta2.yaml", optim::Transcription::multiple_shooting);
+  ASSERT_TRUE(hs.result.solver.success);
+  ASSERT_TRUE(ms.result.solver.success) << ms.result.solver.status;
+  EXPECT_NEAR(ms.result.final_mass, hs.result.final_mass, 1e-3 * hs.result.final_mass);
+  EXPECT_LT(ms.result.solver.max_violation, 1e-6);
+  EXPECT_LT(std::abs(ms.result.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(ms.result.resim_speed_error), 5.0);
+}
+
+TEST(OptimalAscent, Apollo11BeatsHandTuned) {
+  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/apollo11.yaml"));
+  const Optimised o = optimise("apollo11.yaml", st.transcription);
+  ASSERT_TRUE(o.result.solver.success) << o.result.solver.status;
+  EXPECT_GE(o.result.final_mass, o.result.hand_tuned_final_mass);
+  EXPECT_LT(o.result.solver.max_violation, 1e-6);
+  EXPECT_LT(std::abs(o.result.resim_altitude_error), 1000.0);
+  EXPECT_LT(std::abs(o.result.resim_speed_error), 5.0);
+  ASSERT_TRUE(o.result.resimulation.reached_orbit) << o.result.resimulation.failure_message;
+}
+
+TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
+  const Optimised cold = optimise("delta2.yaml");
+  ASSERT_TRUE(cold.result.solver.success);
+  const std::string dir = ascentopt::testing::scratch_path("warm").string();
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/solution.json") << problems::solution_json(cold.result).dump();
+  const problems::WarmStart warm = problems::load_warm_start(dir);
+  ASSERT_EQ(warm.phases.size(), cold.result.trajectory.size());
+  EXPECT_EQ(warm.phase_names, cold.result.phase_names);
+  EXPECT_DOUBLE_EQ(warm.phases.back().z.back()[3], cold.result.trajectory.back().z.back()[3]);
+  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const problems::OptimizeResult again = problems::optimize_ascent(cold.mission, st, &warm);
+  ASSERT_TRUE(again.solver.success) << again.solver.status;
+  // The same optimum (to Ipopt's tolerance on the scaled objective).
+  EXPECT_NEAR(again.final_mass, cold.result.final_mass, 1e-3);
+
+  // A format-1 file (written before throttling: two controls) reads as
+  // full thrust.
+  nlohmann::json old = problems::solution_json(cold.result);
+  old["format"] = "ascentopt solution 1";
+  for (auto& ph : old["phases"])
+    for (auto& u : ph["controls"]) u.erase(u.size() - 1);
+  std::ofstream(dir + "/solution.json") << old.dump();
+  const problems::WarmStart legacy = problems::load_warm_start(dir);
+  ASSERT_EQ(legacy.phases.size(), warm.phases.size());
+  for (std::size_t p = 0; p < legacy.phases.size(); ++p)
+    for (std::size_t j = 0; j < legacy.phases[p].u.size(); ++j) {
+      EXPECT_EQ(legacy.phases[p].u[j][2], 1.0);
+      EXPECT_EQ(legacy.phases[p].u[j][0], warm.phases[p].u[j][0]);
+      EXPECT_EQ(legacy.phases[p].z[j], warm.phases[p].z[j]);
+    }
+}
+
+TEST(WarmStart, AnotherMissionsOrAMalformedSolutionIsAConfigError) {
+  const std::string dir = ascentopt::testing::scratch_path("warm_bad").string();
+  std::filesystem::create_directories(dir);
+  EXPECT_THROW(problems::load_warm_start(dir + "/missing"), problems::ConfigError);
+  std::ofstream(dir + "/solution.json") << "{\"format\": \"ascentopt solution 1\", \"phases\": [{\"name\": \"a\"}]}";
+  try {
+    problems::load_warm_start(dir);
+    FAIL() << "a phase without a duration was accepted";
+  } catch (const problems::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("phases[0].start_time_s"), std::string::npos) << e.what();
+  }
+  problems::WarmStart other;
+  other.source = "other.json";
+  other.phase_names = {"not a delta II phase"};
+  other.phases.resize(1);
+  const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  EXPECT_THROW(problems::optimize_ascent(m, problems::load_optimize_settings(source_path("configs/delta2.yaml")), &other),
+               problems::ConfigError);
+}
+
+TEST(OptimizeSettings, NewKeysAreRangeCheckedWithTheirKeyPath) {
+  const std::string dir = ascentopt::testing::scratch_path("optimize_keys").string();
+  std::filesystem::create_directories(dir);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"max_thrust_angle_rate_deg_s: -1", "optimize.max_thrust_angle_rate_deg_s"},
+      {"max_q_alpha_pa_deg: 0", "optimize.max_q_alpha_pa_deg"},
+      {"max_inlet_temperature_ratio: 1.5", "optimize.max_inlet_temperature_ratio"},
+      {"control_smoothing_kg: -3", "optimize.control_smoothing_kg"},
+      {"mach_blend: 0.5", "optimize.mach_blend"},
+      {"mesh_refinement: halve", "optimize.mesh_refinement"},
+  };
+  for (const auto& [body, key] : cases) {
+    const std::string path = dir + "/bad.yaml";
+    std::ofstream(path) << "optimize:\n  " << body << "\n";
+    try {
+      problems::load_optimize_settings(path);
+      ADD_FAILURE() << body << " was accepted";
+    } catch (const problems::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
