@@ -56,6 +56,7 @@ add_library(ascentopt_problems
   problems/common/optimize_section.cpp
   problems/common/outputs.cpp
   problems/common/report.cpp
+  problems/common/staging.cpp
   problems/ascent/mission_config.cpp
   problems/ascent/ascent_ocp.cpp
   problems/ascent/compare.cpp

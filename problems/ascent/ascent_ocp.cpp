@@ -17,6 +17,7 @@
 #include "problems/common/config_reader.hpp"
 #include "problems/common/outputs.hpp"
 #include "problems/common/optimize_section.hpp"
+#include "problems/common/staging.hpp"
 
 namespace ascentopt::problems {
 
@@ -35,18 +36,10 @@ struct Built {
   // The variable-flow states at each NLP phase's start in the hand-tuned
   // flight, for the guess.
   std::vector<std::array<double, Model::kVariableFlowSlots>> slot_at_start;
-  // The stages dropped on the way, for the propellant they carry off
-  // unburned: what they were loaded with less what they burned, at their
-  // rated flow over the NLP phases they burn in (a variable-flow stage: its
-  // state at the drop). This bookkeeping is independent of the mass jumps
-  // the linkage rows impose, so lambda's P + UP + D + PL = 1 checks them.
-  struct DroppedStage {
-    double propellant = 0.0;                               // kg loaded
-    std::vector<std::pair<std::size_t, double>> burns;     // NLP phase, kg/s (fixed-thrust rockets)
-    int slot = -1;                                         // variable-flow state, if any
-    std::size_t dropped_after = 0;                         // NLP phase at whose end it goes
-  };
-  std::vector<DroppedStage> dropped_stages;
+  // The stages' propellant, fixed-flow burns and drops, for the propellant
+  // dropped stages carry off unburned (a variable-flow stage: its state at
+  // the drop); one entry per vehicle stage.
+  StageLedger stages;
   double attached_inert = 0.0;  // kg, the stages still attached at the orbit
 };
 
@@ -105,9 +98,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   const std::size_t np = v.phases.size();
   std::vector<double> used_fixed(v.stages.size(), 0.0);
   std::vector<int> free_phase(v.stages.size(), -1);
-  std::vector<bool> dropped(v.stages.size(), false), burned(v.stages.size(), false);
-  std::vector<std::vector<std::pair<std::size_t, double>>> burns(v.stages.size());  // Built::DroppedStage::burns
-  std::vector<std::size_t> dropped_after(v.stages.size(), 0);
+  std::vector<bool> burned(v.stages.size(), false);
   const double m0 = v.liftoff_mass();
   // Variable-flow stages (an air-breather, whose fuel flow follows the air,
   // and throttleable rockets) book their propellant on a state each, so
@@ -134,6 +125,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       slot[s] = slots++;
     }
   }
+  for (std::size_t s = 0; s < v.stages.size(); ++s) b.stages.add_stage(v.stages[s].total_propellant(), slot[s]);
 
   // k: the mission phase (np: the closing coast), for its first mesh.
   auto base_phase = [&](std::size_t k) {
@@ -170,19 +162,16 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     return p;
   };
 
-  double pending_drop = 0.0, pending_rate = 0.0;  // mass jump into the next phase
-  std::vector<int> pending_slot_drops;             // variable-flow stages dropped: their burned propellant stays
-  auto apply_pending = [&](optim::PhaseSpec& spec, AscentPhase& ap) {
-    spec.jump[3] = -pending_drop;
-    spec.jump_per_previous_duration[3] = pending_rate;
+  PendingDrop pending("optimize");    // mass jump into the next phase
+  std::vector<int> pending_slot_drops;  // variable-flow stages dropped: their burned propellant stays
+  auto apply_pending = [&](optim::PhaseSpec& spec) {
+    spec.jump[3] = -pending.mass();
+    spec.jump_per_previous_duration[3] = pending.per_second();
     for (int k : pending_slot_drops) {  // its state restarts from zero
       spec.jump_per_previous_state(3, kSlot0 + k) = 1.0;
       spec.jump_per_previous_state(kSlot0 + k, kSlot0 + k) = -1.0;
     }
-    ap.mass_drop_at_start = pending_drop;
-    ap.mass_drop_per_previous_second = pending_rate;
-    pending_drop = 0.0;
-    pending_rate = 0.0;
+    pending.clear();
     pending_slot_drops.clear();
   };
   for (std::size_t p = 0; p < np; ++p) {
@@ -252,19 +241,13 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       for (std::size_t s : ph.burning)
         if (slot[s] < 0) used_fixed[s] += fixed * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
     }
-    apply_pending(spec, ap);
+    apply_pending(spec);
     for (std::size_t s : ph.drop_at_end) {
       const core::Stage& stage = v.stages[s];
-      pending_drop += stage.total_inert() + stage.total_propellant() - used_fixed[s];
-      if (slot[s] >= 0) {
-        pending_slot_drops.push_back(slot[s]);
-      } else if (free_phase[s] == static_cast<int>(p)) {
-        pending_rate += stage.count * stage.engine->rocket.mass_flow;  // less left to drop the longer it burned
-      } else if (free_phase[s] >= 0) {
-        throw UnsupportedMission(fmt::format("vehicle.phases[{}].drop", p),
-                                 "optimize: stage '" + stage.name + "' is dropped after a free-length phase");
-      }
-      dropped[s] = true;
+      const bool fixed_flow = slot[s] < 0 && stage.engine && stage.engine->kind == core::EngineKind::rocket;
+      pending.add(p, stage.name, stage.total_inert() + stage.total_propellant() - used_fixed[s],
+                  fixed_flow ? free_phase[s] : -1, fixed_flow ? stage.count * stage.engine->rocket.mass_flow : 0.0);
+      if (slot[s] >= 0) pending_slot_drops.push_back(slot[s]);
     }
     spec.duration_guess = std::clamp(spec.duration_hi < kInf ? spec.duration_hi : 100.0, spec.duration_lo, spec.duration_hi);
     if (p == 0 && st.vertical_rise > 0.0) {
@@ -287,7 +270,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       spec.duration_hi -= st.vertical_rise;
       // A free first phase's stages, dropped at its end, burned through the
       // rise too: the drop's per-second part counts only the rest of the phase.
-      pending_drop -= pending_rate * st.vertical_rise;
+      pending.burned_for(st.vertical_rise);
       spec.duration_guess = spec.duration_lo;
       AscentPhase rise_phase = ap;
       rise_phase.name = ph.name + " (vertical rise)";
@@ -301,18 +284,13 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     for (std::size_t s : ph.burning) {
       if (slot[s] >= 0) continue;
       const double flow = v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
-      burns[s].push_back({nlp_phase, flow});
-      if (p == 0 && b.rise_phase) burns[s].push_back({nlp_phase - 1, flow});
+      b.stages.burn(s, nlp_phase, flow);
+      if (p == 0 && b.rise_phase) b.stages.burn(s, nlp_phase - 1, flow);
     }
-    for (std::size_t s : ph.drop_at_end) dropped_after[s] = nlp_phase;
+    for (std::size_t s : ph.drop_at_end) b.stages.drop(s, nlp_phase);
   }
-  for (std::size_t s = 0; s < v.stages.size(); ++s) {
-    if (dropped[s]) {
-      b.dropped_stages.push_back({v.stages[s].total_propellant(), burns[s], slot[s], dropped_after[s]});
-    } else {
-      b.attached_inert += v.stages[s].total_inert();
-    }
-  }
+  for (std::size_t s = 0; s < v.stages.size(); ++s)
+    if (!b.stages.dropped(s)) b.attached_inert += v.stages[s].total_inert();
   // Coast to the orbit after the last burn.
   {
     optim::PhaseSpec spec = base_phase(np);
@@ -321,8 +299,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     spec.u_lo[0] = spec.u_hi[0] = 0.0;
     AscentPhase coast;
     coast.name = "coast";
-    coast.coast = true;
-    apply_pending(spec, coast);
+    apply_pending(spec);
     b.spec.phases.push_back(spec);
     model.phases.push_back(coast);
   }
@@ -330,7 +307,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   // mass still attached, and propellant no phase can burn.
   model.mass_floor = v.payload_mass;
   for (std::size_t s = 0; s < v.stages.size(); ++s) {
-    if (dropped[s]) continue;
+    if (b.stages.dropped(s)) continue;
     model.mass_floor += v.stages[s].total_inert();
     if (s != v.circularisation_stage && !burned[s]) model.mass_floor += v.stages[s].total_propellant();
   }
@@ -571,12 +548,10 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
           ? core::impulse_ledger(zf[3], zf[1], zf[2], b.model.circular_speed(zf[0]), b.model.circularisation_exhaust_speed,
                                  v.stages[v.circularisation_stage].engine->rocket.accelerator_efficiency)
           : core::ImpulseLedger{};
-  double dropped_propellant = 0.0;  // from the stages' bookkeeping, not from the jumps
-  for (const auto& d : b.dropped_stages) {
-    double burned = d.slot >= 0 ? previous[d.dropped_after].z.back()[kSlot0 + d.slot] : 0.0;
-    for (const auto& [p, flow] : d.burns) burned += flow * previous[p].duration;
-    dropped_propellant += d.propellant - burned;
-  }
+  // From the stages' bookkeeping, not from the jumps.
+  const double dropped_propellant = b.stages.dropped_propellant(
+      [&](std::size_t p) { return previous[p].duration; },
+      [&](int slot, std::size_t p) { return previous[p].z.back()[kSlot0 + slot]; });
   core::MassBudget budget;
   budget.liftoff = m0;
   budget.propellant_burned = m0 - out.final_mass - dropped;

@@ -85,10 +85,6 @@ struct AscentPhase {
   // variable-flow state too (slot).
   std::vector<core::AirBreatherBurn> airbreathers;
   double body_factor = 1.0;  // eq 65 while an air-breather burns
-  bool coast = false;
-  double duration_lo = 0, duration_hi = 0, duration_guess = 0;
-  double mass_drop_at_start = 0;         // constant part of the mass jump into this phase
-  double mass_drop_per_previous_second = 0;  // + this times the previous phase's duration
 };
 
 // Collocation model: x = (h, V, gamma, m), q = (range angle, fuel energy GJ,

@@ -13,6 +13,7 @@
 #include "optim/shooting.hpp"
 #include "problems/common/config_reader.hpp"
 #include "problems/common/outputs.hpp"
+#include "problems/common/staging.hpp"
 
 namespace ascentopt::problems {
 
@@ -44,14 +45,9 @@ struct Built {
   core::CartesianState launch, arrival;                // canonical
   double structural = 0.0;                             // kg, dry mass of all stages
   // Per stage group: its propellant (kg), the phases it burns in with its
-  // flow (kg/s), and whether it is dropped on the way. The unused propellant
-  // follows from these, independently of the mass jumps of the linkage rows.
-  struct StageBook {
-    double propellant = 0.0;
-    std::vector<std::pair<std::size_t, double>> burns;
-    bool dropped = false;
-  };
-  std::vector<StageBook> stages;
+  // flow (kg/s), and where it is dropped; the unused propellant follows from
+  // these, independently of the mass jumps of the linkage rows.
+  StageLedger stages;
   double attached_inert = 0.0;  // kg, the groups still attached at the orbit
 };
 
@@ -135,10 +131,11 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
   std::vector<bool> attached(ns, true);
   std::vector<int> free_phase(ns, -1);
   double mass = m0;                      // kg at the phase start (fixed phases exact; free ones at the guess)
-  double pending_drop = 0.0, pending_rate = 0.0, previous_duration = 0.0;
+  PendingDrop pending("launch3d");  // mass jump into the next phase
+  double previous_duration = 0.0;
   for (const auto& s : pr.stages) {
     b.structural += s.count * (s.total_mass - s.propellant);
-    b.stages.push_back({s.count * s.propellant, {}, false});
+    b.stages.add_stage(s.count * s.propellant);
   }
   const double r_max = std::max(4.0, 2.0 * (t.semi_major_axis.value_or(earth.radius) / U.length) *
                                          (1.0 + t.eccentricity.value_or(0.0)));
@@ -156,7 +153,7 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
       prop.thrust += stage.count * stage.thrust;
       prop.mass_flow += mdot;
       flows.push_back({mdot, stage.exhaust_speed(), 1.0});
-      b.stages[s].burns.push_back({p, mdot});
+      b.stages.burn(s, p, mdot);
       depletion = std::min(depletion, (stage.count * stage.propellant - used[s]) / mdot);
     }
     optim::PhaseSpec spec;
@@ -177,21 +174,15 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
     spec.duration_scale = 1.0;
     spec.jump = Eigen::VectorXd::Zero(NZ);
     spec.jump_per_previous_duration = Eigen::VectorXd::Zero(NZ);
-    spec.jump[6] = -pending_drop / U.mass;
-    spec.jump_per_previous_duration[6] = pending_rate * U.time / U.mass;
-    mass -= pending_drop - pending_rate * previous_duration;
-    pending_drop = pending_rate = 0.0;
+    spec.jump[6] = -pending.mass() / U.mass;
+    spec.jump_per_previous_duration[6] = pending.per_second() * U.time / U.mass;
+    mass -= pending.mass() - pending.per_second() * previous_duration;
+    pending.clear();
     for (std::size_t s : ph.drop) {
       const Launch3dStage& stage = pr.stages[s];
-      pending_drop += stage.count * stage.total_mass - used[s];
-      if (free_phase[s] == static_cast<int>(p)) {
-        pending_rate += mass_flow(stage);
-      } else if (free_phase[s] >= 0) {
-        throw UnsupportedMission("vehicle.phases[" + std::to_string(p) + "].drop",
-                                 "launch3d: stage '" + stage.name + "' is dropped after a free-length phase");
-      }
+      pending.add(p, stage.name, stage.count * stage.total_mass - used[s], free_phase[s], mass_flow(stage));
       attached[s] = false;
-      b.stages[s].dropped = true;
+      b.stages.drop(s, p);
     }
     const double m_start = mass, m_end_min = mass - prop.mass_flow * spec.duration_hi * U.time;
     const double slack = 0.01 * (m_start - m_end_min) + 1e-6 * m0;
@@ -397,13 +388,8 @@ void post_process(const Launch3dProblem& pr, const Built& b, const std::vector<o
   // fuel = lost work + d(m V^2/2) (within each phase) + integral m g dr/dt:
   // the ledger's closure on the collocated trajectory.
   E.closure_rel = std::abs(fuel - (lost + kinetic_gain + work_gravity)) / std::max(1.0, fuel);
-  double dropped_propellant = 0.0;  // from the stages' bookkeeping, not from the jumps
-  for (const auto& book : b.stages) {
-    if (!book.dropped) continue;
-    double burned = 0.0;
-    for (const auto& [p, flow] : book.burns) burned += flow * tr[p].duration * U.time;
-    dropped_propellant += book.propellant - burned;
-  }
+  // From the stages' bookkeeping, not from the jumps.
+  const double dropped_propellant = b.stages.dropped_propellant([&](std::size_t p) { return tr[p].duration * U.time; });
   core::MassBudget budget;
   budget.liftoff = m0;
   budget.propellant_burned = m0 - last.mass - dropped;

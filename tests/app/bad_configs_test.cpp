@@ -22,15 +22,9 @@
 #include "tests/support/test_paths.hpp"
 
 namespace {
+using ascentopt::testing::read_text;
 using namespace ascentopt;
 using ascentopt::testing::source_path;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 struct Edit {
   std::string from, to;  // first occurrence of `from` in the base text; "" appends `to`

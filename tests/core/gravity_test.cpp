@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tests/support/test_paths.hpp"
+#include "tests/support/test_dual.hpp"
 
 namespace {
 
@@ -32,23 +33,6 @@ const Constants& constants() {
 
 double rel_err(double got, double want) { return std::abs(got - want) / std::abs(want); }
 
-// Minimal forward-mode dual number (value, d/dh) to check the template with a
-// non-double scalar.
-namespace testdual {
-struct Dual {
-  double v = 0.0, d = 0.0;
-  Dual() = default;
-  Dual(double value) : v(value) {}  // NOLINT: implicit, like a real AD type
-  Dual(double value, double deriv) : v(value), d(deriv) {}
-};
-inline double value_of(const Dual& x) { return x.v; }
-inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
-inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
-inline Dual operator/(Dual a, Dual b) { return {a.v / b.v, (a.d * b.v - a.v * b.d) / (b.v * b.v)}; }
-inline Dual operator+(double a, Dual b) { return Dual(a) + b; }
-inline Dual operator*(double a, Dual b) { return Dual(a) * b; }
-inline Dual operator/(double a, Dual b) { return Dual(a) / b; }
-}  // namespace testdual
 using testdual::Dual;
 
 // Defaults are the thesis constants (g0 = 9.81, Re = 6378137; exact doubles).

@@ -11,6 +11,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "tests/support/test_dual.hpp"
+
 namespace {
 
 using ascentopt::core::AirBreatherEngine;
@@ -19,21 +21,6 @@ using ascentopt::core::RocketEngine;
 
 double rel_err(double got, double want) { return std::abs(got - want) / std::abs(want); }
 
-// Minimal forward-mode dual number (value, one derivative) to exercise the
-// template with a non-double scalar, as an AD type would.
-namespace testdual {
-struct Dual {
-  double v = 0.0, d = 0.0;
-  Dual() = default;
-  Dual(double value) : v(value) {}  // NOLINT: implicit, like a real AD type
-  Dual(double value, double deriv) : v(value), d(deriv) {}
-};
-inline double value_of(const Dual& x) { return x.v; }
-inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
-inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
-inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
-inline Dual operator/(Dual a, Dual b) { return {a.v / b.v, (a.d * b.v - a.v * b.d) / (b.v * b.v)}; }
-}  // namespace testdual
 using testdual::Dual;
 
 // A scramjet-like engine at a hand-computed condition (see the test below).

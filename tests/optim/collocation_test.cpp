@@ -34,18 +34,12 @@ namespace check = ascentopt::testing;
 // reference must be declared.
 template <class Model>
 void check_derivatives(optim::Collocation<Model>& nlp, unsigned seed) {
-  const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   Eigen::VectorXd x = nlp.initial_guess();
-  for (int i = 0; i < n; ++i) x[i] += 1e-2 * noise(rng) * (1.0 + std::abs(x[i]));
-  check::DerivativeCheckOptions o;  // relative steps 1e-6, model units
-  o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
-  o.hessian_roundoff = 4.0;
-  o.multipliers.resize(m);
-  for (int r = 0; r < m; ++r) o.multipliers[r] = noise(rng);
-  o.sigma = 0.7;
-  check::name_ocp_layout(nlp, o);
+  for (int i = 0; i < nlp.num_variables(); ++i) x[i] += 1e-2 * noise(rng) * (1.0 + std::abs(x[i]));
+  // Relative steps 1e-6, model units.
+  const check::DerivativeCheckOptions o = check::ocp_check_options(nlp, [&](int) { return noise(rng); });
   check::expect_nlp_derivatives(nlp, x, o);
 }
 

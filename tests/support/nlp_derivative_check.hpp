@@ -431,4 +431,22 @@ void name_ocp_layout(const optim::OcpTranscription<Model>& nlp, DerivativeCheckO
   };
 }
 
+// The options the optimal-control tests share: Jacobian and Hessian entries
+// held to the largest entry of their row or column (or one), the Hessian's
+// round-off allowance, one multiplier per row from `multiplier(row)`, sigma
+// 0.7 (so a Hessian that drops the objective factor fails) and the layout's
+// names in messages.
+template <optim::OcpModel Model>
+DerivativeCheckOptions ocp_check_options(const optim::OcpTranscription<Model>& nlp,
+                                         const std::function<double(int)>& multiplier) {
+  DerivativeCheckOptions o;
+  o.jacobian.of = o.hessian.of = Tolerance::Of::largest_in_its_row_or_column_or_one;
+  o.hessian_roundoff = 4.0;
+  o.multipliers.resize(nlp.num_constraints());
+  for (int r = 0; r < nlp.num_constraints(); ++r) o.multipliers[r] = multiplier(r);
+  o.sigma = 0.7;
+  name_ocp_layout(nlp, o);
+  return o;
+}
+
 }  // namespace ascentopt::testing

@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +19,13 @@ inline std::string source_path(const std::string& rel) { return std::string(ASCE
 // Reference data the tests compare against (tests/data/, each block with its source).
 inline std::string test_data_path(const std::string& rel) { return source_path("tests/data/" + rel); }
 inline std::string binary_path() { return ASCENTOPT_BINARY; }
+// A whole file's text ("" when it cannot be read: the test's own checks fail).
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 // A folder of this test process's own, made by mkdtemp under the system's
 // temporary folder and removed when the process ends: two checkouts (or two

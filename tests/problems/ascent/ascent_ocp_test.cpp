@@ -310,10 +310,11 @@ TEST(AscentNlp, DropAfterAFreeFirstPhaseCountsThePropellantBurnedInTheRise) {
   ASSERT_EQ(phases[1].name, "initial rockets");
   const core::Stage& rockets = m.vehicle.stages[0];
   const double mdot = rockets.count * rockets.engine->rocket.mass_flow;
-  const problems::AscentPhase& next = phases[2];
-  EXPECT_NEAR(next.mass_drop_per_previous_second, mdot, 1e-9 * mdot);
+  // The linkage into phase 2: m_start = m_end(previous) + jump + jump_per_previous_duration * duration.
+  const optim::PhaseSpec& next = built->nlp->spec().phases[2];
+  EXPECT_NEAR(next.jump_per_previous_duration[3], mdot, 1e-9 * mdot);
   for (double rest : {20.0, 60.0}) {
-    const double jump = next.mass_drop_at_start - next.mass_drop_per_previous_second * rest;
+    const double jump = -next.jump[3] - next.jump_per_previous_duration[3] * rest;
     EXPECT_NEAR(jump, rockets.total_inert() + rockets.total_propellant() - mdot * (st.vertical_rise + rest), 1e-6) << rest;
   }
 }

@@ -12,24 +12,18 @@
 #include "tests/support/test_paths.hpp"
 
 namespace {
+using ascentopt::testing::read_text;
 
 using namespace ascentopt;
 using ascentopt::testing::run;
 using ascentopt::testing::source_path;
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The config with a smaller evaluation budget and one Ipopt mesh (no
 // refinement), to keep the test quick (CI runs it under ASan too, about 10x
 // slower): the claims checked are the ordering and the files, not the
 // converged optimum.
 std::string reduced_config(const std::string& config, int evaluations, const std::string& tag) {
-  std::string text = read(source_path(config));
+  std::string text = read_text(source_path(config));
   const std::size_t at = text.find("max_evaluations:", text.find("\ntune:"));
   const std::size_t eol = text.find('\n', at);
   text.replace(at, eol - at, "max_evaluations: " + std::to_string(evaluations));
@@ -55,7 +49,7 @@ TEST(Compare, DeltaIIEndToEndThroughTheCli) {
                           "lost work: drag", "delta-v loss: gravity", "time to orbit", "max dynamic pressure",
                           "max axial acceleration", "payload margin"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row;
-  const nlohmann::json j = nlohmann::json::parse(read((out / "comparison.json").string()));
+  const nlohmann::json j = nlohmann::json::parse(read_text((out / "comparison.json").string()));
   for (const char* k : {"hand_tuned", "tuned", "optimal"}) {
     ASSERT_TRUE(j.contains(k)) << k;
     EXPECT_TRUE(j[k]["final_mass_kg"].is_number()) << k;
@@ -70,7 +64,7 @@ TEST(Compare, DeltaIIEndToEndThroughTheCli) {
   // The hand-tuned column is the file as written: simulate gives the same final mass.
   const auto sim_out = ascentopt::testing::scratch_path("delta2_sim");
   ASSERT_EQ(run("simulate " + source_path("configs/delta2.yaml") + " --out " + sim_out.string()).code, 0);
-  const nlohmann::json s = nlohmann::json::parse(read((sim_out / "summary.json").string()));
+  const nlohmann::json s = nlohmann::json::parse(read_text((sim_out / "summary.json").string()));
   EXPECT_DOUBLE_EQ(s["final_mass_kg"].get<double>(), hand);
   EXPECT_TRUE(std::filesystem::exists(out / "tuned.yaml"));
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {

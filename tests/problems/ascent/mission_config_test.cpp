@@ -14,15 +14,9 @@
 #include "tests/support/test_paths.hpp"
 
 namespace {
+using ascentopt::testing::read_text;
 using namespace ascentopt;
 using ascentopt::testing::source_path;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string write_temp(const std::string& text, const std::string& tag) {
   const std::string path = ascentopt::testing::scratch_path("cfg_" + tag + ".yaml").string();

@@ -83,18 +83,11 @@ TEST(Ssto, DerivativesMatchCentralDifferences) {
     problems::SstoModel model{p};
     optim::Collocation<problems::SstoModel> nlp(model, problems::ssto_spec(p, 4, optim::Transcription::hermite_simpson));
     nlp.set_guess({problems::ssto_duration_guess(p)}, problems::ssto_guess(p));
-    const int n = nlp.num_variables(), m = nlp.num_constraints();
     Eigen::VectorXd x = nlp.initial_guess();
-    for (int i = 0; i < n; ++i) x[i] *= 1.0 + 0.01 * std::sin(1.0 + i);  // away from the guess's symmetries
-    check::DerivativeCheckOptions o;
+    for (int i = 0; i < nlp.num_variables(); ++i) x[i] *= 1.0 + 0.01 * std::sin(1.0 + i);  // away from the guess's symmetries
+    check::DerivativeCheckOptions o = check::ocp_check_options(nlp, [](int r) { return std::cos(0.3 * r); });
     o.compare = check::CompareIn::step_units;
     o.gradient.of = check::Tolerance::Of::largest_entry;
-    o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
-    o.hessian_roundoff = 4.0;
-    o.multipliers.resize(m);
-    for (int r = 0; r < m; ++r) o.multipliers[r] = std::cos(0.3 * r);
-    o.sigma = 0.7;
-    check::name_ocp_layout(nlp, o);
     check::expect_nlp_derivatives(nlp, x, o, vacuum ? "vacuum" : "with drag");
   }
 }

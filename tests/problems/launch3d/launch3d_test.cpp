@@ -19,15 +19,11 @@
 #include "tests/support/test_paths.hpp"
 
 namespace {
+using ascentopt::testing::read_text;
 using namespace ascentopt;
 using ascentopt::testing::run;
 using ascentopt::testing::source_path;
 namespace check = ascentopt::testing;
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 TEST(Launch3d, DeltaIIIReachesBettsOptimum) {
   // Betts: m(t_f) = 7529.712 kg (an Ipopt-based tool holds 7529.712287 to
@@ -105,21 +101,14 @@ TEST(Launch3d, JacobianAndHessianMatchCentralDifferences) {
   st.intervals_per_phase = 1;
   const std::unique_ptr<problems::Launch3dNlp> built = problems::build_launch3d_nlp(cfg.problem, st);
   optim::Collocation<problems::Launch3dModel>& nlp = *built->nlp;
-  const int n = nlp.num_variables(), m = nlp.num_constraints();
   const Eigen::VectorXd xs = nlp.variable_scaling();
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0.0, 1.0);
   Eigen::VectorXd x = nlp.initial_guess();
-  for (int i = 0; i < n; ++i) x[i] += 1e-3 * noise(rng) / xs[i];
-  check::DerivativeCheckOptions o;
+  for (int i = 0; i < nlp.num_variables(); ++i) x[i] += 1e-3 * noise(rng) / xs[i];
+  check::DerivativeCheckOptions o = check::ocp_check_options(nlp, [&](int) { return noise(rng); });
   o.step_units = check::StepUnits::scaled;
   o.gradient.of = check::Tolerance::Of::largest_entry;
-  o.jacobian.of = o.hessian.of = check::Tolerance::Of::largest_in_its_row_or_column_or_one;
-  o.hessian_roundoff = 4.0;
-  o.multipliers.resize(m);
-  for (int r = 0; r < m; ++r) o.multipliers[r] = noise(rng);
-  o.sigma = 0.7;
-  check::name_ocp_layout(nlp, o);
   EXPECT_EQ(check::expect_nlp_derivatives(nlp, x, o).variables, 124);
 }
 

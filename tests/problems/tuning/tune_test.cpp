@@ -19,21 +19,15 @@
 #include "tests/support/test_paths.hpp"
 
 namespace {
+using ascentopt::testing::read_text;
 
 using namespace ascentopt;
 using ascentopt::testing::run;
 using ascentopt::testing::source_path;
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The file with its tune: section replaced (tune: is the last section of the configs).
 std::string with_tune(const std::string& config, const std::string& tune_section) {
-  std::string text = read(source_path(config));
+  std::string text = read_text(source_path(config));
   const std::size_t at = text.find("\ntune:");
   if (at != std::string::npos) text.resize(at + 1);
   return text + tune_section;
@@ -48,7 +42,7 @@ std::string write_temp(const std::string& tag, const std::string& text) {
 // The config's own tune: section with a smaller budget (CI runs this under
 // ASan too, about 10x slower).
 std::string with_budget(const std::string& config, int evaluations) {
-  std::string text = read(source_path(config));
+  std::string text = read_text(source_path(config));
   const std::size_t at = text.find("max_evaluations:", text.find("\ntune:"));
   text.replace(at, text.find('\n', at) - at, "max_evaluations: " + std::to_string(evaluations));
   return text;
@@ -94,7 +88,7 @@ TEST(Tune, ConfigFileIsReadWithItsTuneSection) {
 }
 
 TEST(Tune, TunedYamlChangesOnlyTheTunedScalars) {
-  const std::string text = read(source_path("configs/delta2.yaml"));
+  const std::string text = read_text(source_path("configs/delta2.yaml"));
   const problems::TuneSettings st = problems::read_tune_settings(text, "delta2");
   std::vector<double> x;
   for (const auto& p : st.parameters) x.push_back(0.5 * (p.lo + p.hi));
@@ -159,7 +153,7 @@ TEST(Tune, EveryAlgorithmRunsAndKeepsTheStart) {
 }
 
 TEST(Tune, FailingEvaluationsAreFinitePenaltiesWithAReason) {
-  const std::string text = read(source_path("configs/delta2.yaml"));
+  const std::string text = read_text(source_path("configs/delta2.yaml"));
   const problems::TuneSettings st = problems::read_tune_settings(text, "delta2");
   // Launch angle 89 deg: the deck's gravity turn goes horizontal low and
   // the flight fails; its score is -(1 + shortfall) with
@@ -177,7 +171,7 @@ TEST(Tune, FailingEvaluationsAreFinitePenaltiesWithAReason) {
 
   // A trial the loader rejects (the AB-R transition above the burnout
   // altitude) scores as if it never left the pad: shortfall = V_circ.
-  const std::string rabcc = read(source_path("configs/rabcc.yaml"));
+  const std::string rabcc = read_text(source_path("configs/rabcc.yaml"));
   const problems::TuneSettings rs = problems::read_tune_settings(rabcc, "rabcc");
   std::vector<double> y;
   std::size_t burnout = rs.parameters.size();
@@ -247,7 +241,7 @@ struct BadCase {
 };
 
 TEST(Tune, BadTuneSectionsAreExitTwoWithKeyPathAndLine) {
-  const std::string base = read(source_path("configs/delta2.yaml"));
+  const std::string base = read_text(source_path("configs/delta2.yaml"));
   const std::size_t at = base.find("\ntune:");
   ASSERT_NE(at, std::string::npos);
   const std::string head = base.substr(0, at + 1);
@@ -298,10 +292,10 @@ TEST(Tune, CliWritesTunedYamlSummaryAndHistory) {
   // Not a terminal: plain progress lines, no carriage returns.
   EXPECT_EQ(r.output.find('\r'), std::string::npos);
   EXPECT_NE(r.output.find("eval "), std::string::npos);
-  const std::string summary = read((out / "summary.json").string());
+  const std::string summary = read_text((out / "summary.json").string());
   for (const char* k : {"\"tuned\"", "\"evaluations\"", "\"final_mass_kg\"", "guidance.launch_angle_deg"})
     EXPECT_NE(summary.find(k), std::string::npos) << k;
-  const std::string history = read((out / "tune_history.csv").string());
+  const std::string history = read_text((out / "tune_history.csv").string());
   EXPECT_EQ(history.rfind("evaluation,time_s,objective_kg", 0), 0u);
   const problems::LoadedMission tuned = problems::load_mission((out / "tuned.yaml").string());
   EXPECT_TRUE(core::simulate(tuned.mission).reached_orbit);
