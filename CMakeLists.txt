@@ -71,16 +71,9 @@ target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim y
 add_library(ascentopt_bench_suite bench/bench_suite.cpp)
 target_link_libraries(ascentopt_bench_suite PUBLIC ascentopt_problems)
 
-add_executable(ascentopt
-  app/main.cpp
-  app/interrupt.cpp
-  app/simulate_command.cpp
-  app/optimize_command.cpp
-  app/limits_command.cpp
-  app/powerlimited_command.cpp
-  app/bench_command.cpp
-  app/tune_command.cpp
-  app/compare_command.cpp)
+# One file per subcommand (app/<name>_command.cpp) plus main.cpp's list.
+file(GLOB ASCENTOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
+add_executable(ascentopt ${ASCENTOPT_APP_SOURCES})
 target_link_libraries(ascentopt PRIVATE ascentopt_bench_suite CLI11::CLI11 fmt::fmt)
 set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -11,18 +11,18 @@
 
 namespace ascentopt::app {
 
-void register_bench(CLI::App& app, BenchCommand& c) {
-  c.subcommand = app.add_subcommand("bench", "Macro benchmark suite: published optimal-control problems and the thesis missions");
-  c.subcommand->add_option("--json", c.json_file, "Also write the results as JSON to this file");
-  c.subcommand->add_flag("--quick", c.quick, "Smoke test: one run per case, coarse meshes for the missions");
-  c.subcommand->add_option("--repeats", c.repeats, "Runs per case (median wall time reported)")->check(CLI::Range(1, 100));
-  c.subcommand->add_option("--configs", c.configs_dir, "Directory holding goddard.yaml, delta2.yaml, ...");
+BenchCommand::BenchCommand(CLI::App& app) {
+  subcommand = app.add_subcommand("bench", "Macro benchmark suite: published optimal-control problems and the thesis missions");
+  subcommand->add_option("--json", json_file, "Also write the results as JSON to this file");
+  subcommand->add_flag("--quick", quick, "Smoke test: one run per case, coarse meshes for the missions");
+  subcommand->add_option("--repeats", repeats, "Runs per case (median wall time reported)")->check(CLI::Range(1, 100));
+  subcommand->add_option("--configs", configs_dir, "Directory holding goddard.yaml, delta2.yaml, ...");
   std::vector<std::string> case_names;
   for (const bench::BenchCase& bc : bench::bench_cases()) case_names.push_back(bc.name);
   // An unknown name is a usage error (exit 2) that lists the valid ones.
-  c.subcommand->add_option("--case", c.only, "Run only this case (repeatable)")->check(CLI::IsMember(case_names));
-  c.subcommand->add_flag("--scaling", c.scaling, "Delta III scaling run: time per iteration and total time against the NLP size");
-  c.subcommand->add_option("--sizes", c.scaling_sizes, "Intervals per phase of the scaling run (default 10 20 40 80 160 320)")
+  subcommand->add_option("--case", only, "Run only this case (repeatable)")->check(CLI::IsMember(case_names));
+  subcommand->add_flag("--scaling", scaling, "Delta III scaling run: time per iteration and total time against the NLP size");
+  subcommand->add_option("--sizes", scaling_sizes, "Intervals per phase of the scaling run (default 10 20 40 80 160 320)")
       ->check(CLI::Range(2, 2000));
 }
 

@@ -6,10 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "app/command.hpp"
+
 namespace ascentopt::app {
 
-struct BenchCommand {
-  CLI::App* subcommand = nullptr;
+struct BenchCommand final : Command {
+  explicit BenchCommand(CLI::App& app);  // adds the subcommand and its options
   std::string json_file;
   std::string configs_dir = "configs";
   bool quick = false;
@@ -19,9 +21,7 @@ struct BenchCommand {
   std::vector<std::string> only;
   // Runs the suite, prints the table; exit 0 when every supported case
   // converged and passed its check, else 1.
-  int run() const;
+  int run() const override;
 };
-
-void register_bench(CLI::App& app, BenchCommand& command);
 
 }  // namespace ascentopt::app

@@ -15,11 +15,11 @@
 
 namespace ascentopt::app {
 
-void register_compare(CLI::App& app, CompareCommand& command) {
-  command.subcommand =
+CompareCommand::CompareCommand(CLI::App& app) {
+  subcommand =
       app.add_subcommand("compare", "Hand-tuned vs NLopt-tuned vs Ipopt-optimal (tune: and optimize: sections)");
-  command.subcommand->add_option("config", command.config, "Mission YAML file with a tune: section")->required();
-  command.subcommand->add_option("--out", command.out_dir, "Directory for comparison.json, trajectories and plots");
+  subcommand->add_option("config", config, "Mission YAML file with a tune: section")->required();
+  subcommand->add_option("--out", out_dir, "Directory for comparison.json, trajectories and plots");
 }
 
 int CompareCommand::run() const {

@@ -4,17 +4,17 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "app/command.hpp"
+
 namespace ascentopt::app {
 
-struct CompareCommand {
-  CLI::App* subcommand = nullptr;
+struct CompareCommand final : Command {
+  explicit CompareCommand(CLI::App& app);  // adds the subcommand and its options
   std::string config;
   std::string out_dir;
   // Exit 0 when all three reach the orbit, 1 otherwise; bad input throws
   // problems::ConfigError (exit 2 in main).
-  int run() const;
+  int run() const override;
 };
-
-void register_compare(CLI::App& app, CompareCommand& command);
 
 }  // namespace ascentopt::app

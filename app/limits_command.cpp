@@ -9,13 +9,13 @@
 
 namespace ascentopt::app {
 
-void register_limits(CLI::App& app, LimitsCommand& c) {
-  c.subcommand = app.add_subcommand("limits", "Second-law SSTO limit: smallest propellant fraction (eqs 28-30)");
-  c.subcommand->add_option("--h-prop", c.h_prop, "Propellant heating value, J/kg")->required()->check(CLI::PositiveNumber);
-  c.subcommand->add_option("--altitude", c.altitude, "Final altitude, m")->required()->check(CLI::NonNegativeNumber);
-  c.subcommand->add_option("--speed", c.speed, "Final speed, m/s")->required()->check(CLI::NonNegativeNumber);
-  c.subcommand->add_option("--g0", c.g0, "Gravity, m/s^2 (thesis 9.81)")->check(CLI::PositiveNumber);
-  c.subcommand->add_option("--out", c.out_dir, "Directory for lambda_breakdown.csv and limits.png");
+LimitsCommand::LimitsCommand(CLI::App& app) {
+  subcommand = app.add_subcommand("limits", "Second-law SSTO limit: smallest propellant fraction (eqs 28-30)");
+  subcommand->add_option("--h-prop", h_prop, "Propellant heating value, J/kg")->required()->check(CLI::PositiveNumber);
+  subcommand->add_option("--altitude", altitude, "Final altitude, m")->required()->check(CLI::NonNegativeNumber);
+  subcommand->add_option("--speed", speed, "Final speed, m/s")->required()->check(CLI::NonNegativeNumber);
+  subcommand->add_option("--g0", g0, "Gravity, m/s^2 (thesis 9.81)")->check(CLI::PositiveNumber);
+  subcommand->add_option("--out", out_dir, "Directory for lambda_breakdown.csv and limits.png");
 }
 
 int LimitsCommand::run() const {

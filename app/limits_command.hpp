@@ -5,15 +5,15 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "app/command.hpp"
+
 namespace ascentopt::app {
 
-struct LimitsCommand {
-  CLI::App* subcommand = nullptr;
+struct LimitsCommand final : Command {
+  explicit LimitsCommand(CLI::App& app);  // adds the subcommand and its options
   double h_prop = 0, altitude = 0, speed = 0, g0 = 9.81;
   std::string out_dir = "out/limits";
-  int run() const;  // exit 0
+  int run() const override;  // exit 0
 };
-
-void register_limits(CLI::App& app, LimitsCommand& command);
 
 }  // namespace ascentopt::app

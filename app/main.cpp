@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <memory>
+
 #include "app/bench_command.hpp"
 #include "app/compare_command.hpp"
 #include "app/interrupt.hpp"
@@ -21,20 +23,12 @@ int main(int argc, char** argv) {
   CLI::App cli{"ascentopt: access-to-space trajectory simulation, second-law analysis and optimisation"};
   cli.require_subcommand(1);
 
-  app::SimulateCommand simulate;
-  app::register_simulate(cli, simulate);
-  app::LimitsCommand limits;
-  app::register_limits(cli, limits);
-  app::OptimizeCommand optimize;
-  app::register_optimize(cli, optimize);
-  app::PowerLimitedCommand powerlimited;
-  app::register_powerlimited(cli, powerlimited);
-  app::BenchCommand bench;
-  app::register_bench(cli, bench);
-  app::TuneCommand tune;
-  app::register_tune(cli, tune);
-  app::CompareCommand compare;
-  app::register_compare(cli, compare);
+  // One entry per subcommand (app/<name>_command.cpp), in the order --help lists them.
+  const std::unique_ptr<app::Command> commands[] = {
+      std::make_unique<app::SimulateCommand>(cli), std::make_unique<app::LimitsCommand>(cli),
+      std::make_unique<app::OptimizeCommand>(cli), std::make_unique<app::PowerLimitedCommand>(cli),
+      std::make_unique<app::BenchCommand>(cli),    std::make_unique<app::TuneCommand>(cli),
+      std::make_unique<app::CompareCommand>(cli)};
 
   try {
     cli.parse(argc, argv);
@@ -45,13 +39,8 @@ int main(int argc, char** argv) {
 
   app::install_interrupt_injection();
   try {
-    if (*simulate.subcommand) return simulate.run();
-    if (*optimize.subcommand) return optimize.run();
-    if (*limits.subcommand) return limits.run();
-    if (*powerlimited.subcommand) return powerlimited.run();
-    if (*bench.subcommand) return bench.run();
-    if (*tune.subcommand) return tune.run();
-    if (*compare.subcommand) return compare.run();
+    for (const auto& command : commands)
+      if (*command->subcommand) return command->run();
   } catch (const problems::ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

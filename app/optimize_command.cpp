@@ -116,12 +116,12 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
 
 }  // namespace
 
-void register_optimize(CLI::App& app, OptimizeCommand& c) {
-  c.subcommand = app.add_subcommand("optimize", "Optimal ascent with Ipopt (multi-phase direct collocation)");
-  c.subcommand->add_option("config", c.config, "Mission YAML file (its optimize: section)")->required();
-  c.subcommand->add_option("--out", c.out_dir, "Directory for summary.json, trajectory.csv and solution.json");
-  c.subcommand->add_option("--warm", c.warm_dir, "Start from an earlier solution: a directory with solution.json");
-  c.subcommand->add_flag("--from-tuned", c.from_tuned, "Run the tune: section first and seed Ipopt with the tuned flight");
+OptimizeCommand::OptimizeCommand(CLI::App& app) {
+  subcommand = app.add_subcommand("optimize", "Optimal ascent with Ipopt (multi-phase direct collocation)");
+  subcommand->add_option("config", config, "Mission YAML file (its optimize: section)")->required();
+  subcommand->add_option("--out", out_dir, "Directory for summary.json, trajectory.csv and solution.json");
+  subcommand->add_option("--warm", warm_dir, "Start from an earlier solution: a directory with solution.json");
+  subcommand->add_flag("--from-tuned", from_tuned, "Run the tune: section first and seed Ipopt with the tuned flight");
 }
 
 int OptimizeCommand::run() const {

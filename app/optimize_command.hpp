@@ -6,10 +6,12 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "app/command.hpp"
+
 namespace ascentopt::app {
 
-struct OptimizeCommand {
-  CLI::App* subcommand = nullptr;
+struct OptimizeCommand final : Command {
+  explicit OptimizeCommand(CLI::App& app);  // adds the subcommand and its options
   std::string config;
   std::string out_dir;
   std::string warm_dir;     // a thesis mission only: an earlier solution.json
@@ -17,9 +19,7 @@ struct OptimizeCommand {
   // Exit 0 when the solver converged, 1 otherwise (the last point is still
   // written); bad input throws problems::ConfigError or
   // problems::UnsupportedMission (exit 2 in main).
-  int run() const;
+  int run() const override;
 };
-
-void register_optimize(CLI::App& app, OptimizeCommand& command);
 
 }  // namespace ascentopt::app

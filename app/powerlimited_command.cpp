@@ -96,10 +96,10 @@ void print_summary(const problems::PowerLimitedMission& m, const problems::Power
 
 }  // namespace
 
-void register_powerlimited(CLI::App& app, PowerLimitedCommand& command) {
-  command.subcommand = app.add_subcommand("powerlimited", "Power-limited mission analysis (the note \"Mission Analysis Models for Power-Limited Systems\", eqs 1-6)");
-  command.subcommand->add_option("config", command.config, "Power-limited mission YAML")->required();
-  command.subcommand->add_option("--out", command.out_dir, "Output directory");
+PowerLimitedCommand::PowerLimitedCommand(CLI::App& app) {
+  subcommand = app.add_subcommand("powerlimited", "Power-limited mission analysis (the note \"Mission Analysis Models for Power-Limited Systems\", eqs 1-6)");
+  subcommand->add_option("config", config, "Power-limited mission YAML")->required();
+  subcommand->add_option("--out", out_dir, "Output directory");
 }
 
 int PowerLimitedCommand::run() const {

@@ -5,17 +5,17 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "app/command.hpp"
+
 namespace ascentopt::app {
 
-struct PowerLimitedCommand {
-  CLI::App* subcommand = nullptr;
+struct PowerLimitedCommand final : Command {
+  explicit PowerLimitedCommand(CLI::App& app);  // adds the subcommand and its options
   std::string config;
   std::string out_dir;
   // Runs the command; returns the exit code. Bad input throws
   // problems::ConfigError (exit 2, mapped by main).
-  int run() const;
+  int run() const override;
 };
-
-void register_powerlimited(CLI::App& app, PowerLimitedCommand& command);
 
 }  // namespace ascentopt::app

@@ -45,10 +45,10 @@ void print_summary(const core::Mission& mission, const core::SimulationResult& r
 
 }  // namespace
 
-void register_simulate(CLI::App& app, SimulateCommand& command) {
-  command.subcommand = app.add_subcommand("simulate", "Fly a mission under its hand-tuned guidance (thesis models)");
-  command.subcommand->add_option("config", command.config, "Mission YAML file")->required();
-  command.subcommand->add_option("--out", command.out_dir, "Directory for summary.json and trajectory.csv");
+SimulateCommand::SimulateCommand(CLI::App& app) {
+  subcommand = app.add_subcommand("simulate", "Fly a mission under its hand-tuned guidance (thesis models)");
+  subcommand->add_option("config", config, "Mission YAML file")->required();
+  subcommand->add_option("--out", out_dir, "Directory for summary.json and trajectory.csv");
 }
 
 int SimulateCommand::run() const {

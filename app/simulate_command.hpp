@@ -5,17 +5,17 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "app/command.hpp"
+
 namespace ascentopt::app {
 
-struct SimulateCommand {
-  CLI::App* subcommand = nullptr;
+struct SimulateCommand final : Command {
+  explicit SimulateCommand(CLI::App& app);  // adds the subcommand and its options
   std::string config;
   std::string out_dir;
   // Exit 0 in orbit, 1 when the flight failed; bad input throws
   // problems::ConfigError (exit 2 in main).
-  int run() const;
+  int run() const override;
 };
-
-void register_simulate(CLI::App& app, SimulateCommand& command);
 
 }  // namespace ascentopt::app

@@ -26,10 +26,10 @@ std::string point_text(const problems::TuneSettings& s, const std::vector<double
 
 }  // namespace
 
-void register_tune(CLI::App& app, TuneCommand& command) {
-  command.subcommand = app.add_subcommand("tune", "Tune the `tune:` parameters of a mission with NLopt (hand-tuned guidance)");
-  command.subcommand->add_option("config", command.config, "Mission YAML file with a tune: section")->required();
-  command.subcommand->add_option("--out", command.out_dir, "Directory for tuned.yaml, summary.json and tune_history.csv");
+TuneCommand::TuneCommand(CLI::App& app) {
+  subcommand = app.add_subcommand("tune", "Tune the `tune:` parameters of a mission with NLopt (hand-tuned guidance)");
+  subcommand->add_option("config", config, "Mission YAML file with a tune: section")->required();
+  subcommand->add_option("--out", out_dir, "Directory for tuned.yaml, summary.json and tune_history.csv");
 }
 
 problems::TuneProgress tune_progress_printer(const problems::TuneSettings& settings) {

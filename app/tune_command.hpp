@@ -4,20 +4,20 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "app/command.hpp"
+
 #include "problems/tuning/tune.hpp"
 
 namespace ascentopt::app {
 
-struct TuneCommand {
-  CLI::App* subcommand = nullptr;
+struct TuneCommand final : Command {
+  explicit TuneCommand(CLI::App& app);  // adds the subcommand and its options
   std::string config;
   std::string out_dir;
   // Runs the command; returns the exit code (0 tuned and in orbit, 1 no
   // trial reached the orbit). Bad input throws problems::ConfigError.
-  int run() const;
+  int run() const override;
 };
-
-void register_tune(CLI::App& app, TuneCommand& command);
 
 // Progress on stderr: one line rewritten with \r on a terminal, plain lines
 // (every evaluation that improves the best, and every 25th) otherwise.

@@ -26,26 +26,17 @@ using namespace ascentopt;
 using core::AeroOptions;
 using core::AtmosphereModel;
 
+// Argument 0: the thesis's 7-region table; 1: the C1 variant the NLP uses.
 void BM_SevenRegionAtmosphere(benchmark::State& state) {
   AtmosphereModel atm;
+  atm.smooth = state.range(0) != 0;
   double h = 0.0;
   for (auto _ : state) {
     h = h > 100000.0 ? 0.0 : h + 1234.5;
     benchmark::DoNotOptimize(atm.at(h));
   }
 }
-BENCHMARK(BM_SevenRegionAtmosphere);
-
-void BM_SmoothAtmosphere(benchmark::State& state) {
-  AtmosphereModel atm;
-  atm.smooth = true;  // the C1 variant the NLP uses
-  double h = 0.0;
-  for (auto _ : state) {
-    h = h > 100000.0 ? 0.0 : h + 1234.5;
-    benchmark::DoNotOptimize(atm.at(h));
-  }
-}
-BENCHMARK(BM_SmoothAtmosphere);
+BENCHMARK(BM_SevenRegionAtmosphere)->ArgName("smooth")->Arg(0)->Arg(1);
 
 void BM_ShockExpansionWing(benchmark::State& state) {
   AeroOptions opt;

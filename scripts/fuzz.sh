@@ -10,19 +10,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 
-bash scripts/install_deps.sh
-# clang and its runtime libraries (libFuzzer, the sanitizers), Debian's default version.
-missing=()
-for p in clang libclang-rt-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "installing: ${missing[*]}"
-  SUDO=""
-  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
-fi
+# With clang and its runtime libraries (libFuzzer, the sanitizers), Debian's default version.
+bash scripts/install_deps.sh clang libclang-rt-dev
 
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DASCENTOPT_FUZZ=ON \
   -DASCENTOPT_BUILD_TESTS=OFF -DASCENTOPT_BUILD_BENCH=OFF >/dev/null

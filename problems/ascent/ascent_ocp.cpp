@@ -203,9 +203,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
         throttled_endurance = std::min(throttled_endurance, stage.total_propellant() / (rocket.min_throttle * mdot));
         continue;
       }
-      if (free_phase[s] >= 0)
-        throw UnsupportedMission(fmt::format("vehicle.phases[{}].burn", p),
-                                 "optimize: stage '" + stage.name + "' burns after a free-length phase");
+      refuse_burn_after_free_phase("optimize", p, stage.name, free_phase[s]);
       fixed_thrust = true;
       depletion = std::min(depletion, (stage.total_propellant() - used_fixed[s]) / mdot);
     }

@@ -65,20 +65,12 @@ void goddard_guess(int, double tau, double* z, double* u) {
 }
 
 const BenchmarkDefinition& goddard_benchmark() {
-  // Tolerance: the published digits, 1e-4 of 1.01283 on HS 200 intervals.
+  // Bench tolerance: the published digits, 1e-4 of 1.01283 on HS 200 intervals.
   static const BenchmarkDefinition definition{
-      .kind = "goddard",
-      .title = "Goddard",
-      .config_file = "goddard.yaml",
-      .bench_tolerance = 1e-4,
-      .default_intervals = 200,
-      .load = [](ConfigMap* constants) -> std::shared_ptr<const BenchmarkProblem> {
-        GoddardModel model;
-        if (constants) read_goddard(*constants, model);
-        return std::make_shared<OcpBenchmark<GoddardModel>>(
-            model, [](const GoddardModel& m, int n, optim::Transcription t) { return goddard_spec(m, n, t); }, 0.2,
-            goddard_guess, OcpBenchmark<GoddardModel>::Columns{{"h", "v", "m"}, {"thrust"}, "h_f"});
-      }};
+      "goddard", "Goddard", "goddard.yaml", 1e-4, 200, ocp_loader<GoddardModel>(read_goddard, [](const GoddardModel& m) {
+        auto spec = [](const GoddardModel& g, int n, optim::Transcription t) { return goddard_spec(g, n, t); };
+        return OcpBenchmark<GoddardModel>(m, spec, 0.2, goddard_guess, {{"h", "v", "m"}, {"thrust"}, "h_f"});
+      })};
   return definition;
 }
 

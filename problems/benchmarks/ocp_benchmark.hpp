@@ -81,4 +81,16 @@ class OcpBenchmark final : public BenchmarkProblem {
   Columns columns_;
 };
 
+// A model file's BenchmarkDefinition::load: the published constants, those
+// the file's `constants:` map changes (read(map, model)), bound to the
+// problem definition (bind(model) -> OcpBenchmark<Model>).
+template <optim::OcpModel Model, class Read, class Bind>
+auto ocp_loader(Read read, Bind bind) {
+  return [read, bind](ConfigMap* constants) -> std::shared_ptr<const BenchmarkProblem> {
+    Model model;
+    if (constants) read(*constants, model);
+    return std::make_shared<OcpBenchmark<Model>>(bind(model));
+  };
+}
+
 }  // namespace ascentopt::problems

@@ -67,21 +67,14 @@ void orbit_raising_guess(int, double tau, double* z, double* u) {
 }
 
 const BenchmarkDefinition& orbit_raising_benchmark() {
-  // Tolerance: the published digits, 1e-5 of 1.5252777.
+  // Bench tolerance: the published digits, 1e-5 of 1.5252777.
   static const BenchmarkDefinition definition{
-      .kind = "orbit_raising",
-      .title = "orbit raising",
-      .config_file = "orbit_raising.yaml",
-      .bench_tolerance = 1e-5,
-      .default_intervals = 100,
-      .load = [](ConfigMap* constants) -> std::shared_ptr<const BenchmarkProblem> {
-        OrbitRaisingModel model;
-        if (constants) read_orbit_raising(*constants, model);
-        return std::make_shared<OcpBenchmark<OrbitRaisingModel>>(
-            model, [](const OrbitRaisingModel& m, int n, optim::Transcription t) { return orbit_raising_spec(m, n, t); },
-            model.duration, orbit_raising_guess,
-            OcpBenchmark<OrbitRaisingModel>::Columns{{"r", "u", "v", "m", "theta"}, {"phi"}, "r_f"});
-      }};
+      "orbit_raising", "orbit raising", "orbit_raising.yaml", 1e-5, 100,
+      ocp_loader<OrbitRaisingModel>(read_orbit_raising, [](const OrbitRaisingModel& m) {
+        auto spec = [](const OrbitRaisingModel& o, int n, optim::Transcription t) { return orbit_raising_spec(o, n, t); };
+        return OcpBenchmark<OrbitRaisingModel>(m, spec, m.duration, orbit_raising_guess,
+                                               {{"r", "u", "v", "m", "theta"}, {"phi"}, "r_f"});
+      })};
   return definition;
 }
 

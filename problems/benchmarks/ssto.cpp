@@ -110,21 +110,14 @@ optim::GuessFunction ssto_guess(const SstoParameters& p) {
 }
 
 const BenchmarkDefinition& ssto_benchmark() {
-  // Tolerance: t_f is published as "about 143 s", so 1 s, its precision.
+  // Bench tolerance: t_f is published as "about 143 s", so 1 s, its precision.
+  auto read = [](ConfigMap& c, SstoModel& m) { read_ssto(c, m.p); };
   static const BenchmarkDefinition definition{
-      .kind = "ssto",
-      .title = "SSTO",
-      .config_file = "ssto.yaml",
-      .bench_tolerance = 1.0,
-      .default_intervals = 100,
-      .load = [](ConfigMap* constants) -> std::shared_ptr<const BenchmarkProblem> {
-        SstoModel model;
-        if (constants) read_ssto(*constants, model.p);
-        return std::make_shared<OcpBenchmark<SstoModel>>(
-            model, [](const SstoModel& m, int n, optim::Transcription t) { return ssto_spec(m.p, n, t); },
-            ssto_duration_guess(model.p), ssto_guess(model.p),
-            OcpBenchmark<SstoModel>::Columns{{"x_m", "y_m", "vx_m_s", "vy_m_s", "m_kg", "t_s"}, {"theta_rad"}, "t_f"});
-      }};
+      "ssto", "SSTO", "ssto.yaml", 1.0, 100, ocp_loader<SstoModel>(read, [](const SstoModel& m) {
+        auto spec = [](const SstoModel& s, int n, optim::Transcription t) { return ssto_spec(s.p, n, t); };
+        return OcpBenchmark<SstoModel>(m, spec, ssto_duration_guess(m.p), ssto_guess(m.p),
+                                       {{"x_m", "y_m", "vx_m_s", "vy_m_s", "m_kg", "t_s"}, {"theta_rad"}, "t_f"});
+      })};
   return definition;
 }
 

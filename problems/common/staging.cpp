@@ -18,6 +18,13 @@ void PendingDrop::add(std::size_t phase, const std::string& stage_name, double m
   }
 }
 
+void refuse_burn_after_free_phase(const std::string& who, std::size_t phase, const std::string& stage_name,
+                                  int free_phase) {
+  if (free_phase < 0) return;
+  throw UnsupportedMission(fmt::format("vehicle.phases[{}].burn", phase),
+                           fmt::format("{}: stage '{}' burns after a free-length phase", who, stage_name));
+}
+
 std::size_t StageLedger::add_stage(double propellant, int slot) {
   stages_.push_back({propellant, slot, {}, false, 0});
   return stages_.size() - 1;

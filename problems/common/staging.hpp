@@ -39,6 +39,12 @@ class PendingDrop {
   double mass_ = 0.0, per_second_ = 0.0;
 };
 
+// A stage that burned in a free-length phase cannot burn again later: its
+// propellant bound there would depend on that phase's length. Throws
+// UnsupportedMission naming vehicle.phases[phase].burn when free_phase >= 0.
+void refuse_burn_after_free_phase(const std::string& who, std::size_t phase, const std::string& stage_name,
+                                  int free_phase);
+
 // Per stage group: its propellant, the NLP phases it burns in at a fixed
 // flow, and the NLP phase after which it is dropped.
 class StageLedger {

@@ -146,9 +146,7 @@ Built build(const Launch3dProblem& pr, const Launch3dSettings& st) {
     double depletion = kInf;
     for (std::size_t s : ph.burn) {
       const Launch3dStage& stage = pr.stages[s];
-      if (free_phase[s] >= 0)
-        throw UnsupportedMission("vehicle.phases[" + std::to_string(p) + "].burn",
-                                 "launch3d: stage '" + stage.name + "' burns after a free-length phase");
+      refuse_burn_after_free_phase("launch3d", p, stage.name, free_phase[s]);
       const double mdot = mass_flow(stage);
       prop.thrust += stage.count * stage.thrust;
       prop.mass_flow += mdot;
@@ -338,14 +336,14 @@ void post_process(const Launch3dProblem& pr, const Built& b, const std::vector<o
       return h / 2.0 * (get(pts[j_begin]) + get(pts[j_end]));
     };
     const std::size_t step = hs ? 2 : 1;
+    // The running totals each sample carries, in the order `record` writes them.
+    static constexpr double Launch3dSample::*kRunning[] = {
+        &Launch3dSample::fuel_energy,   &Launch3dSample::lost_work,  &Launch3dSample::drag_loss,
+        &Launch3dSample::steering_loss, &Launch3dSample::exhaust_loss, &Launch3dSample::dm_kinetic,
+        &Launch3dSample::dm_potential};
     auto record = [&](Launch3dSample& s) {
-      s.fuel_energy = fuel;
-      s.lost_work = lost;
-      s.drag_loss = drag;
-      s.steering_loss = steering;
-      s.exhaust_loss = exhaust;
-      s.dm_kinetic = dm_ke;
-      s.dm_potential = dm_pe;
+      const double totals[] = {fuel, lost, drag, steering, exhaust, dm_ke, dm_pe};
+      for (std::size_t i = 0; i < std::size(kRunning); ++i) s.*kRunning[i] = totals[i];
     };
     record(pts[0].s);
     for (std::size_t j = 0; j + step < pts.size(); j += step) {
@@ -364,13 +362,7 @@ void post_process(const Launch3dProblem& pr, const Built& b, const std::vector<o
       if (hs) {  // a midpoint's running totals (output only): the mean of its interval's ends
         const Launch3dSample& after = pts[k].s;
         Launch3dSample& mid = pts[j + 1].s;
-        mid.fuel_energy = 0.5 * (before.fuel_energy + after.fuel_energy);
-        mid.lost_work = 0.5 * (before.lost_work + after.lost_work);
-        mid.drag_loss = 0.5 * (before.drag_loss + after.drag_loss);
-        mid.steering_loss = 0.5 * (before.steering_loss + after.steering_loss);
-        mid.exhaust_loss = 0.5 * (before.exhaust_loss + after.exhaust_loss);
-        mid.dm_kinetic = 0.5 * (before.dm_kinetic + after.dm_kinetic);
-        mid.dm_potential = 0.5 * (before.dm_potential + after.dm_potential);
+        for (double Launch3dSample::*total : kRunning) mid.*total = 0.5 * (before.*total + after.*total);
       }
     }
     for (auto& q : pts) out.trajectory.push_back(q.s);

@@ -38,6 +38,17 @@ TEST(PendingDrop, AStageFromAnEarlierFreePhaseIsRefusedByKey) {
   }
 }
 
+TEST(Staging, ABurnAfterAFreeLengthPhaseIsRefusedByKey) {
+  EXPECT_NO_THROW(problems::refuse_burn_after_free_phase("optimize", 2, "core", -1));
+  try {
+    problems::refuse_burn_after_free_phase("optimize", 2, "core", 1);
+    FAIL() << "expected UnsupportedMission";
+  } catch (const problems::UnsupportedMission& e) {
+    EXPECT_EQ(e.key_path(), "vehicle.phases[2].burn");
+    EXPECT_NE(std::string(e.what()).find("optimize: stage 'core' burns after a free-length phase"), std::string::npos);
+  }
+}
+
 TEST(StageLedger, DroppedPropellantIsLoadedLessBurned) {
   problems::StageLedger ledger;
   const std::size_t booster = ledger.add_stage(10000.0);
