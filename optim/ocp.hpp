@@ -110,6 +110,14 @@ inline Eigen::VectorXd vector_of(std::initializer_list<double> v) {
   return Eigen::Map<const Eigen::VectorXd>(v.begin(), static_cast<Eigen::Index>(v.size()));
 }
 
+// A one-phase problem on `intervals` equal intervals, its bounds to be filled in.
+inline OcpSpec one_phase_spec(int intervals, Transcription transcription) {
+  OcpSpec s;
+  s.transcription = transcription;
+  s.phases.emplace_back().intervals = intervals;
+  return s;
+}
+
 using GuessFunction = std::function<void(int phase, double tau, double* z, double* u)>;
 
 // The linear part of a phase linkage: z_start(p) - z_end(p-1) - rate T(p-1)

@@ -29,15 +29,9 @@ void read_goddard(ConfigMap& c, GoddardModel& m) {
 
 }  // namespace
 
-optim::OcpSpec goddard_spec(int intervals, optim::Transcription transcription) {
-  return goddard_spec(GoddardModel{}, intervals, transcription);
-}
-
-optim::OcpSpec goddard_spec(const GoddardModel& model, int intervals, optim::Transcription transcription) {
-  optim::OcpSpec s;
-  s.transcription = transcription;
-  optim::PhaseSpec p;
-  p.intervals = intervals;
+optim::OcpSpec goddard_spec(int intervals, optim::Transcription transcription, const GoddardModel& model) {
+  optim::OcpSpec s = optim::one_phase_spec(intervals, transcription);
+  optim::PhaseSpec& p = s.phases[0];
   p.duration_lo = 0.01;
   p.duration_hi = 1.0;
   p.duration_guess = 0.2;
@@ -49,7 +43,6 @@ optim::OcpSpec goddard_spec(const GoddardModel& model, int intervals, optim::Tra
   p.u_scale = vector_of({1.0});
   p.c_lo = p.c_hi = p.c_scale = Eigen::VectorXd(0);
   p.jump = Eigen::VectorXd::Zero(3);
-  s.phases.push_back(p);
   s.initial_lo = s.initial_hi = vector_of({1.0, 0.0, 1.0});
   s.terminal_lo = s.terminal_hi = vector_of({0.0});
   s.terminal_scale = vector_of({1.0});
@@ -68,7 +61,7 @@ const BenchmarkDefinition& goddard_benchmark() {
   // Bench tolerance: the published digits, 1e-4 of 1.01283 on HS 200 intervals.
   static const BenchmarkDefinition definition{
       "goddard", "Goddard", "goddard.yaml", 1e-4, 200, ocp_loader<GoddardModel>(read_goddard, [](const GoddardModel& m) {
-        auto spec = [](const GoddardModel& g, int n, optim::Transcription t) { return goddard_spec(g, n, t); };
+        auto spec = [](const GoddardModel& g, int n, optim::Transcription t) { return goddard_spec(n, t, g); };
         return OcpBenchmark<GoddardModel>(m, spec, 0.2, goddard_guess, {{"h", "v", "m"}, {"thrust"}, "h_f"});
       })};
   return definition;

@@ -37,8 +37,7 @@ struct GoddardModel {
   }
 };
 
-optim::OcpSpec goddard_spec(int intervals, optim::Transcription transcription);
-optim::OcpSpec goddard_spec(const GoddardModel& model, int intervals, optim::Transcription transcription);
+optim::OcpSpec goddard_spec(int intervals, optim::Transcription transcription, const GoddardModel& model = {});
 void goddard_guess(int, double tau, double* z, double* u);
 
 // `kind: goddard` (registered in registry.cpp).

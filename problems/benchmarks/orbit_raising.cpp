@@ -29,15 +29,9 @@ void read_orbit_raising(ConfigMap& c, OrbitRaisingModel& m) {
 
 }  // namespace
 
-optim::OcpSpec orbit_raising_spec(int intervals, optim::Transcription transcription) {
-  return orbit_raising_spec(OrbitRaisingModel{}, intervals, transcription);
-}
-
-optim::OcpSpec orbit_raising_spec(const OrbitRaisingModel& model, int intervals, optim::Transcription transcription) {
-  optim::OcpSpec s;
-  s.transcription = transcription;
-  optim::PhaseSpec p;
-  p.intervals = intervals;
+optim::OcpSpec orbit_raising_spec(int intervals, optim::Transcription transcription, const OrbitRaisingModel& model) {
+  optim::OcpSpec s = optim::one_phase_spec(intervals, transcription);
+  optim::PhaseSpec& p = s.phases[0];
   p.duration_lo = p.duration_hi = p.duration_guess = model.duration;
   p.z_lo = vector_of({0.5, -kInf, -kInf, 0.1, -kInf});
   p.z_hi = vector_of({kInf, kInf, kInf, 1.0, kInf});
@@ -47,7 +41,6 @@ optim::OcpSpec orbit_raising_spec(const OrbitRaisingModel& model, int intervals,
   p.u_scale = vector_of({1.0});
   p.c_lo = p.c_hi = p.c_scale = Eigen::VectorXd(0);
   p.jump = Eigen::VectorXd::Zero(5);
-  s.phases.push_back(p);
   s.initial_lo = s.initial_hi = vector_of({1.0, 0.0, 1.0, 1.0, 0.0});
   s.terminal_lo = s.terminal_hi = vector_of({0.0, 0.0});
   s.terminal_scale = vector_of({1.0, 1.0});
@@ -71,7 +64,7 @@ const BenchmarkDefinition& orbit_raising_benchmark() {
   static const BenchmarkDefinition definition{
       "orbit_raising", "orbit raising", "orbit_raising.yaml", 1e-5, 100,
       ocp_loader<OrbitRaisingModel>(read_orbit_raising, [](const OrbitRaisingModel& m) {
-        auto spec = [](const OrbitRaisingModel& o, int n, optim::Transcription t) { return orbit_raising_spec(o, n, t); };
+        auto spec = [](const OrbitRaisingModel& o, int n, optim::Transcription t) { return orbit_raising_spec(n, t, o); };
         return OcpBenchmark<OrbitRaisingModel>(m, spec, m.duration, orbit_raising_guess,
                                                {{"r", "u", "v", "m", "theta"}, {"phi"}, "r_f"});
       })};

@@ -43,8 +43,7 @@ struct OrbitRaisingModel {
   }
 };
 
-optim::OcpSpec orbit_raising_spec(int intervals, optim::Transcription transcription);
-optim::OcpSpec orbit_raising_spec(const OrbitRaisingModel& model, int intervals, optim::Transcription transcription);
+optim::OcpSpec orbit_raising_spec(int intervals, optim::Transcription transcription, const OrbitRaisingModel& model = {});
 void orbit_raising_guess(int, double tau, double* z, double* u);
 
 // `kind: orbit_raising` (registered in registry.cpp).

@@ -60,10 +60,8 @@ constexpr double kSstoMassFloor = 100.0;  // kg: keeps 1/m away from zero
 
 optim::OcpSpec ssto_spec(const SstoParameters& p, int intervals, optim::Transcription transcription) {
   p.validate();
-  optim::OcpSpec s;
-  s.transcription = transcription;
-  optim::PhaseSpec ph;
-  ph.intervals = intervals;
+  optim::OcpSpec s = optim::one_phase_spec(intervals, transcription);
+  optim::PhaseSpec& ph = s.phases[0];
   // The burn cannot outlast the propellant (down to the mass floor).
   ph.duration_lo = 1.0;
   ph.duration_hi = (p.initial_mass - kSstoMassFloor) / p.mass_flow();
@@ -80,7 +78,6 @@ optim::OcpSpec ssto_spec(const SstoParameters& p, int intervals, optim::Transcri
   ph.u_scale = vector_of({1.0});
   ph.c_lo = ph.c_hi = ph.c_scale = Eigen::VectorXd(0);
   ph.jump = Eigen::VectorXd::Zero(6);
-  s.phases.push_back(ph);
   s.initial_lo = s.initial_hi = vector_of({0.0, 0.0, 0.0, 0.0, p.initial_mass, 0.0});
   s.terminal_lo = s.terminal_hi = vector_of({0.0, 0.0, 0.0});
   s.terminal_scale = vector_of({1e-5, 1e-3, 1e-3});

@@ -76,6 +76,16 @@ std::vector<EngineFlow<double>> rocket(double mdot, double c, double rae = 1.0) 
   return {f};
 }
 
+// An air-breather's flow: thrust without an exhaust speed, hydrogen's heating value.
+EngineFlow<double> airbreather(double mdot, double thrust) {
+  EngineFlow<double> f;
+  f.rocket = false;
+  f.mass_flow = mdot;
+  f.thrust = thrust;
+  f.heating_value = 1.2e8;
+  return f;
+}
+
 TEST(LostWorkRate, RocketAlongTheVelocityIsWakePlusDrag) {
   // Eq 5 with H = C^2/2 and eps = 0: T_i dS/dt = mdot (C - V)^2/2 + D V exactly
   // (rel 1e-14, a handful of roundings).
@@ -97,12 +107,7 @@ TEST(LostWorkRate, MechanismsSumToTheTotal) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 200; ++i) {
     std::vector<EngineFlow<double>> flows = rocket(10 + 500 * u(rng), 2000 + 2500 * u(rng), 0.5 + 0.5 * u(rng));
-    EngineFlow<double> ab;
-    ab.rocket = false;
-    ab.mass_flow = 20 * u(rng);
-    ab.thrust = 1e6 * u(rng);
-    ab.heating_value = 1.2e8;
-    flows.push_back(ab);
+    flows.push_back(airbreather(20 * u(rng), 1e6 * u(rng)));
     const double v = 100 + 7000 * u(rng);
     const auto e = energy_rates(1e5, v, 200 * (u(rng) - 0.5), 10 * u(rng), 9.0, 0.3 * (u(rng) - 0.5), 1e5 * u(rng), flows);
     const double sum = e.exhaust + e.accelerator + e.steering + e.drag + e.airbreather_cycle;
@@ -148,14 +153,7 @@ TEST(PropellantAllocation, LossShareIsTheLostWorkOverTheTotalEnthalpy) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 200; ++i) {
     std::vector<EngineFlow<double>> flows = rocket(50 + 800 * u(rng), 2500 + 2000 * u(rng), 0.5 + 0.5 * u(rng));
-    if (i % 2) {
-      EngineFlow<double> ab;
-      ab.rocket = false;
-      ab.mass_flow = 20 * u(rng);
-      ab.thrust = 1e6 * u(rng);
-      ab.heating_value = 1.2e8;
-      flows.push_back(ab);
-    }
+    if (i % 2) flows.push_back(airbreather(20 * u(rng), 1e6 * u(rng)));
     double thrust = 0.0, mdot = 0.0;
     for (const auto& f : flows) {
       thrust += f.thrust;
@@ -172,19 +170,16 @@ TEST(PropellantAllocation, LossShareIsTheLostWorkOverTheTotalEnthalpy) {
   }
 }
 
-// The breakdown of a flight computed by hand: m0 = 1000 kg, 600 kg burned
-// (200 kg to kinetic, 100 kg to potential energy), 50 kg unused, 250 kg of
-// structure and 100 kg of payload.
+// A flight computed by hand: m0 = 1000 kg, 600 kg burned (200 kg to
+// kinetic, 100 kg to potential energy), 50 kg unused, 250 kg of structure
+// and 100 kg of payload.
+MassBudget hand_computed_flight() {
+  return {.liftoff = 1000.0, .propellant_burned = 600.0, .propellant_to_kinetic = 200.0,
+          .propellant_to_potential = 100.0, .unused_propellant = 50.0, .structural = 250.0, .payload = 100.0};
+}
+
 TEST(LambdaBreakdown, FractionsOfAHandComputedFlight) {
-  MassBudget m;
-  m.liftoff = 1000.0;
-  m.propellant_burned = 600.0;
-  m.propellant_to_kinetic = 200.0;
-  m.propellant_to_potential = 100.0;
-  m.unused_propellant = 50.0;
-  m.structural = 250.0;
-  m.payload = 100.0;
-  const LambdaBreakdown l = lambda_breakdown(m);
+  const LambdaBreakdown l = lambda_breakdown(hand_computed_flight());
   EXPECT_DOUBLE_EQ(l.P, 0.6);
   EXPECT_DOUBLE_EQ(l.P_KE, 0.2);
   EXPECT_DOUBLE_EQ(l.P_PE, 0.1);
@@ -199,12 +194,8 @@ TEST(LambdaBreakdown, FractionsOfAHandComputedFlight) {
 // loses 10 kg (here, propellant dropped with a stage but left out of the
 // unused) shows in the sum of the fractions, by exactly what it lost.
 TEST(LambdaBreakdown, TheSumOfTheFractionsExposesMassTheBookkeepingLost) {
-  MassBudget m;
-  m.liftoff = 1000.0;
-  m.propellant_burned = 600.0;
-  m.unused_propellant = 40.0;
-  m.structural = 250.0;
-  m.payload = 100.0;
+  MassBudget m = hand_computed_flight();
+  m.unused_propellant -= 10.0;
   const LambdaBreakdown l = lambda_breakdown(m);
   EXPECT_NEAR(l.P + l.UP + l.D + l.PL, 1.0 - 10.0 / 1000.0, 1e-15);
 }

@@ -409,18 +409,21 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path;
 }
 
-const char* kMinimal = R"(kind: power_limited
-mode: eq1
-powerplant:
-  specific_mass_kg_per_w: 0.02
-thruster:
-  efficiency: 0.7
-trajectory:
+// The three-leg trajectory of the minimal missions: 400 days, J = 5, 3 and 2 m^2/s^3.
+const std::string kTrajectory = R"(trajectory:
   trip_time_days: 400
   departure: {j_m2_s3: 5.0, duration_days: 100}
   heliocentric: {j_m2_s3: 3.0}
   capture: {j_m2_s3: 2.0, duration_days: 40}
 )";
+
+const std::string kMinimal = R"(kind: power_limited
+mode: eq1
+powerplant:
+  specific_mass_kg_per_w: 0.02
+thruster:
+  efficiency: 0.7
+)" + kTrajectory;
 
 // The loaded minimal config is the constant mission: its optimum is eq 1's
 // closed form (tolerance as the optimiser test).
@@ -490,12 +493,7 @@ powerplant: {mass_kg: 2000, power_w: 100000}
 initial_mass: {fixed_kg: 1500}
 thruster: {efficiency: 0.7}
 high_thrust: {delta_v_m_s: 0, specific_impulse_s: 320, inert_fraction: 0.1}
-trajectory:
-  trip_time_days: 400
-  departure: {j_m2_s3: 5.0, duration_days: 100}
-  heliocentric: {j_m2_s3: 3.0}
-  capture: {j_m2_s3: 2.0, duration_days: 40}
-)";
+)" + kTrajectory;
   try {
     (void)load_power_limited(write_temp("eq5.yaml", text));
     ADD_FAILURE() << "no error";
