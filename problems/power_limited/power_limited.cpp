@@ -1136,10 +1136,7 @@ void not_for_mode(ConfigMap& root, const std::string& key, const std::string& mo
     root.error(key, fmt::format("section only used by mode {} (this mission is mode {})", modes, mode_name(mode)));
 }
 
-}  // namespace
-
-LoadedPowerLimited load_power_limited(const std::string& path) {
-  ConfigReader reader(path);
+LoadedPowerLimited read_power_limited(ConfigReader& reader) {
   ConfigMap root = reader.root();
   root.only_keys({"kind", "name", "description", "mode", "powerplant", "thruster", "exhaust_speed_relation",
                   "trajectory", "high_thrust", "structure", "initial_mass", "search", "optimizer", "sweep"});
@@ -1376,5 +1373,9 @@ LoadedPowerLimited load_power_limited(const std::string& path) {
         "take the V_inf that is best for the tables at no impulse cost");
   return out;
 }
+
+}  // namespace
+
+LoadedPowerLimited load_power_limited(const std::string& path) { return read_file_guarded(path, read_power_limited); }
 
 }  // namespace ascentopt::problems
