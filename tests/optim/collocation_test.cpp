@@ -1,12 +1,11 @@
-// The collocation NLP: exact derivatives against finite differences, and the
-// published optima of the Goddard rocket (COPS 10) and the orbit-raising
-// problem (Bryson and Ho).
+// The collocation NLP: exact derivatives against finite differences, and
+// unequal meshes (the published optimum of the orbit-raising problem on a
+// graded mesh). The benchmarks' own optima: tests/problems/benchmarks/.
 #include "optim/collocation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 #include "tests/support/nlp_derivative_check.hpp"
@@ -89,7 +88,7 @@ TEST(CollocationMesh, RejectsAMeshThatDoesNotSpanThePhase) {
   }
 }
 
-TEST(Benchmarks, OrbitRaisingOnAGradedMesh) {
+TEST(CollocationMesh, OrbitRaisingOnAGradedMesh) {
   // The same optimum (1.5252777, 1e-5) from 60 intervals graded towards the
   // end, where the thrust swings round: unequal intervals are exact, not an
   // approximation of the uniform mesh.
@@ -102,33 +101,6 @@ TEST(Benchmarks, OrbitRaisingOnAGradedMesh) {
   const optim::SolveResult r = optim::solve_with_ipopt(nlp, optim::IpoptOptions{});
   ASSERT_TRUE(r.success) << r.status;
   EXPECT_NEAR(-r.objective, 1.5252777, 1e-5);
-}
-
-TEST(Benchmarks, GoddardMaximumAltitude) {
-  // COPS 10: optimum about 1.01283 (finer meshes 1.012836); 1e-4, the
-  // published digits, with Hermite-Simpson on 200 intervals.
-  problems::GoddardModel model;
-  optim::Collocation<problems::GoddardModel> nlp(model, problems::goddard_spec(200, optim::Transcription::hermite_simpson));
-  nlp.set_guess({0.2}, problems::goddard_guess);
-  optim::IpoptOptions opt;
-  const optim::SolveResult r = optim::solve_with_ipopt(nlp, opt);
-  ASSERT_TRUE(r.success) << r.status;
-  const double hf = -r.objective;
-  std::printf("Goddard: h_f = %.7f, %d iterations, %.3f s (eval %.3f s)\n", hf, r.iterations, r.wall_seconds, r.eval_seconds);
-  EXPECT_NEAR(hf, 1.01283, 1e-4);
-  EXPECT_LT(r.max_violation, 1e-6);
-}
-
-TEST(Benchmarks, OrbitRaisingMaximumRadius) {
-  // Bryson and Ho: r(t_f) = 1.5252777; within 1e-5.
-  problems::OrbitRaisingModel model;
-  optim::Collocation<problems::OrbitRaisingModel> nlp(model, problems::orbit_raising_spec(100, optim::Transcription::hermite_simpson));
-  nlp.set_guess({3.32}, problems::orbit_raising_guess);
-  const optim::SolveResult r = optim::solve_with_ipopt(nlp, optim::IpoptOptions{});
-  ASSERT_TRUE(r.success) << r.status;
-  const double rf = -r.objective;
-  std::printf("orbit raising: r_f = %.8f, %d iterations, %.3f s\n", rf, r.iterations, r.wall_seconds);
-  EXPECT_NEAR(rf, 1.5252777, 1e-5);
 }
 
 }  // namespace
