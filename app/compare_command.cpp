@@ -9,6 +9,7 @@
 
 #include <filesystem>
 
+#include "app/file_kinds.hpp"
 #include "app/tune_command.hpp"
 #include "problems/ascent/compare.hpp"
 #include "problems/common/outputs.hpp"
@@ -24,6 +25,7 @@ CompareCommand::CompareCommand(CLI::App& app) {
 
 int CompareCommand::run() const {
   problems::ConfigReader file(config);  // the one parse of the file
+  require_kind(file, "compare", {"launch"});
   const problems::TuneInput input = problems::read_tune_input(file);
   const problems::OptimizeSettings optimize = problems::load_optimize_settings(file);
   const problems::Comparison c = problems::compare_mission(input, optimize, tune_progress_printer(input.settings));

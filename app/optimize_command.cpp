@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "app/file_kinds.hpp"
 #include "app/interrupt.hpp"
 #include "app/tune_command.hpp"
 #include "core/scalar.hpp"
@@ -126,7 +127,14 @@ OptimizeCommand::OptimizeCommand(CLI::App& app) {
 
 int OptimizeCommand::run() const {
   problems::ConfigReader file(config);  // the one parse of the file; every loader reads it
-  const std::string kind = problems::file_kind(file);
+  std::vector<std::string> kinds{"launch", "launch3d"};
+  for (const problems::BenchmarkDefinition* d : problems::benchmark_registry()) kinds.push_back(d->kind);
+  const std::string kind = require_kind(file, "optimize", kinds);
+  if (kind != "launch" && (!warm_dir.empty() || from_tuned)) {
+    file.add("kind", file.root().node()["kind"],
+             "--warm and --from-tuned apply to thesis missions (no kind, or kind: launch); this file is kind: " + kind);
+    file.throw_if_errors();
+  }
   if (kind == "launch3d") return run_launch3d(file, out_dir);
   if (problems::find_benchmark(kind)) return run_benchmark(file, out_dir);
   return run_ascent(file, out_dir, warm_dir, from_tuned);

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "app/file_kinds.hpp"
 #include "problems/common/outputs.hpp"
 #include "problems/power_limited/power_limited.hpp"
 #include "problems/common/report.hpp"
@@ -103,7 +104,9 @@ PowerLimitedCommand::PowerLimitedCommand(CLI::App& app) {
 }
 
 int PowerLimitedCommand::run() const {
-  const problems::LoadedPowerLimited loaded = problems::load_power_limited(config);
+  problems::ConfigReader file(config);
+  require_kind(file, "powerlimited", {"power_limited"});
+  const problems::LoadedPowerLimited loaded = problems::load_power_limited(file);
   for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
   const problems::PowerLimitedMission& m = loaded.mission;
   const problems::PowerLimitedOptimum optimum =

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "app/file_kinds.hpp"
 #include "core/simulate.hpp"
 #include "problems/ascent/mission_config.hpp"
 #include "problems/common/outputs.hpp"
@@ -52,7 +53,9 @@ SimulateCommand::SimulateCommand(CLI::App& app) {
 }
 
 int SimulateCommand::run() const {
-  const problems::LoadedMission loaded = problems::load_mission(config);
+  problems::ConfigReader file(config);
+  require_kind(file, "simulate", {"launch"});
+  const problems::LoadedMission loaded = problems::load_mission(file);
   for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
   const core::SimulationResult result = core::simulate(loaded.mission);
   print_summary(loaded.mission, result);

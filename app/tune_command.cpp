@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "app/file_kinds.hpp"
 #include "problems/common/outputs.hpp"
 
 namespace ascentopt::app {
@@ -102,7 +103,9 @@ core::Mission tune_for_optimize(problems::ConfigReader& file) {
 }
 
 int TuneCommand::run() const {
-  const problems::TuneInput input = problems::read_tune_input(config);
+  problems::ConfigReader file(config);
+  require_kind(file, "tune", {"launch"});
+  const problems::TuneInput input = problems::read_tune_input(file);
   const problems::TuneResult r = problems::tune_mission(input, tune_progress_printer(input.settings));
   print_tune_result(r);
   if (!out_dir.empty()) write_tune_outputs(out_dir, r);

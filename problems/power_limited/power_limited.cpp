@@ -1376,6 +1376,8 @@ LoadedPowerLimited read_power_limited(ConfigReader& reader) {
 
 }  // namespace
 
+LoadedPowerLimited load_power_limited(ConfigReader& file) { return read_guarded(file, read_power_limited); }
+
 LoadedPowerLimited load_power_limited(const std::string& path) { return read_file_guarded(path, read_power_limited); }
 
 }  // namespace ascentopt::problems

@@ -80,6 +80,8 @@
 #include <string>
 #include <vector>
 
+#include "problems/common/config_reader.hpp"
+
 namespace ascentopt::problems {
 
 // ---------------------------------------------------------------------------
@@ -532,6 +534,8 @@ struct LoadedPowerLimited {
   PowerLimitedMission mission;
   std::vector<std::string> warnings;
 };
+// From a file the command has parsed, or by its path.
+LoadedPowerLimited load_power_limited(ConfigReader& file);
 LoadedPowerLimited load_power_limited(const std::string& path);
 
 }  // namespace ascentopt::problems

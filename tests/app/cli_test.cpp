@@ -63,6 +63,51 @@ TEST(Cli, BadConfigExitsTwoWithKeyPath) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, WarmAndFromTunedAreForThesisMissionsOnly) {
+  // A benchmark or launch3d file has no hand-tuned flight to tune and no
+  // solution.json layout of the thesis ascent: the flags are a usage error
+  // naming the root kind and its line, not silently ignored.
+  for (const std::string config : {"configs/goddard.yaml", "configs/delta3_betts.yaml"}) {
+    for (const std::string& flag : {"--warm " + temp_dir("warm_unused"), std::string("--from-tuned")}) {
+      const CommandResult r = run("optimize " + source_path(config) + " " + flag);
+      EXPECT_EQ(r.code, 2) << config << " " << flag << r.output;
+      EXPECT_NE(r.output.find("kind"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("apply to thesis missions"), std::string::npos) << r.output;
+    }
+  }
+}
+
+TEST(Cli, AFileOfAnotherKindNamesTheCommandThatRunsIt) {
+  // One error at the root `kind` (exit 2), not one per section the loader misses.
+  struct Case {
+    std::string command, config, expect;
+  };
+  for (const Case& c : {Case{"simulate", "configs/goddard.yaml", "a benchmark of kind goddard"},
+                        Case{"tune", "configs/delta3_betts.yaml", "kind launch3d"},
+                        Case{"compare", "configs/ssto.yaml", "a benchmark of kind ssto"},
+                        Case{"simulate", "configs/power_limited_eq1.yaml", "kind power_limited"},
+                        Case{"optimize", "configs/power_limited_eq1.yaml", "ascentopt powerlimited"},
+                        Case{"powerlimited", "configs/delta2.yaml", "ascentopt simulate, optimize, tune or compare"}}) {
+    const CommandResult r = run(c.command + " " + source_path(c.config));
+    EXPECT_EQ(r.code, 2) << c.command << " " << c.config << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("kind"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("missing"), std::string::npos) << r.output;  // not the sections it lacks
+  }
+}
+
+TEST(Cli, AnUnknownKindListsTheKindsTheCommandReads) {
+  const std::string dir = temp_dir("unknown_kind");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/rover.yaml") << "name: x\nkind: rover\n";
+  const CommandResult r = run("optimize " + dir + "/rover.yaml");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(":2:"), std::string::npos) << r.output;  // the kind's line
+  for (const char* kind : {"launch", "launch3d", "goddard", "orbit_raising", "ssto"})
+    EXPECT_NE(r.output.find(kind), std::string::npos) << kind << r.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, LimitsPrintsTheSstoMinimumAndWritesTheBreakdown) {
   // Thesis 3.4: H2-O2 rocket (H = 1.34e7 J/kg) to 300 km at 7900 m/s needs at
   // least lambda_P = 0.7411 (thesis_data.yaml ssto_limit).
