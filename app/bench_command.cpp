@@ -27,6 +27,10 @@ BenchCommand::BenchCommand(CLI::App& app) {
 }
 
 int BenchCommand::run() const {
+  if (!json_file.empty()) {
+    const std::filesystem::path parent = std::filesystem::path(json_file).parent_path();
+    prepare_output_dir(parent.empty() ? "." : parent.string(), "--json");
+  }
   bench::BenchOptions opt;
   opt.configs_dir = configs_dir;
   opt.quick = quick;

@@ -1,10 +1,13 @@
 #pragma once
 // One subcommand of the binary: its constructor adds itself and its options
 // to the CLI; run() does the work and returns the exit code (0 success,
-// 1 mission failure). Bad input throws problems::ConfigError or
-// problems::UnsupportedMission, mapped to exit 2 in main, the one place
-// exceptions are caught.
+// 1 mission failure). Bad input throws problems::ConfigError,
+// problems::UnsupportedMission or UsageError, mapped to exit 2 in main, the
+// one place exceptions are caught.
 #include <CLI/CLI.hpp>
+
+#include <stdexcept>
+#include <string>
 
 namespace ascentopt::app {
 
@@ -13,5 +16,17 @@ struct Command {
   virtual int run() const = 0;
   CLI::App* subcommand = nullptr;  // set by the constructor
 };
+
+// A command line that names something unusable (an output folder that
+// cannot be written): exit 2, found before any work.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Creates `dir` (an --out folder; empty: none) and checks that a file can be
+// written in it, before the command flies or solves anything; UsageError
+// naming the option otherwise.
+void prepare_output_dir(const std::string& dir, const std::string& option = "--out");
 
 }  // namespace ascentopt::app

@@ -19,6 +19,7 @@ LimitsCommand::LimitsCommand(CLI::App& app) {
 }
 
 int LimitsCommand::run() const {
+  prepare_output_dir(out_dir);
   const problems::LimitsTable t = problems::ssto_limits_table(h_prop, altitude, speed, g0, 200);
   fmt::print("smallest thermodynamically possible propellant fraction (eqs 28-30, lambda_P,LOSS = 0): {:.4f}\n",
              t.minimum_propellant_fraction);

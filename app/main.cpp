@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   } catch (const problems::ConfigError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
+  } catch (const app::UsageError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
   } catch (const problems::UnsupportedMission& e) {
     fmt::print(stderr, "error: the optimiser cannot take this mission: {}\n", e.what());
     return 2;

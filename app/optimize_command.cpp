@@ -68,7 +68,7 @@ int run_benchmark(problems::ConfigReader& file, const std::string& out_dir) {
 
 // A thesis mission.
 int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const std::string& warm_dir, bool from_tuned) {
-  problems::LoadedMission loaded = problems::load_mission(file);
+  problems::LoadedMission loaded = load_whole_mission(file);
   const problems::OptimizeSettings settings = problems::load_optimize_settings(file);
   if (from_tuned) loaded.mission = tune_for_optimize(file);  // seeds Ipopt with the tuned flight
   std::optional<problems::WarmStart> warm;
@@ -126,6 +126,7 @@ OptimizeCommand::OptimizeCommand(CLI::App& app) {
 }
 
 int OptimizeCommand::run() const {
+  prepare_output_dir(out_dir);
   problems::ConfigReader file(config);  // the one parse of the file; every loader reads it
   std::vector<std::string> kinds{"launch", "launch3d"};
   for (const problems::BenchmarkDefinition* d : problems::benchmark_registry()) kinds.push_back(d->kind);

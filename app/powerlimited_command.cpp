@@ -104,6 +104,7 @@ PowerLimitedCommand::PowerLimitedCommand(CLI::App& app) {
 }
 
 int PowerLimitedCommand::run() const {
+  prepare_output_dir(out_dir);
   problems::ConfigReader file(config);
   require_kind(file, "powerlimited", {"power_limited"});
   const problems::LoadedPowerLimited loaded = problems::load_power_limited(file);

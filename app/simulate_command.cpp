@@ -53,9 +53,10 @@ SimulateCommand::SimulateCommand(CLI::App& app) {
 }
 
 int SimulateCommand::run() const {
+  prepare_output_dir(out_dir);
   problems::ConfigReader file(config);
   require_kind(file, "simulate", {"launch"});
-  const problems::LoadedMission loaded = problems::load_mission(file);
+  const problems::LoadedMission loaded = load_whole_mission(file);
   for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
   const core::SimulationResult result = core::simulate(loaded.mission);
   print_summary(loaded.mission, result);

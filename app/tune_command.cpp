@@ -103,8 +103,10 @@ core::Mission tune_for_optimize(problems::ConfigReader& file) {
 }
 
 int TuneCommand::run() const {
+  prepare_output_dir(out_dir);
   problems::ConfigReader file(config);
   require_kind(file, "tune", {"launch"});
+  (void)load_whole_mission(file);
   const problems::TuneInput input = problems::read_tune_input(file);
   const problems::TuneResult r = problems::tune_mission(input, tune_progress_printer(input.settings));
   print_tune_result(r);

@@ -16,6 +16,7 @@
 
 namespace {
 using ascentopt::testing::binary_path;
+using ascentopt::testing::read_text;
 using ascentopt::testing::source_path;
 
 using ascentopt::testing::CommandResult;
@@ -108,6 +109,41 @@ TEST(Cli, AnUnknownKindListsTheKindsTheCommandReads) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, AFileIsCheckedWholeWhicheverCommandReadsIt) {
+  // A bad value in optimize: or tune: fails simulate too, and every section's
+  // problems come together in one report.
+  const std::string dir = temp_dir("whole");
+  std::filesystem::create_directories(dir);
+  std::string text = read_text(source_path("configs/delta2.yaml"));
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"  payload_kg:", "  colour: red\n  payload_kg:"},
+                                 {"  mesh_iterations: 3", "  mesh_iterations: not_a_number"},
+                                 {"  max_evaluations: 300", "  max_evaluations: -3"}}) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  std::ofstream(dir + "/bad.yaml") << text;
+  for (const char* command : {"simulate", "optimize", "tune", "compare"}) {
+    const CommandResult r = run(std::string(command) + " " + dir + "/bad.yaml");
+    EXPECT_EQ(r.code, 2) << command << r.output;
+    for (const char* key : {"vehicle.colour", "optimize.mesh_iterations", "tune.max_evaluations"})
+      EXPECT_NE(r.output.find(key), std::string::npos) << command << " " << key << r.output;
+    EXPECT_EQ(r.output.find("reached"), std::string::npos) << r.output;  // nothing flown
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, AnUnwritableOutputFolderIsAUsageErrorBeforeAnyWork) {
+  for (const char* command : {"simulate", "optimize"}) {
+    const CommandResult r = run(std::string(command) + " " + source_path("configs/delta2.yaml") + " --out /proc/ascentopt_nope");
+    EXPECT_EQ(r.code, 2) << command << r.output;
+    EXPECT_NE(r.output.find("--out /proc/ascentopt_nope"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("mission:"), std::string::npos) << r.output;  // nothing flown or solved
+  }
+  const CommandResult limits = run("limits --h-prop 1.3e7 --altitude 1e5 --speed 7800 --out /proc/ascentopt_nope");
+  EXPECT_EQ(limits.code, 2) << limits.output;
+}
+
 TEST(Cli, LimitsPrintsTheSstoMinimumAndWritesTheBreakdown) {
   // Thesis 3.4: H2-O2 rocket (H = 1.34e7 J/kg) to 300 km at 7900 m/s needs at
   // least lambda_P = 0.7411 (thesis_data.yaml ssto_limit).
@@ -174,6 +210,9 @@ TEST(Cli, MissionFailureExitsOneWithAdvice) {
   std::ifstream in(source_path("configs/delta2.yaml"));
   std::string text((std::istreambuf_iterator<char>(in)), {});
   text.replace(text.find("launch_angle_deg: 89.983"), 24, "launch_angle_deg: 80.000");
+  // Without its tune: section (the last), whose range for the launch angle
+  // no longer holds the file's value: the file is checked whole.
+  text.erase(text.find("\ntune:") + 1);
   std::ofstream(dir + "/fail.yaml") << text;
   const CommandResult r = run("simulate " + dir + "/fail.yaml --out " + dir + "/out");
   EXPECT_EQ(r.code, 1) << r.output;
