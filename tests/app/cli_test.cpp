@@ -15,12 +15,7 @@
 #include "tests/support/test_paths.hpp"
 
 namespace {
-using ascentopt::testing::binary_path;
-using ascentopt::testing::read_text;
-using ascentopt::testing::source_path;
-
-using ascentopt::testing::CommandResult;
-using ascentopt::testing::run;
+using namespace ascentopt::testing;
 
 std::string temp_dir(const std::string& tag) {
   const auto dir = ascentopt::testing::scratch_path(tag);
