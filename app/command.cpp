@@ -2,12 +2,33 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
 
 namespace ascentopt::app {
+
+namespace {
+
+CLI::Validator number_at_least(double lo, bool inclusive, const std::string& words) {
+  return CLI::Validator(
+      [lo, inclusive, words](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0') return "Value " + text + " is not a number";
+        if (!std::isfinite(v) || (inclusive ? v < lo : v <= lo)) return "Value " + text + " must be " + words;
+        return {};
+      },
+      words, words);
+}
+
+}  // namespace
+
+CLI::Validator positive_number() { return number_at_least(0.0, false, "a positive finite number"); }
+CLI::Validator non_negative_number() { return number_at_least(0.0, true, "a finite number >= 0"); }
 
 void prepare_output_dir(const std::string& dir, const std::string& option) {
   if (dir.empty()) return;

@@ -24,6 +24,11 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Number checks for options that say their range in words: CLI11's
+// PositiveNumber prints its upper end as a 309-digit number.
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+
 // Creates `dir` (an --out folder; empty: none) and checks that a file can be
 // written in it, before the command flies or solves anything; UsageError
 // naming the option otherwise.

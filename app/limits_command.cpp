@@ -11,10 +11,10 @@ namespace ascentopt::app {
 
 LimitsCommand::LimitsCommand(CLI::App& app) {
   subcommand = app.add_subcommand("limits", "Second-law SSTO limit: smallest propellant fraction (eqs 28-30)");
-  subcommand->add_option("--h-prop", h_prop, "Propellant heating value, J/kg")->required()->check(CLI::PositiveNumber);
-  subcommand->add_option("--altitude", altitude, "Final altitude, m")->required()->check(CLI::NonNegativeNumber);
-  subcommand->add_option("--speed", speed, "Final speed, m/s")->required()->check(CLI::NonNegativeNumber);
-  subcommand->add_option("--g0", g0, "Gravity, m/s^2 (thesis 9.81)")->check(CLI::PositiveNumber);
+  subcommand->add_option("--h-prop", h_prop, "Propellant heating value, J/kg")->required()->check(positive_number());
+  subcommand->add_option("--altitude", altitude, "Final altitude, m")->required()->check(non_negative_number());
+  subcommand->add_option("--speed", speed, "Final speed, m/s")->required()->check(non_negative_number());
+  subcommand->add_option("--g0", g0, "Gravity, m/s^2 (thesis 9.81)")->check(positive_number());
   subcommand->add_option("--out", out_dir, "Directory for lambda_breakdown.csv and limits.png");
 }
 

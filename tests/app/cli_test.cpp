@@ -139,6 +139,16 @@ TEST(Cli, AnUnwritableOutputFolderIsAUsageErrorBeforeAnyWork) {
   EXPECT_EQ(limits.code, 2) << limits.output;
 }
 
+TEST(Cli, ARangeErrorSaysTheRangeInWords) {
+  const CommandResult r = run("limits --h-prop -5 --altitude 1 --speed 1");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--h-prop: Value -5 must be a positive finite number"), std::string::npos) << r.output;
+  EXPECT_LT(r.output.size(), 300u) << r.output;  // not CLI11's 309-digit upper bound
+  const CommandResult word = run("limits --h-prop 1e7 --altitude high --speed 1");
+  EXPECT_EQ(word.code, 2) << word.output;
+  EXPECT_NE(word.output.find("--altitude: Value high is not a number"), std::string::npos) << word.output;
+}
+
 TEST(Cli, LimitsPrintsTheSstoMinimumAndWritesTheBreakdown) {
   // Thesis 3.4: H2-O2 rocket (H = 1.34e7 J/kg) to 300 km at 7900 m/s needs at
   // least lambda_P = 0.7411 (thesis_data.yaml ssto_limit).
