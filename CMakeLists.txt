@@ -74,6 +74,7 @@ target_link_libraries(ascentopt_bench_suite PUBLIC ascentopt_problems)
 # One file per subcommand (app/<name>_command.cpp) plus main.cpp's list.
 file(GLOB ASCENTOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
 add_executable(ascentopt ${ASCENTOPT_APP_SOURCES})
+target_compile_definitions(ascentopt PRIVATE ASCENTOPT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ascentopt PRIVATE ascentopt_bench_suite CLI11::CLI11 fmt::fmt)
 set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

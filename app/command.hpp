@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ascentopt::app {
 
@@ -28,6 +29,10 @@ class UsageError : public std::runtime_error {
 // PositiveNumber prints its upper end as a 309-digit number.
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
+
+// The name in `names` closest to `word` by edit distance, when it is close
+// enough to be a slip (at most 2 edits, or a prefix); empty otherwise.
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& names);
 
 // Creates `dir` (an --out folder; empty: none) and checks that a file can be
 // written in it, before the command flies or solves anything; UsageError

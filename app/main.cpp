@@ -5,7 +5,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "app/bench_command.hpp"
 #include "app/compare_command.hpp"
@@ -30,6 +33,21 @@ int main(int argc, char** argv) {
       std::make_unique<app::BenchCommand>(cli),    std::make_unique<app::TuneCommand>(cli),
       std::make_unique<app::CompareCommand>(cli)};
 
+  cli.set_version_flag("--version", std::string("ascentopt ") + ASCENTOPT_VERSION);
+  // A first word that is no subcommand: CLI11 would only say "A subcommand
+  // is required".
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : cli.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      const std::string guess = app::did_you_mean(argv[1], names);
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      fmt::print(stderr, "error: unknown subcommand '{}'{}; the subcommands are {} (ascentopt --help)\n", argv[1],
+                 guess.empty() ? "" : " (did you mean '" + guess + "'?)", list);
+      return 2;
+    }
+  }
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

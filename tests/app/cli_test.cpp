@@ -28,6 +28,19 @@ TEST(Cli, HelpListsSubcommands) {
   EXPECT_NE(r.output.find("simulate"), std::string::npos);
 }
 
+TEST(Cli, VersionAndUnknownSubcommands) {
+  const CommandResult v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.output.find("ascentopt 0."), std::string::npos) << v.output;
+  const CommandResult slip = run("simulat " + source_path("configs/delta2.yaml"));
+  EXPECT_EQ(slip.code, 2);
+  EXPECT_NE(slip.output.find("unknown subcommand 'simulat' (did you mean 'simulate'?)"), std::string::npos) << slip.output;
+  const CommandResult far = run("frobnicate");
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.output.find("unknown subcommand 'frobnicate'; the subcommands are simulate,"), std::string::npos)
+      << far.output;
+}
+
 TEST(Cli, UsageErrorExitsTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("simulate").code, 2);
