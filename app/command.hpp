@@ -30,10 +30,6 @@ class UsageError : public std::runtime_error {
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
 
-// The name in `names` closest to `word` by edit distance, when it is close
-// enough to be a slip (at most 2 edits, or a prefix); empty otherwise.
-std::string did_you_mean(const std::string& word, const std::vector<std::string>& names);
-
 // Creates `dir` (an --out folder; empty: none) and checks that a file can be
 // written in it, before the command flies or solves anything; UsageError
 // naming the option otherwise.

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> names;
     for (const CLI::App* sub : cli.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
     if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
-      const std::string guess = app::did_you_mean(argv[1], names);
+      const std::string guess = problems::did_you_mean(argv[1], names);
       std::string list;
       for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
       fmt::print(stderr, "error: unknown subcommand '{}'{}; the subcommands are {} (ascentopt --help)\n", argv[1],

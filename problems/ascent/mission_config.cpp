@@ -253,10 +253,18 @@ void read_vehicle(ConfigMap& root, core::Mission& m, const Known& known) {
     if (dry <= 0.0) veh->error("payload_kg", "the vehicle has no dry mass: the payload and every empty mass are zero");
   }
 
+  // For "no stage named" messages: the nearest name and all of them.
+  std::vector<std::string> stage_names;
+  std::string defined_stages;
+  for (const auto& s : v.stages) {
+    stage_names.push_back(s.name);
+    defined_stages += (defined_stages.empty() ? "" : ", ") + s.name;
+  }
   auto lookup = [&](ConfigMap& where, const std::string& key, const std::string& name) -> std::optional<std::size_t> {
     auto it = index.find(name);
     if (it == index.end()) {
-      if (names_known) where.error(key, "no stage named " + quoted_value(name));
+      if (names_known) where.error(key, "no stage named " + quoted_value(name) + did_you_mean_suffix(name, stage_names) +
+                                            "; the stages are " + defined_stages);
       return std::nullopt;
     }
     return it->second;
@@ -348,7 +356,8 @@ void read_vehicle(ConfigMap& root, core::Mission& m, const Known& known) {
       veh->error("circularisation_stage", "stage " + quoted_value(circ) + " needs a rocket engine for the circularisation burn");
     if (dropped[s->second]) veh->error("circularisation_stage", "stage " + quoted_value(circ) + " is dropped before orbit");
   } else if (veh->valid("circularisation_stage") && names_known) {
-    veh->error("circularisation_stage", "no stage named " + quoted_value(circ));
+    veh->error("circularisation_stage", "no stage named " + quoted_value(circ) + did_you_mean_suffix(circ, stage_names) +
+                                            "; the stages are " + defined_stages);
   }
 }
 

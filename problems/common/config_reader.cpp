@@ -307,6 +307,37 @@ std::string syntax_message(const std::string& msg) {
 }
 }  // namespace
 
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  if (word.size() > 64) return best;  // no slip of a name; and bounds the work on hostile files
+  std::size_t best_distance = 3;
+  for (const std::string& name : names) {
+    if (name.rfind(word, 0) == 0 && !word.empty()) return name;  // a prefix
+    // Levenshtein distance, one row at a time.
+    std::vector<std::size_t> row(name.size() + 1);
+    for (std::size_t j = 0; j <= name.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= word.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= name.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (word[i - 1] == name[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    if (row[name.size()] < best_distance) {
+      best_distance = row[name.size()];
+      best = name;
+    }
+  }
+  return best;
+}
+
+std::string did_you_mean_suffix(const std::string& word, const std::vector<std::string>& names) {
+  const std::string guess = did_you_mean(word, names);
+  return guess.empty() ? std::string() : " (did you mean '" + guess + "'?)";
+}
+
 std::string quoted_value(std::string_view text, std::size_t max_bytes) {
   std::string out = "'";
   const std::size_t taken = append_escaped(out, text, max_bytes);
@@ -606,7 +637,7 @@ std::string ConfigMap::choice(const std::string& key, const std::vector<std::str
   }
   const YAML::Node n = child(key);
   if (n.IsScalar() && std::find(allowed.begin(), allowed.end(), n.Scalar()) != allowed.end()) return n.Scalar();
-  error(key, "expected one of: " + list + "; got " + node_text(n));
+  error(key, "expected one of: " + list + "; got " + node_text(n) + (n.IsScalar() ? did_you_mean_suffix(n.Scalar(), allowed) : ""));
   return fallback.value_or(allowed.front());
 }
 
@@ -682,7 +713,8 @@ void ConfigMap::only_keys(const std::vector<std::string>& allowed) {
     }
     const std::string& key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      reader_.add(child_path(key_in_path(key)), it->first, "unknown key (allowed here: " + list + ")");
+      reader_.add(child_path(key_in_path(key)), it->first,
+                  "unknown key" + did_you_mean_suffix(key, allowed) + " (allowed here: " + list + ")");
     }
   }
 }

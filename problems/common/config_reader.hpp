@@ -83,6 +83,12 @@ inline constexpr double kMaxRate = 360.0;           // deg/s
 // UTF-8 escaped, long values cut, so a message is always one clean line.
 std::string quoted_value(std::string_view text, std::size_t max_bytes = 60);
 
+// The name in `names` closest to `word` by edit distance, when it is close
+// enough to be a slip (at most 2 edits, or a prefix); empty otherwise.
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& names);
+// " (did you mean 'x'?)" for messages, or nothing.
+std::string did_you_mean_suffix(const std::string& word, const std::vector<std::string>& names);
+
 // Allowed range of a number, with the unit for the message.
 struct Range {
   std::optional<double> min, max;

@@ -254,6 +254,11 @@ std::vector<BadCase> cases() {
       D("burn_nothing", "burn: [stage2]", "burn: []", "vehicle.phases[3].burn", "at least one stage"),
       D("burn_unknown_stage", "burn: [stage2]", "burn: [stage7]", "vehicle.phases[3].burn", "no stage named 'stage7'"),
       D("drop_unknown_stage", "drop: [stage2]", "drop: [stage9]", "vehicle.phases[3].drop", "no stage named 'stage9'"),
+      // Slips get the nearest allowed name; an unknown stage, the defined ones.
+      D("stage_slip", "burn: [stage2]", "burn: [stgae2]", "vehicle.phases[3].burn",
+        "no stage named 'stgae2' (did you mean 'stage2'?); the stages are gem_ground, gem_air, stage1, stage2, star48b"),
+      D("key_slip", "  payload_kg: 2032.1", "  paylod_kg: 2032.1", "vehicle.paylod_kg", "unknown key (did you mean 'payload_kg'?)"),
+      D("choice_slip", "earth: round", "earth: rund", "models.earth", "got 'rund' (did you mean 'round'?)"),
       D("drop_twice", "      drop: [stage2]", "      drop: [stage1]", "vehicle.phases[3].drop", "dropped twice"),
       D("burn_after_drop", "      burn: [stage2]", "      burn: [gem_air]", "vehicle.phases[3].burn",
         "dropped in an earlier phase"),
