@@ -27,9 +27,9 @@ int CompareCommand::run() const {
   prepare_output_dir(out_dir);
   problems::ConfigReader file(config);  // the one parse of the file
   require_kind(file, "compare", {"launch"});
-  (void)load_whole_mission(file);
-  const problems::TuneInput input = problems::read_tune_input(file);
-  const problems::OptimizeSettings optimize = problems::load_optimize_settings(file);
+  const problems::MissionSections sections = problems::read_mission_sections(file);
+  const problems::TuneInput input = problems::tune_input(file, sections);
+  const problems::OptimizeSettings& optimize = sections.optimize;
   const problems::Comparison c = problems::compare_mission(input, optimize, tune_progress_printer(input.settings));
   print_tune_result(c.tune);
   if (c.optimum_error.empty()) {

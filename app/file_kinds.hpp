@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "problems/ascent/mission_config.hpp"
 #include "problems/common/config_reader.hpp"
 
 namespace ascentopt::app {
@@ -19,10 +18,5 @@ std::string commands_for_kind(const std::string& kind);
 // nothing reads, the kinds this command reads.
 std::string require_kind(problems::ConfigReader& file, const std::string& command,
                          const std::vector<std::string>& accepted);
-
-// A thesis mission file checked whole, whichever command reads it: the
-// mission, its optimize: section and its tune: section when it has one, all
-// their problems reported together in one ConfigError.
-problems::LoadedMission load_whole_mission(problems::ConfigReader& file);
 
 }  // namespace ascentopt::app

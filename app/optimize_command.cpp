@@ -68,9 +68,10 @@ int run_benchmark(problems::ConfigReader& file, const std::string& out_dir) {
 
 // A thesis mission.
 int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const std::string& warm_dir, bool from_tuned) {
-  problems::LoadedMission loaded = load_whole_mission(file);
-  const problems::OptimizeSettings settings = problems::load_optimize_settings(file);
-  if (from_tuned) loaded.mission = tune_for_optimize(file);  // seeds Ipopt with the tuned flight
+  const problems::MissionSections sections = problems::read_mission_sections(file);
+  problems::LoadedMission loaded = sections.mission;
+  const problems::OptimizeSettings& settings = sections.optimize;
+  if (from_tuned) loaded.mission = tune_for_optimize(problems::tune_input(file, sections));  // seeds Ipopt with the tuned flight
   std::optional<problems::WarmStart> warm;
   if (!warm_dir.empty()) warm = problems::load_warm_start(warm_dir);
   stop_solver_on_interrupt();

@@ -7,6 +7,7 @@
 #include "app/file_kinds.hpp"
 #include "core/simulate.hpp"
 #include "problems/ascent/mission_config.hpp"
+#include "problems/tuning/tune.hpp"
 #include "problems/common/outputs.hpp"
 #include "problems/common/report.hpp"
 
@@ -56,7 +57,7 @@ int SimulateCommand::run() const {
   prepare_output_dir(out_dir);
   problems::ConfigReader file(config);
   require_kind(file, "simulate", {"launch"});
-  const problems::LoadedMission loaded = load_whole_mission(file);
+  const problems::LoadedMission loaded = problems::read_mission_sections(file).mission;
   for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
   const core::SimulationResult result = core::simulate(loaded.mission);
   print_summary(loaded.mission, result);

@@ -95,8 +95,7 @@ void write_tune_outputs(const std::string& dir, const problems::TuneResult& r) {
   fmt::print("wrote {0}/tuned.yaml, {0}/summary.json and {0}/tune_history.csv\n", dir);
 }
 
-core::Mission tune_for_optimize(problems::ConfigReader& file) {
-  const problems::TuneInput input = problems::read_tune_input(file);
+core::Mission tune_for_optimize(const problems::TuneInput& input) {
   const problems::TuneResult r = problems::tune_mission(input, tune_progress_printer(input.settings));
   print_tune_result(r);
   return r.tuned_mission;
@@ -106,7 +105,6 @@ int TuneCommand::run() const {
   prepare_output_dir(out_dir);
   problems::ConfigReader file(config);
   require_kind(file, "tune", {"launch"});
-  (void)load_whole_mission(file);
   const problems::TuneInput input = problems::read_tune_input(file);
   const problems::TuneResult r = problems::tune_mission(input, tune_progress_printer(input.settings));
   print_tune_result(r);

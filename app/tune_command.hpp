@@ -26,9 +26,9 @@ problems::TuneProgress tune_progress_printer(const problems::TuneSettings& setti
 // Prints the tuning outcome (start, best, each parameter) on stdout.
 void print_tune_result(const problems::TuneResult& r);
 
-// For `optimize --from-tuned`: tunes the file (progress and outcome
+// For `optimize --from-tuned`: tunes the input (progress and outcome
 // printed) and returns the tuned mission.
-core::Mission tune_for_optimize(problems::ConfigReader& file);
+core::Mission tune_for_optimize(const problems::TuneInput& input);
 
 // Writes DIR/tuned.yaml, DIR/summary.json and DIR/tune_history.csv.
 void write_tune_outputs(const std::string& dir, const problems::TuneResult& r);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -539,15 +540,42 @@ TuneResult tune_mission(const std::string& text, const std::string& name, const 
   return tune_loaded(text, name, load_mission_from_string(text, name).mission, settings, progress, optimize);
 }
 
-TuneInput read_tune_input(ConfigReader& file) {
+MissionSections read_mission_sections(ConfigReader& file) {
+  // Each section's reader records its problems on the one ConfigReader and
+  // throws at its end; the next still runs, and the last check throws them
+  // all. An error not recorded there (none expected) is kept and rethrown.
+  std::optional<LoadedMission> mission;
+  MissionSections out;
+  std::exception_ptr unrecorded;
+  auto read = [&](auto&& section) {
+    try {
+      section();
+    } catch (const ConfigError&) {
+      if (!file.has_errors() && !unrecorded) unrecorded = std::current_exception();
+    }
+  };
+  read([&] { mission = load_mission(file); });
+  read([&] { out.optimize = load_optimize_settings(file); });
+  const YAML::Node root = file.root().node();
+  if (root.IsMap() && root["tune"]) read([&] { out.tune = read_tune_settings(file); });
+  file.throw_if_errors();
+  if (unrecorded) std::rethrow_exception(unrecorded);
+  out.mission = std::move(*mission);
+  return out;
+}
+
+TuneInput tune_input(ConfigReader& file, const MissionSections& sections) {
   TuneInput input;
   input.text = file.text();
   input.name = file.file();
-  input.mission = load_mission(file).mission;
-  input.settings = read_tune_settings(file);
-  if (input.settings.inner_optimal) input.optimize = load_optimize_settings(file);
+  input.mission = sections.mission.mission;
+  // Without a tune: section, its reader gives the "missing required section" error.
+  input.settings = sections.tune ? *sections.tune : read_tune_settings(file);
+  if (input.settings.inner_optimal) input.optimize = sections.optimize;
   return input;
 }
+
+TuneInput read_tune_input(ConfigReader& file) { return tune_input(file, read_mission_sections(file)); }
 
 TuneInput read_tune_input(const std::string& path) {
   ConfigReader file(path);

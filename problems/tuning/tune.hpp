@@ -28,6 +28,7 @@
 #include "core/mission.hpp"
 #include "core/simulate.hpp"
 #include "problems/ascent/ascent_ocp.hpp"
+#include "problems/ascent/mission_config.hpp"
 
 namespace ascentopt::problems {
 
@@ -131,8 +132,19 @@ struct TuneInput {
   TuneSettings settings;
   std::optional<OptimizeSettings> optimize;
 };
-// From a file the command has parsed (mission, tune: and optimize: sections
-// all read from the one ConfigReader), or by its path.
+// A thesis mission file read whole, whichever command reads it: the mission,
+// its optimize: section and its tune: section when it has one, every problem
+// of all three reported together in one ConfigError.
+struct MissionSections {
+  LoadedMission mission;
+  OptimizeSettings optimize;
+  std::optional<TuneSettings> tune;
+};
+MissionSections read_mission_sections(ConfigReader& file);
+// The tuning input of a file read whole; a ConfigError when it has no tune:.
+TuneInput tune_input(ConfigReader& file, const MissionSections& sections);
+// From a file the command has parsed (read_mission_sections, then
+// tune_input), or by its path.
 TuneInput read_tune_input(ConfigReader& file);
 TuneInput read_tune_input(const std::string& path);
 TuneResult tune_mission(const TuneInput& input, const TuneProgress& progress = {});
