@@ -53,6 +53,8 @@ file(GLOB ASCENTOPT_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/prob
 add_library(ascentopt_problems
   ${ASCENTOPT_BENCHMARK_SOURCES}
   problems/common/config_reader.cpp
+  problems/common/csv_table.cpp
+  problems/common/html_report.cpp
   problems/common/optimize_section.cpp
   problems/common/outputs.cpp
   problems/common/report.cpp

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "app/file_kinds.hpp"
+#include "app/report_command.hpp"
 #include "app/tune_command.hpp"
 #include "problems/ascent/compare.hpp"
 #include "problems/common/outputs.hpp"
@@ -20,7 +21,8 @@ CompareCommand::CompareCommand(CLI::App& app) {
   subcommand =
       app.add_subcommand("compare", "Hand-tuned vs NLopt-tuned vs Ipopt-optimal (tune: and optimize: sections)");
   subcommand->add_option("config", config, "Mission YAML file with a tune: section")->required();
-  subcommand->add_option("--out", out_dir, "Directory for comparison.json, trajectories and plots");
+  CLI::Option* out = subcommand->add_option("--out", out_dir, "Directory for comparison.json, trajectories and plots");
+  subcommand->add_flag("--report", report, "Also write DIR/report.html, one self-contained page (ascentopt report)")->needs(out);
 }
 
 int CompareCommand::run() const {
@@ -48,6 +50,7 @@ int CompareCommand::run() const {
     fmt::print("wrote {0}/comparison.json, {0}/tuned.yaml, {0}/tune_history.csv and {0}/{{hand_tuned,tuned,optimal}}.csv\n",
                out_dir);
     for (const auto& png : problems::plot_comparison(out_dir, c)) fmt::print("plot: {}\n", png);
+    if (report) write_report(out_dir);
   }
   return c.hand_tuned.reached_orbit && c.tuned.reached_orbit && c.optimal.reached_orbit ? 0 : 1;
 }

@@ -12,6 +12,7 @@ struct CompareCommand final : Command {
   explicit CompareCommand(CLI::App& app);  // adds the subcommand and its options
   std::string config;
   std::string out_dir;
+  bool report = false;  // --report: also DIR/report.html (needs --out)
   // Exit 0 when all three reach the orbit, 1 otherwise; bad input throws
   // problems::ConfigError (exit 2 in main).
   int run() const override;

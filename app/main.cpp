@@ -16,10 +16,12 @@
 #include "app/limits_command.hpp"
 #include "app/optimize_command.hpp"
 #include "app/powerlimited_command.hpp"
+#include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
 #include "app/tune_command.hpp"
 #include "core/errors.hpp"
 #include "problems/common/config_reader.hpp"
+#include "problems/common/csv_table.hpp"
 
 int main(int argc, char** argv) {
   using namespace ascentopt;
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
       std::make_unique<app::SimulateCommand>(cli), std::make_unique<app::LimitsCommand>(cli),
       std::make_unique<app::OptimizeCommand>(cli), std::make_unique<app::PowerLimitedCommand>(cli),
       std::make_unique<app::BenchCommand>(cli),    std::make_unique<app::TuneCommand>(cli),
-      std::make_unique<app::CompareCommand>(cli)};
+      std::make_unique<app::CompareCommand>(cli),  std::make_unique<app::ReportCommand>(cli)};
 
   cli.set_version_flag("--version", std::string("ascentopt ") + ASCENTOPT_VERSION);
   // A first word that is no subcommand: CLI11 would only say "A subcommand
@@ -67,6 +69,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const problems::UnsupportedMission& e) {
     fmt::print(stderr, "error: the optimiser cannot take this mission: {}\n", e.what());
+    return 2;
+  } catch (const problems::ReportInputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   } catch (const core::ModelDomainError& e) {
     fmt::print(stderr, "error: model domain: {} at t = {} s {}\n", e.what(), e.time_s(), e.state());

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "app/file_kinds.hpp"
+#include "app/report_command.hpp"
 #include "app/interrupt.hpp"
 #include "app/tune_command.hpp"
 #include "core/scalar.hpp"
@@ -111,7 +112,7 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
     problems::write_file_atomically(out_dir + "/solution.json", problems::solution_json(r).dump() + "\n");
     problems::write_file_atomically(out_dir + "/summary.json", j.dump(2) + "\n");
     fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
-    for (const auto& png : problems::plot_mission_report(out_dir, r.resimulation)) fmt::print("plot: {}\n", png);
+    for (const auto& png : problems::plot_mission_report(out_dir)) fmt::print("plot: {}\n", png);
   }
   return r.solver.success ? 0 : 1;
 }
@@ -121,7 +122,8 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
 OptimizeCommand::OptimizeCommand(CLI::App& app) {
   subcommand = app.add_subcommand("optimize", "Optimal ascent with Ipopt (multi-phase direct collocation)");
   subcommand->add_option("config", config, "Mission YAML file (its optimize: section)")->required();
-  subcommand->add_option("--out", out_dir, "Directory for summary.json, trajectory.csv and solution.json");
+  CLI::Option* out = subcommand->add_option("--out", out_dir, "Directory for summary.json, trajectory.csv and solution.json");
+  subcommand->add_flag("--report", report, "Also write DIR/report.html, one self-contained page (ascentopt report)")->needs(out);
   subcommand->add_option("--warm", warm_dir, "Start from an earlier solution: a directory with solution.json");
   subcommand->add_flag("--from-tuned", from_tuned, "Run the tune: section first and seed Ipopt with the tuned flight");
 }
@@ -137,9 +139,11 @@ int OptimizeCommand::run() const {
              "--warm and --from-tuned apply to thesis missions (no kind, or kind: launch); this file is kind: " + kind);
     file.throw_if_errors();
   }
-  if (kind == "launch3d") return run_launch3d(file, out_dir);
-  if (problems::find_benchmark(kind)) return run_benchmark(file, out_dir);
-  return run_ascent(file, out_dir, warm_dir, from_tuned);
+  const int code = kind == "launch3d"                ? run_launch3d(file, out_dir)
+                   : problems::find_benchmark(kind) ? run_benchmark(file, out_dir)
+                                                    : run_ascent(file, out_dir, warm_dir, from_tuned);
+  if (report && std::filesystem::exists(out_dir + "/summary.json")) write_report(out_dir);
+  return code;
 }
 
 }  // namespace ascentopt::app

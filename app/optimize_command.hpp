@@ -14,6 +14,7 @@ struct OptimizeCommand final : Command {
   explicit OptimizeCommand(CLI::App& app);  // adds the subcommand and its options
   std::string config;
   std::string out_dir;
+  bool report = false;  // --report: also DIR/report.html (needs --out)
   std::string warm_dir;     // a thesis mission only: an earlier solution.json
   bool from_tuned = false;  // a thesis mission only: seed with the tune: result
   // Exit 0 when the solver converged, 1 otherwise (the last point is still

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "app/file_kinds.hpp"
+#include "app/report_command.hpp"
 #include "core/simulate.hpp"
 #include "problems/ascent/mission_config.hpp"
 #include "problems/tuning/tune.hpp"
@@ -50,7 +51,8 @@ void print_summary(const core::Mission& mission, const core::SimulationResult& r
 SimulateCommand::SimulateCommand(CLI::App& app) {
   subcommand = app.add_subcommand("simulate", "Fly a mission under its hand-tuned guidance (thesis models)");
   subcommand->add_option("config", config, "Mission YAML file")->required();
-  subcommand->add_option("--out", out_dir, "Directory for summary.json and trajectory.csv");
+  CLI::Option* out = subcommand->add_option("--out", out_dir, "Directory for summary.json and trajectory.csv");
+  subcommand->add_flag("--report", report, "Also write DIR/report.html, one self-contained page (ascentopt report)")->needs(out);
 }
 
 int SimulateCommand::run() const {
@@ -67,7 +69,8 @@ int SimulateCommand::run() const {
     problems::write_file_atomically(out_dir + "/summary.json",
                                     problems::summary_json(loaded.mission, result).dump(2) + "\n");
     fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
-    for (const auto& png : problems::plot_mission_report(out_dir, result)) fmt::print("plot: {}\n", png);
+    for (const auto& png : problems::plot_mission_report(out_dir)) fmt::print("plot: {}\n", png);
+    if (report) write_report(out_dir);
   }
   return result.reached_orbit ? 0 : 1;
 }

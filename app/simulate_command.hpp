@@ -13,6 +13,7 @@ struct SimulateCommand final : Command {
   explicit SimulateCommand(CLI::App& app);  // adds the subcommand and its options
   std::string config;
   std::string out_dir;
+  bool report = false;  // --report: also DIR/report.html (needs --out)
   // Exit 0 in orbit, 1 when the flight failed; bad input throws
   // problems::ConfigError (exit 2 in main).
   int run() const override;

@@ -124,41 +124,15 @@ nlohmann::json comparison_json(const Comparison& c) {
 }
 
 std::vector<std::string> plot_comparison(const std::string& dir, const Comparison& c) {
-  struct Curve {
-    const ComparisonColumn* col;
-    const char* title;
-    int color;
-  };
-  std::vector<Curve> curves;
-  for (const Curve& k : {Curve{&c.hand_tuned, "hand-tuned", 1}, Curve{&c.tuned, "NLopt-tuned", 2},
-                         Curve{&c.optimal, "Ipopt-optimal", 3}}) {
-    write_file_atomically(dir + "/" + k.col->name + ".csv", trajectory_csv(k.col->flight));
-    if (!k.col->flight.trajectory.empty()) curves.push_back(k);  // no optimum: two curves
+  std::vector<OverlayRun> runs;
+  for (const auto& [col, title] : {std::pair{&c.hand_tuned, "hand-tuned"}, std::pair{&c.tuned, "NLopt-tuned"},
+                                   std::pair{&c.optimal, "Ipopt-optimal"}}) {
+    write_file_atomically(dir + "/" + col->name + ".csv", trajectory_csv(col->flight));
+    if (!col->flight.trajectory.empty())  // no optimum: two curves
+      runs.push_back({col->name + ".csv", title, col->flight.energy.fuel});
   }
-  // Column numbers follow problems/common/outputs.cpp trajectory_csv(): 1 time,
-  // 3 altitude, 4 speed, 17 fuel energy, 20 lost work.
-  const auto plot = [&](const std::vector<std::pair<std::string, std::string>>& series) {
-    std::string cmd = "plot ";
-    bool first = true;
-    for (const auto& [using_spec, style] : series)
-      for (const Curve& k : curves) {
-        cmd += fmt::format("{}'{}.csv' every ::1 using {} with lines {} lc {} title '{}{}'", first ? "" : ", \\\n     ",
-                           k.col->name, using_spec, style, k.color, series.size() > 1 ? style == "lw 2" ? "fuel, " : "lost work, " : "",
-                           k.title);
-        first = false;
-      }
-    return cmd + "\n";
-  };
-  const std::string script = fmt::format(
-      "set datafile separator ','\nset terminal pngcairo size 1000,650 font ',10'\nset grid\nset key top left\n"
-      "set xlabel 'time (s)'\n"
-      "set output 'compare_altitude.png'\nset title \"{0}: altitude\"\nset ylabel 'altitude (km)'\n{1}"
-      "set output 'compare_speed.png'\nset title \"{0}: speed\"\nset ylabel 'speed (m/s)'\n{2}"
-      "set output 'compare_energy.png'\nset title \"{0}: on-board energy used (solid: fuel energy; dashed: lost work)\"\n"
-      "set ylabel 'energy (GJ)'\n{3}",
-      c.hand_tuned.mission.name, plot({{"1:($3/1000)", "lw 2"}}), plot({{"1:4", "lw 2"}}),
-      plot({{"1:($17/1e9)", "lw 2"}, {"1:($20/1e9)", "dt 2"}}));
-  return run_gnuplot(dir, "compare.gp", script, {"compare_altitude.png", "compare_speed.png", "compare_energy.png"});
+  if (runs.empty()) return {};
+  return render_plots(dir, "compare.gp", comparison_plots(runs, read_csv(dir + "/" + runs.front().file)), PlotFormat::png);
 }
 
 }  // namespace ascentopt::problems

@@ -44,7 +44,9 @@ std::string comparison_table(const Comparison& c);
 // final_mass_kg and lambda as in the table; plus `tuned_parameters`.
 nlohmann::json comparison_json(const Comparison& c);
 // Writes DIR/{hand_tuned,tuned,optimal}.csv (trajectory_csv) and renders
-// DIR/compare_altitude.png, compare_speed.png and compare_energy.png with
+// DIR/compare_altitude.png, compare_speed.png, compare_mass.png,
+// compare_dynamic_pressure.png, compare_altitude_downrange.png and
+// compare_energy.png (problems/common/report.hpp comparison_plots) with
 // gnuplot (empty when gnuplot is missing).
 std::vector<std::string> plot_comparison(const std::string& dir, const Comparison& c);
 
