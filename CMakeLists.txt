@@ -96,6 +96,9 @@ if(ASCENTOPT_BUILD_TESTS)
     add_dependencies(${name} ascentopt)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${ASCENTOPT_TEST_TIMEOUT})
   endforeach()
+  # The browser test reads Chromium's screenshot.
+  find_package(PNG REQUIRED)
+  target_link_libraries(report_command_test PRIVATE PNG::PNG)
 endif()
 
 if(ASCENTOPT_BUILD_BENCH)

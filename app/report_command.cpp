@@ -20,18 +20,17 @@ void write_report(const std::string& run_dir, const std::string& out_file) {
 }
 
 int ReportCommand::run() const {
+  if (!out_file.empty()) {
+    if (std::filesystem::is_directory(out_file)) throw UsageError("--out " + out_file + ": is a folder; name the HTML file");
+    const std::filesystem::path parent = std::filesystem::path(out_file).parent_path();
+    prepare_output_dir(parent.empty() ? "." : parent.string(), "--out");
+  }
   try {
     (void)problems::run_folder_kind(run_dir);
   } catch (const problems::ReportInputError& e) {
     throw UsageError(e.what());
   }
-  if (!out_file.empty()) {
-    const std::filesystem::path parent = std::filesystem::path(out_file).parent_path();
-    prepare_output_dir(parent.empty() ? "." : parent.string(), "--out");
-    if (std::filesystem::is_directory(out_file)) throw UsageError("--out " + out_file + ": is a folder; name the HTML file");
-  } else {
-    prepare_output_dir(run_dir, "run_dir");
-  }
+  if (out_file.empty()) prepare_output_dir(run_dir, "run_dir");
   write_report(run_dir, out_file);
   return 0;
 }

@@ -56,7 +56,7 @@ constexpr std::array<const char*, 8> kColours{"#1f77b4", "#ff7f0e", "#2ca02c", "
 
 // Settings every line plot starts from; data files are CSV with a header.
 constexpr const char* kLinePreamble =
-    "set datafile separator ','\nset grid\nset key top left opaque\nset xlabel 'time (s)'\n";
+    "set datafile separator ','\nset grid\nset key top left\nset xlabel 'time (s)'\n";
 
 // Column number N as gnuplot's using-expression operand.
 std::string col(const CsvTable& t, const std::string& name) { return fmt::format("${}", t.number(name)); }
@@ -251,7 +251,7 @@ std::vector<Plot> comparison_plots(const std::vector<OverlayRun>& runs, const Cs
   overlay("compare_dynamic_pressure", "Dynamic pressure against time", "set ylabel 'dynamic pressure (kPa)'\n", time,
           col(t, "dynamic_pressure_pa") + "/1000");
   overlay("compare_altitude_downrange", "Altitude against downrange",
-          "set xlabel 'downrange (km)'\nset ylabel 'altitude (km)'\n", col(t, "downrange_m") + "/1000",
+          "set xlabel 'downrange (km)'\nset ylabel 'altitude (km)'\nset key bottom right\n", col(t, "downrange_m") + "/1000",
           col(t, "altitude_m") + "/1000");
   double largest = 0;
   for (const auto& r : runs) largest = std::max(largest, r.largest_fuel_energy);
@@ -264,7 +264,7 @@ std::vector<Plot> comparison_plots(const std::vector<OverlayRun>& runs, const Cs
     series.push_back(line(runs[i].file, time, col(t, "lost_work_j") + es, "lost work, " + runs[i].title, c, " dt 2"));
   }
   plots.push_back({"compare_energy", "Fuel energy used (solid) and lost work (dashed) against time (eq 14)",
-                   kLinePreamble + fmt::format("set ylabel 'energy ({})'\n", energy.unit) + plot_lines(series)});
+                   kLinePreamble + fmt::format("set ylabel 'energy ({})'\nset key bottom right\n", energy.unit) + plot_lines(series)});
   return plots;
 }
 
