@@ -14,6 +14,7 @@ namespace ascentopt::app {
 BenchCommand::BenchCommand(CLI::App& app) {
   subcommand = app.add_subcommand("bench", "Macro benchmark suite: published optimal-control problems and the thesis missions");
   subcommand->add_option("--json", json_file, "Also write the results as JSON to this file");
+  subcommand->add_flag("--markdown", markdown, "Print the table as Markdown (how docs/bench.md's tables are made)");
   subcommand->add_flag("--quick", quick, "Smoke test: one run per case, coarse meshes for the missions");
   subcommand->add_option("--repeats", repeats, "Runs per case (median wall time reported)")->check(CLI::Range(1, 100));
   subcommand->add_option("--configs", configs_dir, "Directory holding goddard.yaml, delta2.yaml, ...");
@@ -40,7 +41,7 @@ int BenchCommand::run() const {
     fmt::print("ascentopt bench --scaling: Delta III, one cold-start solve per mesh, median of {} run(s), each size in its own process\n",
                quick ? 1 : std::min(repeats, 3));
     const bench::ScalingReport s = bench::run_delta3_scaling(opt, scaling_sizes);
-    fmt::print("{}", bench::scaling_table(s));
+    fmt::print("{}", markdown ? bench::scaling_markdown(s) : bench::scaling_table(s));
     if (!json_file.empty()) {
       const std::filesystem::path p(json_file);
       if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
@@ -54,7 +55,7 @@ int BenchCommand::run() const {
   fmt::print("ascentopt bench{}: {} run(s) per case, each case in its own process\n", quick ? " --quick" : "",
              quick ? 1 : repeats);
   const bench::BenchReport report = bench::run_bench_suite(opt);
-  fmt::print("{}", bench::bench_table(report));
+  fmt::print("{}", markdown ? bench::bench_markdown(report) : bench::bench_table(report));
   if (!json_file.empty()) {
     const std::filesystem::path p(json_file);
     if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());

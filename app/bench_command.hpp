@@ -1,6 +1,6 @@
 #pragma once
 // `ascentopt bench [--json FILE] [--quick] [--repeats N] [--configs DIR]
-// [--case NAME] [--scaling [--sizes N...]]`: the macro benchmark suite or the
+// [--case NAME] [--markdown] [--scaling [--sizes N...]]`: the macro benchmark suite or the
 // Delta III scaling run (bench/bench_suite.hpp).
 #include <CLI/CLI.hpp>
 #include <string>
@@ -15,6 +15,7 @@ struct BenchCommand final : Command {
   std::string json_file;
   std::string configs_dir = "configs";
   bool quick = false;
+  bool markdown = false;  // the table as Markdown
   bool scaling = false;  // the Delta III scaling run instead of the suite
   std::vector<int> scaling_sizes = {10, 20, 40, 80, 160, 320};
   int repeats = 5;

@@ -349,6 +349,23 @@ std::string bench_table(const BenchReport& report) {
   return out;
 }
 
+std::string bench_markdown(const BenchReport& report) {
+  std::string out =
+      "| case | objective | reference | rel.err | iters | interv | median s | cpu s | eval% | peak MB | check |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  for (const BenchRow& r : report.rows) {
+    auto f = [](double v, int prec) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : std::string("-"); };
+    const int prec = std::abs(r.reference) > 100.0 ? 3 : 7;
+    std::string rel = std::isfinite(r.relative_error) ? fmt::format("{:+.2e}", r.relative_error) : "-";
+    if (r.reference_kind == "hand-tuned" && std::isfinite(r.relative_error)) rel = fmt::format("{:+.2f} %", 100 * r.relative_error);
+    const std::string check = !r.supported ? "unsupported" : r.correct ? "ok" : "FAIL";
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {:.4f} | {:.4f} | {:.1f} | {:.1f} | {}{} |\n", r.name, f(r.objective, prec),
+                       f(r.reference, prec), rel, r.iterations, r.nodes, r.median_wall_s, r.cpu_s, 100.0 * r.eval_share,
+                       r.peak_rss_kb / 1024.0, check, r.note.empty() ? "" : " (" + r.note + ")");
+  }
+  return out;
+}
+
 nlohmann::json bench_json(const BenchReport& report) {
   nlohmann::json rows = nlohmann::json::array();
   for (const BenchRow& r : report.rows) rows.push_back(row_json(r));
@@ -434,6 +451,20 @@ std::string scaling_table(const ScalingReport& report) {
                        r.status);
   }
   out += fmt::format("log-log fit against the number of variables: time per iteration ~ n^{:.2f}, total time ~ n^{:.2f}\n",
+                     report.exponent_per_iteration, report.exponent_total);
+  return out;
+}
+
+std::string scaling_markdown(const ScalingReport& report) {
+  std::string out =
+      "| int/phase | nodes | variables | constr. | iters | m_f kg | total s | cpu s | s/iteration | eval% | peak MB | status |\n"
+      "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  for (const ScalingRow& r : report.rows)
+    out += fmt::format("| {} | {} | {} | {} | {} | {:.4f} | {:.4f} | {:.4f} | {:.6f} | {:.1f} | {:.1f} | {} |\n",
+                       r.intervals_per_phase, r.nodes, r.variables, r.constraints, r.iterations, r.objective, r.wall_s,
+                       r.cpu_s, r.per_iteration_s, r.wall_s > 0 ? 100.0 * r.eval_s / r.wall_s : 0.0, r.peak_rss_kb / 1024.0,
+                       r.status);
+  out += fmt::format("\nLog-log fit against the number of variables: time per iteration ~ n^{:.2f}, total time ~ n^{:.2f}.\n",
                      report.exponent_per_iteration, report.exponent_total);
   return out;
 }

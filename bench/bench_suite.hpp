@@ -61,6 +61,8 @@ struct BenchReport {
 
 BenchReport run_bench_suite(const BenchOptions& options);
 std::string bench_table(const BenchReport& report);
+// The same rows as a Markdown table (docs/bench.md is made from it).
+std::string bench_markdown(const BenchReport& report);
 nlohmann::json bench_json(const BenchReport& report);
 
 // Scaling run on Betts' Delta III: one cold-start solve per mesh (the same
@@ -82,6 +84,7 @@ struct ScalingReport {
 };
 ScalingReport run_delta3_scaling(const BenchOptions& options, const std::vector<int>& intervals_per_phase);
 std::string scaling_table(const ScalingReport& report);
+std::string scaling_markdown(const ScalingReport& report);  // as a Markdown table
 nlohmann::json scaling_json(const ScalingReport& report);
 
 // What a child process used: peak resident memory and CPU time (user +

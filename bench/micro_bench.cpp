@@ -8,9 +8,12 @@
 //
 // Run from the repository root (the NLP benchmarks read configs/).
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include <array>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/aero.hpp"
@@ -158,6 +161,67 @@ void BM_Delta3NlpEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_Delta3NlpEvaluation)->Unit(benchmark::kMicrosecond);
 
+// What each benchmark measures, for the Markdown table of docs/bench.md.
+const std::map<std::string, std::string>& descriptions() {
+  static const std::map<std::string, std::string> d{
+      {"BM_SevenRegionAtmosphere/smooth:0", "thesis 7-region atmosphere at one altitude"},
+      {"BM_SevenRegionAtmosphere/smooth:1", "its C1 variant (what the NLP uses)"},
+      {"BM_ShockExpansionWing", "wing lift/drag coefficients, shock-expansion (eqs 66-75)"},
+      {"BM_AeroForces", "lift, drag, Mach and q at one state"},
+      {"BM_AscentRhs", "AscentModel rates and ledger quadratures at one delta2 collocation point"},
+      {"BM_AscentNodeJacobianHessian", "the same with second-order jets over the point's inputs: its Jacobian and Hessian blocks"},
+      {"BM_Delta2NlpEvaluation", "whole delta2 NLP: constraints + Jacobian + Hessian values"},
+      {"BM_Delta3NlpEvaluation", "whole Delta III first-mesh NLP: constraints + Jacobian + Hessian values"}};
+  return d;
+}
+
+// `--markdown`: the runs as one Markdown table (name, what, CPU time, the
+// NLP sizes from the counters) instead of the console table.
+class MarkdownReporter final : public benchmark::BenchmarkReporter {
+ public:
+  bool ReportContext(const Context&) override { return true; }
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.error_occurred) continue;
+      const std::string name = r.benchmark_name();
+      const auto what = descriptions().find(r.run_name.str());
+      std::string sizes;
+      for (const auto& [key, counter] : r.counters) sizes += fmt::format("{}{} {:.0f}", sizes.empty() ? "" : ", ", key, counter.value);
+      rows_ += fmt::format("| {} | {} | {} | {} |\n", name, what == descriptions().end() ? "" : what->second,
+                           human_time(r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit)), sizes);
+    }
+  }
+  void Finalize() override {
+    fmt::print("| benchmark | what | CPU time | NLP size |\n|---|---|---:|---|\n{}", rows_);
+  }
+
+ private:
+  static std::string human_time(double seconds) {
+    if (seconds >= 1e-3) return fmt::format("{:.3g} ms", seconds * 1e3);
+    if (seconds >= 1e-6) return fmt::format("{:.3g} us", seconds * 1e6);
+    return fmt::format("{:.3g} ns", seconds * 1e9);
+  }
+  std::string rows_;
+};
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  bool markdown = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::string(argv[i]) == "--markdown") markdown = true;
+    else args.push_back(argv[i]);
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  if (markdown) {
+    MarkdownReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
+  } else {
+    benchmark::RunSpecifiedBenchmarks();
+  }
+  benchmark::Shutdown();
+  return 0;
+}
