@@ -5,6 +5,8 @@
 #include "bench/bench_suite.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <csignal>
@@ -52,6 +54,35 @@ TEST(BenchSuite, QuickRunPassesEveryCase) {
   }
   const std::vector<std::string> expected = {"Delta III", "Goddard", "orbit raising", "SSTO", "delta2", "apollo11", "rabcc"};
   EXPECT_EQ(names, expected);
+}
+
+TEST(BenchSuite, MarkdownTableHasARowPerCaseWithTheTextTablesFigures) {
+  bench::BenchReport report;
+  bench::BenchRow a;
+  a.name = "Goddard";
+  a.objective = 1.0128385;
+  a.reference = 1.01283;
+  a.relative_error = 8.42e-6;
+  a.reference_kind = "published";
+  a.correct = a.converged = true;
+  a.iterations = 82;
+  a.nodes = 200;
+  a.median_wall_s = 0.55;
+  bench::BenchRow b = a;
+  b.name = "delta2";
+  b.objective = 4173.1;
+  b.reference = 3837.81;
+  b.relative_error = 0.0874;
+  b.reference_kind = "hand-tuned";
+  b.correct = false;
+  report.rows = {a, b};
+  const std::string md = bench::bench_markdown(report);
+  EXPECT_EQ(md.substr(0, md.find('\n')),
+            "| case | objective | reference | rel.err | iters | interv | median s | cpu s | eval% | peak MB | check |");
+  EXPECT_NE(md.find("| Goddard | 1.0128385 | 1.0128300 | +8.42e-06 | 82 | 200 | 0.5500 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| delta2 | 4173.100 | 3837.810 | +8.74 % |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| FAIL |"), std::string::npos) << md;
+  EXPECT_EQ(std::count(md.begin(), md.end(), '\n'), 4);  // header, rule, two rows
 }
 
 TEST(BenchSuite, ACrashingCaseBecomesAnErrorNotACrash) {
