@@ -56,7 +56,7 @@ constexpr std::array<const char*, 8> kColours{"#1f77b4", "#ff7f0e", "#2ca02c", "
 
 // Settings every line plot starts from; data files are CSV with a header.
 constexpr const char* kLinePreamble =
-    "set datafile separator ','\nset grid\nset key top left\nset xlabel 'time (s)'\n";
+    "set datafile separator ','\nset grid\nset key below\nset xlabel 'time (s)'\n";  // a key below never hides a curve
 
 // Column number N as gnuplot's using-expression operand.
 std::string col(const CsvTable& t, const std::string& name) { return fmt::format("${}", t.number(name)); }
@@ -141,7 +141,7 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
   add("acceleration", "Axial (sensed) acceleration against time",
       "set ylabel 'axial acceleration (g)'\n" + plot_lines({line(f, time, col(t, "axial_accel_g"), "")}));
   add("angles", "Flight-path, body, attack and thrust angles against time",
-      "set ylabel 'angle (deg)'\nset key top right\n" +
+      "set ylabel 'angle (deg)'\n" +
           plot_lines({line(f, time, col(t, "flight_path_angle_deg"), "flight-path angle", 0),
                       line(f, time, col(t, "body_angle_deg"), "body angle", 1),
                       line(f, time, col(t, "angle_of_attack_deg"), "angle of attack", 2),
@@ -149,7 +149,7 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
   const Scale force = si_scale(std::max({t.max_abs("thrust_n"), t.max_abs("lift_n"), t.max_abs("drag_n")}), "N");
   const std::string fs = fmt::format("/{:g}", force.factor);
   add("forces", "Thrust, lift and drag against time",
-      fmt::format("set ylabel 'force ({})'\nset key top right\n", force.unit) +
+      fmt::format("set ylabel 'force ({})'\n", force.unit) +
           plot_lines({line(f, time, col(t, "thrust_n") + fs, "thrust", 0), line(f, time, col(t, "lift_n") + fs, "lift", 1),
                       line(f, time, col(t, "drag_n") + fs, "drag", 2)}));
   add("altitude_downrange", "Altitude against downrange distance",
@@ -170,7 +170,7 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
                               "J");
   const std::string ss = fmt::format("/{:g}", step.factor);
   add("energy_incremental", "On-board energy usage, incremental: the change over each output step (Fig 5.5)",
-      fmt::format("set ylabel 'energy per output step ({})'\nset key bottom left\n", step.unit) +
+      fmt::format("set ylabel 'energy per output step ({})'\n", step.unit) +
           plot_lines({line(f, time, col(t, "d_fuel_energy_j") + ss, "fuel", 0),
                       line(f, time, col(t, "d_kinetic_energy_j") + ss, "kinetic", 1),
                       line(f, time, col(t, "d_potential_energy_j") + ss, "potential", 2),
@@ -209,7 +209,7 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
                                "W");
   const std::string ps = fmt::format("/{:g}", power.factor);
   add("lost_work_rate", "Rate of lost work by mechanism against time",
-      fmt::format("set ylabel 'lost-work rate ({})'\nset key top right\n", power.unit) +
+      fmt::format("set ylabel 'lost-work rate ({})'\n", power.unit) +
           plot_lines({line(f, time, col(t, "exhaust_loss_w") + ps, "exhaust", 0),
                       line(f, time, col(t, "drag_loss_w") + ps, "drag", 1),
                       line(f, time, col(t, "steering_loss_w") + ps, "steering", 2),
@@ -228,7 +228,7 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
   const Scale fuel_power = si_scale(std::max(t.max_abs("fuel_power_w"), t.max_abs("lost_work_rate_w")), "W");
   const std::string fps = fmt::format("/{:g}", fuel_power.factor);
   add("power", "Fuel power and the rate of lost work against time",
-      fmt::format("set ylabel 'power ({})'\nset key top right\n", fuel_power.unit) +
+      fmt::format("set ylabel 'power ({})'\n", fuel_power.unit) +
           plot_lines({line(f, time, col(t, "fuel_power_w") + fps, "fuel power", 0),
                       line(f, time, col(t, "lost_work_rate_w") + fps, "lost-work rate", 3)}));
   add("effectiveness", "Effectiveness (useful share of the fuel power) against time, where the engines burn",
@@ -251,7 +251,7 @@ std::vector<Plot> comparison_plots(const std::vector<OverlayRun>& runs, const Cs
   overlay("compare_dynamic_pressure", "Dynamic pressure against time", "set ylabel 'dynamic pressure (kPa)'\n", time,
           col(t, "dynamic_pressure_pa") + "/1000");
   overlay("compare_altitude_downrange", "Altitude against downrange",
-          "set xlabel 'downrange (km)'\nset ylabel 'altitude (km)'\nset key bottom right\n", col(t, "downrange_m") + "/1000",
+          "set xlabel 'downrange (km)'\nset ylabel 'altitude (km)'\n", col(t, "downrange_m") + "/1000",
           col(t, "altitude_m") + "/1000");
   double largest = 0;
   for (const auto& r : runs) largest = std::max(largest, r.largest_fuel_energy);
@@ -264,7 +264,7 @@ std::vector<Plot> comparison_plots(const std::vector<OverlayRun>& runs, const Cs
     series.push_back(line(runs[i].file, time, col(t, "lost_work_j") + es, "lost work, " + runs[i].title, c, " dt 2"));
   }
   plots.push_back({"compare_energy", "Fuel energy used (solid) and lost work (dashed) against time (eq 14)",
-                   kLinePreamble + fmt::format("set ylabel 'energy ({})'\nset key bottom right\n", energy.unit) + plot_lines(series)});
+                   kLinePreamble + fmt::format("set ylabel 'energy ({})'\n", energy.unit) + plot_lines(series)});
   return plots;
 }
 
