@@ -32,6 +32,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_path(NLOPT_INCLUDE_DIR nlopt.hpp REQUIRED)
 find_library(NLOPT_CXX_LIBRARY NAMES nlopt_cxx nlopt REQUIRED)
+include(cmake/ascentoptNLopt.cmake)  # ascentopt::nlopt, from the two above
+
+include(GNUInstallDirs)
+# The headers install under include/ascentopt/ with their folders (core/,
+# optim/, problems/...), so their own includes ("core/scalar.hpp") resolve
+# from there as they do from the source root in the build.
+set(ASCENTOPT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/ascentopt)
 
 add_library(ascentopt_core
   core/integrator.cpp
@@ -39,17 +46,21 @@ add_library(ascentopt_core
   core/failures.cpp
   core/guidance.cpp
   core/simulate.cpp)
-target_include_directories(ascentopt_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(ascentopt_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${ASCENTOPT_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ascentopt_core PUBLIC Eigen3::Eigen)
+target_compile_features(ascentopt_core PUBLIC cxx_std_20)  # the headers' requirement, for consumers too
 
 add_library(ascentopt_optim optim/ipopt_solver.cpp optim/box_search.cpp)
-target_include_directories(ascentopt_optim PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${NLOPT_INCLUDE_DIR})
-target_link_libraries(ascentopt_optim PUBLIC ascentopt_core PkgConfig::IPOPT PRIVATE ${NLOPT_CXX_LIBRARY})
+target_include_directories(ascentopt_optim PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${ASCENTOPT_INSTALL_INCLUDEDIR}>
+  PRIVATE ${NLOPT_INCLUDE_DIR})
+target_link_libraries(ascentopt_optim PUBLIC ascentopt_core PkgConfig::IPOPT PRIVATE ascentopt::nlopt)
 
 # One folder per mission kind, plus the shared config reading and result
 # writing in problems/common/ (docs/design.md maps them). A benchmark is one
 # model file in problems/benchmarks/ plus its line in registry.cpp.
-file(GLOB ASCENTOPT_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/problems/benchmarks/*.cpp)
+file(GLOB ASCENTOPT_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/benchmarks/*.cpp)
 add_library(ascentopt_problems
   ${ASCENTOPT_BENCHMARK_SOURCES}
   problems/common/config_reader.cpp
@@ -66,30 +77,38 @@ add_library(ascentopt_problems
   problems/tuning/tune.cpp)
 target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 
+# The names a consumer links, the same in this build (add_subdirectory) as
+# from the installed package (find_package(ascentopt), see the install
+# rules at the end).
+foreach(lib core optim problems)
+  set_target_properties(ascentopt_${lib} PROPERTIES EXPORT_NAME ${lib})
+  add_library(ascentopt::${lib} ALIAS ascentopt_${lib})
+endforeach()
+
 # The macro benchmark harness behind `ascentopt bench` (process isolation,
 # tables); the Google Benchmark micro benchmarks sit beside it.
 add_library(ascentopt_bench_suite bench/bench_suite.cpp)
 target_link_libraries(ascentopt_bench_suite PUBLIC ascentopt_problems)
 
 # One file per subcommand (app/<name>_command.cpp) plus main.cpp's list.
-file(GLOB ASCENTOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
+file(GLOB ASCENTOPT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)
 add_executable(ascentopt ${ASCENTOPT_APP_SOURCES})
 target_compile_definitions(ascentopt PRIVATE ASCENTOPT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ascentopt PRIVATE ascentopt_bench_suite CLI11::CLI11 fmt::fmt)
-set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(ASCENTOPT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # tests/ mirrors the source tree; each *_test.cpp is one executable.
-  file(GLOB_RECURSE ASCENTOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
+  file(GLOB_RECURSE ASCENTOPT_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
   foreach(src ${ASCENTOPT_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ascentopt_bench_suite GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
-      ASCENTOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      ASCENTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       ASCENTOPT_BINARY="$<TARGET_FILE:ascentopt>")
     add_dependencies(${name} ascentopt)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${ASCENTOPT_TEST_TIMEOUT})
