@@ -127,3 +127,40 @@ option(ASCENTOPT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(ASCENTOPT_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Install: the binary, the three libraries with their public headers and a
+# CMake package (find_package(ascentopt CONFIG) -> ascentopt::core,
+# ascentopt::optim, ascentopt::problems), the configs and the docs.
+#   cmake --install build --prefix <dir>
+# ascentopt_bench_suite is the CLI's internal harness and stays out.
+include(CMakePackageConfigHelpers)
+set(ASCENTOPT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/ascentopt)
+install(TARGETS ascentopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ascentopt_core ascentopt_optim ascentopt_problems EXPORT ascentoptTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY core optim problems DESTINATION ${ASCENTOPT_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT ascentoptTargets NAMESPACE ascentopt:: DESTINATION ${ASCENTOPT_INSTALL_CMAKEDIR})
+# A static ascentopt_optim leaves its private NLopt to the consumer's link.
+get_target_property(ASCENTOPT_OPTIM_TYPE ascentopt_optim TYPE)
+if(ASCENTOPT_OPTIM_TYPE STREQUAL "STATIC_LIBRARY")
+  set(ASCENTOPT_STATIC_OPTIM TRUE)
+else()
+  set(ASCENTOPT_STATIC_OPTIM FALSE)
+endif()
+configure_package_config_file(cmake/ascentoptConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/ascentoptConfig.cmake
+  INSTALL_DESTINATION ${ASCENTOPT_INSTALL_CMAKEDIR})
+# 0.y: a consumer asking for 0.1 takes any 0.1.z, not 0.2.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ascentoptConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${PROJECT_BINARY_DIR}/ascentoptConfig.cmake
+  ${PROJECT_BINARY_DIR}/ascentoptConfigVersion.cmake
+  cmake/ascentoptNLopt.cmake
+  DESTINATION ${ASCENTOPT_INSTALL_CMAKEDIR})
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ascentopt/configs)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
