@@ -113,6 +113,32 @@ if(ASCENTOPT_BUILD_TESTS)
     add_dependencies(${name} ascentopt)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${ASCENTOPT_TEST_TIMEOUT})
   endforeach()
+
+  # The installed package: installs this build into a temporary prefix and
+  # builds and runs tests/install/consumer against it with find_package
+  # (tests/install/install_package.cmake). A sanitizer build's libraries
+  # need the sanitizer runtimes at the consumer's link too.
+  set(ASCENTOPT_CONSUMER_CXX_FLAGS ${CMAKE_CXX_FLAGS})
+  set(ASCENTOPT_CONSUMER_LINKER_FLAGS ${CMAKE_EXE_LINKER_FLAGS})
+  if(ASCENTOPT_SANITIZE)
+    list(APPEND ASCENTOPT_CONSUMER_CXX_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer)
+    list(APPEND ASCENTOPT_CONSUMER_LINKER_FLAGS -fsanitize=address,undefined)
+  endif()
+  list(JOIN ASCENTOPT_CONSUMER_CXX_FLAGS " " ASCENTOPT_CONSUMER_CXX_FLAGS)
+  list(JOIN ASCENTOPT_CONSUMER_LINKER_FLAGS " " ASCENTOPT_CONSUMER_LINKER_FLAGS)
+  add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND}
+    -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DBUILD_TYPE=$<CONFIG>
+    "-DCXX_FLAGS=${ASCENTOPT_CONSUMER_CXX_FLAGS}"
+    "-DEXE_LINKER_FLAGS=${ASCENTOPT_CONSUMER_LINKER_FLAGS}"
+    -DVERSION=${PROJECT_VERSION}
+    -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+    -P ${PROJECT_SOURCE_DIR}/tests/install/install_package.cmake)
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 LABELS install)
 endif()
 
 if(ASCENTOPT_BUILD_BENCH)
