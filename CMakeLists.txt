@@ -32,6 +32,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_path(NLOPT_INCLUDE_DIR nlopt.hpp REQUIRED)
 find_library(NLOPT_CXX_LIBRARY NAMES nlopt_cxx nlopt REQUIRED)
+include(cmake/ascentoptNLopt.cmake)  # ascentopt::nlopt, from the two above
+
+include(GNUInstallDirs)
+# The headers install under include/ascentopt/ with their folders (core/,
+# optim/, problems/...), so their own includes ("core/scalar.hpp") resolve
+# from there as they do from the source root in the build.
+set(ASCENTOPT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/ascentopt)
 
 add_library(ascentopt_core
   core/integrator.cpp
@@ -39,17 +46,21 @@ add_library(ascentopt_core
   core/failures.cpp
   core/guidance.cpp
   core/simulate.cpp)
-target_include_directories(ascentopt_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(ascentopt_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${ASCENTOPT_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ascentopt_core PUBLIC Eigen3::Eigen)
+target_compile_features(ascentopt_core PUBLIC cxx_std_20)  # the headers' requirement, for consumers too
 
 add_library(ascentopt_optim optim/ipopt_solver.cpp optim/box_search.cpp)
-target_include_directories(ascentopt_optim PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${NLOPT_INCLUDE_DIR})
-target_link_libraries(ascentopt_optim PUBLIC ascentopt_core PkgConfig::IPOPT PRIVATE ${NLOPT_CXX_LIBRARY})
+target_include_directories(ascentopt_optim PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${ASCENTOPT_INSTALL_INCLUDEDIR}>
+  PRIVATE ${NLOPT_INCLUDE_DIR})
+target_link_libraries(ascentopt_optim PUBLIC ascentopt_core PkgConfig::IPOPT PRIVATE ascentopt::nlopt)
 
 # One folder per mission kind, plus the shared config reading and result
 # writing in problems/common/ (docs/design.md maps them). A benchmark is one
 # model file in problems/benchmarks/ plus its line in registry.cpp.
-file(GLOB ASCENTOPT_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/problems/benchmarks/*.cpp)
+file(GLOB ASCENTOPT_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/problems/benchmarks/*.cpp)
 add_library(ascentopt_problems
   ${ASCENTOPT_BENCHMARK_SOURCES}
   problems/common/config_reader.cpp
@@ -68,30 +79,38 @@ add_library(ascentopt_problems
   problems/tuning/tune.cpp)
 target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 
+# The names a consumer links, the same in this build (add_subdirectory) as
+# from the installed package (find_package(ascentopt), see the install
+# rules at the end).
+foreach(lib core optim problems)
+  set_target_properties(ascentopt_${lib} PROPERTIES EXPORT_NAME ${lib})
+  add_library(ascentopt::${lib} ALIAS ascentopt_${lib})
+endforeach()
+
 # The macro benchmark harness behind `ascentopt bench` (process isolation,
 # tables); the Google Benchmark micro benchmarks sit beside it.
 add_library(ascentopt_bench_suite bench/bench_suite.cpp)
 target_link_libraries(ascentopt_bench_suite PUBLIC ascentopt_problems)
 
 # One file per subcommand (app/<name>_command.cpp) plus main.cpp's list.
-file(GLOB ASCENTOPT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)
+file(GLOB ASCENTOPT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cpp)
 add_executable(ascentopt ${ASCENTOPT_APP_SOURCES})
 target_compile_definitions(ascentopt PRIVATE ASCENTOPT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ascentopt PRIVATE ascentopt_bench_suite CLI11::CLI11 fmt::fmt)
-set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(ASCENTOPT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # tests/ mirrors the source tree; each *_test.cpp is one executable.
-  file(GLOB_RECURSE ASCENTOPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cpp)
+  file(GLOB_RECURSE ASCENTOPT_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*_test.cpp)
   foreach(src ${ASCENTOPT_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ascentopt_bench_suite GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
-      ASCENTOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      ASCENTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       ASCENTOPT_BINARY="$<TARGET_FILE:ascentopt>")
     add_dependencies(${name} ascentopt)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${ASCENTOPT_TEST_TIMEOUT})
@@ -99,6 +118,32 @@ if(ASCENTOPT_BUILD_TESTS)
   # The browser test reads Chromium's screenshot.
   find_package(PNG REQUIRED)
   target_link_libraries(report_command_test PRIVATE PNG::PNG)
+
+  # The installed package: installs this build into a temporary prefix and
+  # builds and runs tests/install/consumer against it with find_package
+  # (tests/install/install_package.cmake). A sanitizer build's libraries
+  # need the sanitizer runtimes at the consumer's link too.
+  set(ASCENTOPT_CONSUMER_CXX_FLAGS ${CMAKE_CXX_FLAGS})
+  set(ASCENTOPT_CONSUMER_LINKER_FLAGS ${CMAKE_EXE_LINKER_FLAGS})
+  if(ASCENTOPT_SANITIZE)
+    list(APPEND ASCENTOPT_CONSUMER_CXX_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer)
+    list(APPEND ASCENTOPT_CONSUMER_LINKER_FLAGS -fsanitize=address,undefined)
+  endif()
+  list(JOIN ASCENTOPT_CONSUMER_CXX_FLAGS " " ASCENTOPT_CONSUMER_CXX_FLAGS)
+  list(JOIN ASCENTOPT_CONSUMER_LINKER_FLAGS " " ASCENTOPT_CONSUMER_LINKER_FLAGS)
+  add_test(NAME install.consumer COMMAND ${CMAKE_COMMAND}
+    -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -DBUILD_TYPE=$<CONFIG>
+    "-DCXX_FLAGS=${ASCENTOPT_CONSUMER_CXX_FLAGS}"
+    "-DEXE_LINKER_FLAGS=${ASCENTOPT_CONSUMER_LINKER_FLAGS}"
+    -DVERSION=${PROJECT_VERSION}
+    -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+    -P ${PROJECT_SOURCE_DIR}/tests/install/install_package.cmake)
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 600 LABELS install)
 endif()
 
 if(ASCENTOPT_BUILD_BENCH)
@@ -113,3 +158,40 @@ option(ASCENTOPT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(ASCENTOPT_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Install: the binary, the three libraries with their public headers and a
+# CMake package (find_package(ascentopt CONFIG) -> ascentopt::core,
+# ascentopt::optim, ascentopt::problems), the configs and the docs.
+#   cmake --install build --prefix <dir>
+# ascentopt_bench_suite is the CLI's internal harness and stays out.
+include(CMakePackageConfigHelpers)
+set(ASCENTOPT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/ascentopt)
+install(TARGETS ascentopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ascentopt_core ascentopt_optim ascentopt_problems EXPORT ascentoptTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY core optim problems DESTINATION ${ASCENTOPT_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT ascentoptTargets NAMESPACE ascentopt:: DESTINATION ${ASCENTOPT_INSTALL_CMAKEDIR})
+# A static ascentopt_optim leaves its private NLopt to the consumer's link.
+get_target_property(ASCENTOPT_OPTIM_TYPE ascentopt_optim TYPE)
+if(ASCENTOPT_OPTIM_TYPE STREQUAL "STATIC_LIBRARY")
+  set(ASCENTOPT_STATIC_OPTIM TRUE)
+else()
+  set(ASCENTOPT_STATIC_OPTIM FALSE)
+endif()
+configure_package_config_file(cmake/ascentoptConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/ascentoptConfig.cmake
+  INSTALL_DESTINATION ${ASCENTOPT_INSTALL_CMAKEDIR})
+# 0.y: a consumer asking for 0.1 takes any 0.1.z, not 0.2.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ascentoptConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${PROJECT_BINARY_DIR}/ascentoptConfig.cmake
+  ${PROJECT_BINARY_DIR}/ascentoptConfigVersion.cmake
+  cmake/ascentoptNLopt.cmake
+  DESTINATION ${ASCENTOPT_INSTALL_CMAKEDIR})
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ascentopt/configs)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
