@@ -21,6 +21,7 @@
 
 #include "core/atmosphere.hpp"
 #include "core/orbital_elements.hpp"
+#include "core/propulsion.hpp"
 #include "core/scalar.hpp"
 
 namespace ascentopt::core {
@@ -165,11 +166,12 @@ struct PointMass3d {
 // launch site's rotation speed is kinetic energy the vehicle starts with).
 // The planar definitions, with the angle between thrust and velocity and the
 // drag along the velocity replaced by the vector products they stand for
-// (u the unit thrust direction, T = sum mdot_i C_i, H_i = rae_i C_i^2 / 2):
+// (u the unit thrust direction, T = sum mdot_i C_i, H_i the heating value of
+// core/propulsion.hpp, C_i^2 / (2 rae_i)):
 //   useful power W = (T u + D) . v
 //   lost-work rate = sum mdot_i (H_i + V^2/2) - W
 //   exhaust wake   sum mdot_i (C_i - V)^2 / 2,   steering  T (V - u . v)   (= T V (1 - cos eps))
-//   drag           -D . v,                       accelerator -sum (1 - rae_i) mdot_i C_i^2 / 2
+//   drag           -D . v,                       accelerator sum mdot_i (H_i - C_i^2 / 2)
 //   dm_KE/dt = m v . dv/dt / (H + V^2/2),   dm_PE/dt = m g dr/dt / (H + V^2/2),  g = mu / r^2
 // with H the flow-weighted heating value, so dm_KE + dm_PE = W / (H + V^2/2)
 // as in the planar ledger. The four mechanisms sum to the lost-work rate.
@@ -184,6 +186,8 @@ struct EnergyRates3d {
 
 struct RocketFlow3d {
   double mass_flow = 0.0, exhaust_speed = 0.0, accelerator_efficiency = 1.0;
+  AcceleratorEnergy accelerator_energy = AcceleratorEnergy::second_law;
+  double heating_value() const { return rocket_heating_value(exhaust_speed, accelerator_efficiency, accelerator_energy); }
 };
 
 template <class T, class Flows>
@@ -198,10 +202,10 @@ EnergyRates3d<T> energy_rates_3d(const Vec3T<T>& r, const Vec3T<T>& v, const T& 
     const double jet = 0.5 * f.exhaust_speed * f.exhaust_speed;
     thrust += f.mass_flow * f.exhaust_speed;
     mdot += f.mass_flow;
-    fuel += f.accelerator_efficiency * jet * f.mass_flow;
+    fuel += f.heating_value() * f.mass_flow;
     const T slip = f.exhaust_speed - speed;
     e.exhaust = e.exhaust + 0.5 * f.mass_flow * slip * slip;
-    e.accelerator = e.accelerator - (1.0 - f.accelerator_efficiency) * jet * f.mass_flow;
+    e.accelerator = e.accelerator + (f.heating_value() - jet) * f.mass_flow;
   }
   const T thrust_along = thrust * dot3(u, v);
   e.fuel_power = T(fuel);

@@ -25,7 +25,7 @@ constexpr std::array<double, 10> kWeights = {0.1527533871307258, 0.1491729864726
 }  // namespace
 
 ImpulseLedger impulse_ledger(double initial_mass, double speed, double flight_path_angle, double target_speed,
-                             double exhaust_speed, double accelerator_efficiency) {
+                             double exhaust_speed, double heating_value) {
   // Velocity components (along the local horizontal and vertical).
   const double vx = speed * std::cos(flight_path_angle), vy = speed * std::sin(flight_path_angle);
   const double dx = target_speed - vx, dy = -vy;
@@ -33,7 +33,7 @@ ImpulseLedger impulse_ledger(double initial_mass, double speed, double flight_pa
   ImpulseLedger out;
   out.final_mass = initial_mass * std::exp(-dv / exhaust_speed);
   out.propellant = initial_mass - out.final_mass;
-  const double h = accelerator_efficiency * exhaust_speed * exhaust_speed / 2.0;
+  const double h = heating_value;
   out.fuel = h * out.propellant;
   out.ideal_delta_v = dv;
   out.steering_delta_v = dv - (target_speed - speed);
@@ -52,7 +52,7 @@ ImpulseLedger impulse_ledger(double initial_mass, double speed, double flight_pa
       const double dm = m / c * w;  // propellant in this slice
       out.exhaust += 0.5 * (c - v) * (c - v) * dm;
       out.steering += c * (v - along) * dm;  // T V (1 - cos eps) dt with T dt = C dm
-      out.accelerator -= (1.0 - accelerator_efficiency) * 0.5 * c * c * dm;
+      out.accelerator += (h - 0.5 * c * c) * dm;
       out.propellant_to_kinetic += m * along * w / (h + 0.5 * v * v);
     }
   }

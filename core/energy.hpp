@@ -6,7 +6,8 @@
 //   T_i dS/dt = sum_i mdot_i (H_i + V^2/2) - (T cos eps - D) V
 // and, term by term, the mechanisms (no residual bucket):
 //   rocket exhaust wake   mdot (C - V)^2 / 2
-//   rocket accelerator    -(1 - rae) mdot C^2 / 2   (H = rae C^2/2 books less than the jet's energy)
+//   rocket accelerator    mdot (H - C^2/2)          ((1 - rae) mdot H >= 0; negative only under the
+//                                                    thesis code's booking, core/propulsion.hpp)
 //   steering              T V (1 - cos eps)
 //   drag                  D V
 //   air-breather cycle    mdot_f (H + V^2/2) - T_ab V
@@ -26,7 +27,6 @@ struct EngineFlow {
   T thrust{0.0};        // N (along the thrust line)
   T heating_value{0.0}; // J/kg
   T exhaust_speed{0.0}; // m/s (rockets)
-  double accelerator_efficiency = 1.0;
 };
 
 template <typename T>
@@ -57,7 +57,7 @@ EnergyRates<T> energy_rates(const T& mass, const T& speed, const T& climb_rate, 
     if (f.rocket) {
       const T slip = f.exhaust_speed - speed;
       r.exhaust += 0.5 * f.mass_flow * slip * slip;
-      r.accelerator -= (1.0 - f.accelerator_efficiency) * 0.5 * f.mass_flow * f.exhaust_speed * f.exhaust_speed;
+      r.accelerator += f.mass_flow * (f.heating_value - 0.5 * f.exhaust_speed * f.exhaust_speed);
     } else {
       r.airbreather_cycle += f.mass_flow * (f.heating_value + v2) - f.thrust * speed;
     }
@@ -93,7 +93,7 @@ struct ImpulseLedger {
   double final_mass = 0;
 };
 ImpulseLedger impulse_ledger(double initial_mass, double speed, double flight_path_angle, double target_speed,
-                             double exhaust_speed, double accelerator_efficiency);
+                             double exhaust_speed, double heating_value);
 
 // The mass fractions of the liftoff mass (thesis Fig 5.7): propellant
 // burned P = P_KE + P_PE + P_LOSS, unused propellant UP, structure D and

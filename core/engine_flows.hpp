@@ -28,6 +28,7 @@ struct RocketBurn {
   double accelerator_efficiency = 1.0;  // rae
   T throttle{1.0};                      // fraction of the rated mass flow
   int slot = -1;                        // the caller's tag for this group's flow; -1: none
+  AcceleratorEnergy accelerator_energy = AcceleratorEnergy::second_law;
 };
 
 // A group of identical air-breathers burning together.
@@ -85,9 +86,8 @@ EngineFlows<T, N> engine_flows(Rockets&& rockets, AirBreathers&& airbreathers, c
     EngineFlow<T>& f = next(r.slot);
     f.mass_flow = r.throttle * r.count * r.mass_flow;
     f.thrust = r.throttle * r.count * (r.mass_flow * r.exhaust_speed);  // eq 53
-    f.heating_value = T(r.accelerator_efficiency * r.exhaust_speed * r.exhaust_speed / 2.0);
+    f.heating_value = T(rocket_heating_value(r.exhaust_speed, r.accelerator_efficiency, r.accelerator_energy));
     f.exhaust_speed = T(r.exhaust_speed);
-    f.accelerator_efficiency = r.accelerator_efficiency;
     out.thrust += f.thrust;
     out.mass_flow += f.mass_flow;
   }

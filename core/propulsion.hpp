@@ -9,10 +9,28 @@
 
 namespace ascentopt::core {
 
+// How a rocket's propellant energy H is booked when only the share rae (the
+// accelerator efficiency, thesis section 4.2.7) of it ends up in the jet's
+// kinetic energy C^2/2:
+//   second_law  H = C^2 / (2 rae): the propellant holds at least the energy
+//               its jet carries, and the accelerator loss H - C^2/2 =
+//               (1 - rae) H is never negative (the default);
+//   thesis_code H = rae C^2 / 2, as the thesis's Appendix A code books it:
+//               less than the jet's energy, so the "accelerator loss" is
+//               negative; kept to reproduce the thesis's tables.
+// Both are the same at rae = 1 (every shipped vehicle).
+enum class AcceleratorEnergy { second_law, thesis_code };
+
+inline double rocket_heating_value(double exhaust_speed, double accelerator_efficiency, AcceleratorEnergy booking) {
+  const double jet = exhaust_speed * exhaust_speed / 2.0;
+  return booking == AcceleratorEnergy::thesis_code ? accelerator_efficiency * jet : jet / accelerator_efficiency;
+}
+
 struct RocketEngine {
   double exhaust_speed = 0.0;  // C, m/s (Isp * g0)
   double mass_flow = 0.0;      // kg/s, per engine
-  double accelerator_efficiency = 1.0;  // rae: share of C^2/2 counted as fuel energy
+  double accelerator_efficiency = 1.0;  // rae: the share of the propellant's energy that reaches the jet
+  AcceleratorEnergy accelerator_energy = AcceleratorEnergy::second_law;
   // The lowest throttle setting, as a fraction of the rated mass flow; 1 is
   // the thesis's fixed-thrust rocket. Throttling scales the mass flow and
   // the thrust together (the exhaust speed, hence eq 53's ratio, is kept).
@@ -27,8 +45,7 @@ struct RocketEngine {
   }
   bool throttleable() const { return min_throttle < 1.0; }
   double thrust() const { return mass_flow * exhaust_speed; }  // eq 53
-  // The thesis books a rocket's propellant energy as rae * C^2 / 2.
-  double heating_value() const { return accelerator_efficiency * exhaust_speed * exhaust_speed / 2.0; }
+  double heating_value() const { return rocket_heating_value(exhaust_speed, accelerator_efficiency, accelerator_energy); }
 };
 
 template <typename T>

@@ -63,6 +63,10 @@ class MissionSimulator {
   explicit MissionSimulator(const Mission& m)
       : mission_(m), vehicle_(m.vehicle), models_(m.models), re_(m.models.constants.earth_radius),
         n_stages_(m.vehicle.stages.size()), integrator_(m.simulation.integrator) {
+    // Absolute tolerances per state, sized for the default relative
+    // tolerance 1e-10 and scaled with it: fixed ones would set a floor that
+    // a tighter relative_tolerance could not get below.
+    const double scale = m.simulation.integrator.relative_tolerance / 1e-10;
     StateVector atol(static_cast<Eigen::Index>(kStageBase + n_stages_ + kLedgerSize));
     atol[kRadius] = 1e-3;
     atol[kRange] = 1e-10;
@@ -74,7 +78,7 @@ class MissionSimulator {
     for (int k = kFuel; k <= kAccelerator; ++k) atol[ledger(k)] = 1e2;  // J
     atol[ledger(kDmKinetic)] = atol[ledger(kDmPotential)] = 1e-3;     // kg
     for (int k = kDvIdeal; k <= kDvSteering; ++k) atol[ledger(k)] = 1e-5;  // m/s
-    integrator_.set_absolute_tolerances(atol);
+    integrator_.set_absolute_tolerances(atol * scale);
   }
 
   SimulationResult run();
@@ -140,8 +144,8 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
       const RocketEngine& r = stage.engine->rocket;
       const double throttle =
           schedule && r.throttleable() ? std::clamp(schedule->throttle_at(t), r.min_throttle, 1.0) : 1.0;
-      return RocketBurn<double>{double(stage.count), r.mass_flow, r.exhaust_speed, r.accelerator_efficiency, throttle,
-                                static_cast<int>(s)};
+      return RocketBurn<double>{double(stage.count), r.mass_flow,          r.exhaust_speed,     r.accelerator_efficiency,
+                                throttle,           static_cast<int>(s), r.accelerator_energy};
     };
     auto air_breather = [this](std::size_t s) {
       const Stage& stage = vehicle_.stages[s];
@@ -563,7 +567,7 @@ SimulationResult MissionSimulator::run() {
           } else {
             const RocketEngine& rocket = vehicle_.stages[cs].engine->rocket;
             const ImpulseLedger imp = impulse_ledger(y[kMass], y[kSpeed], y[kPath], burn.circular_speed,
-                                                     rocket.exhaust_speed, rocket.accelerator_efficiency);
+                                                     rocket.exhaust_speed, rocket.heating_value());
             const PhaseSnapshot before = snapshot(t, y);
             y[ledger(kFuel)] += imp.fuel;
             y[ledger(kLostWork)] += imp.lost_work;

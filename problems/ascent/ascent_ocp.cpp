@@ -196,7 +196,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       const double mdot = stage.count * rocket.mass_flow;
       if (ap.rockets.size() == 8)
         throw UnsupportedMission(fmt::format("vehicle.phases[{}].burn", p), "optimize: at most 8 stages may burn together");
-      ap.rockets.push_back({mdot, rocket.exhaust_speed, rocket.accelerator_efficiency, slot[s]});
+      ap.rockets.push_back({mdot, rocket.exhaust_speed, rocket.accelerator_efficiency, slot[s], rocket.accelerator_energy});
       if (slot[s] >= 0) {
         throttled = true;
         min_throttle = std::max(min_throttle, rocket.min_throttle);
@@ -544,7 +544,7 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   const core::ImpulseLedger imp =
       settings.terminal == TerminalCondition::impulsive
           ? core::impulse_ledger(zf[3], zf[1], zf[2], b.model.circular_speed(zf[0]), b.model.circularisation_exhaust_speed,
-                                 v.stages[v.circularisation_stage].engine->rocket.accelerator_efficiency)
+                                 v.stages[v.circularisation_stage].engine->rocket.heating_value())
           : core::ImpulseLedger{};
   // From the stages' bookkeeping, not from the jumps.
   const double dropped_propellant = b.stages.dropped_propellant(

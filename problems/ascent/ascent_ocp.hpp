@@ -70,13 +70,14 @@ struct AscentPhase {
     // fixed-thrust one burns at mass_flow (its propellant follows from the
     // durations).
     int slot = -1;
+    core::AcceleratorEnergy accelerator_energy = core::AcceleratorEnergy::second_law;
     bool throttled() const { return slot >= 0; }
     template <class T>
     T throttle(const T* u) const { return throttled() ? u[2] : T(1.0); }
     // As the engine-flow builder takes it: one group whose flow is the stage's.
     template <class T>
     core::RocketBurn<T> burn(const T* u) const {
-      return {1.0, mass_flow, exhaust_speed, accelerator_efficiency, throttle(u), slot};
+      return {1.0, mass_flow, exhaust_speed, accelerator_efficiency, throttle(u), slot, accelerator_energy};
     }
   };
   std::vector<Rocket> rockets;

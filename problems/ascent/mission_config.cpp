@@ -117,7 +117,7 @@ core::Engine read_engine(ConfigMap& e, const core::PhysicalConstants& c, double 
   if (!e.valid("type")) return engine;  // which keys belong here is unknown
   if (type == "rocket") {
     e.only_keys({"type", "isp_s", "exhaust_speed_m_s", "thrust_n", "mass_flow_kg_s", "burn_time_s",
-                 "accelerator_efficiency", "min_throttle"});
+                 "accelerator_efficiency", "accelerator_energy", "min_throttle"});
     engine.kind = core::EngineKind::rocket;
     const bool has_isp = e.has("isp_s"), has_c = e.has("exhaust_speed_m_s");
     if (has_isp == has_c) e.error("", "give exactly one of isp_s or exhaust_speed_m_s");
@@ -136,6 +136,9 @@ core::Engine read_engine(ConfigMap& e, const core::PhysicalConstants& c, double 
     engine.rocket.exhaust_speed = exhaust;
     engine.rocket.mass_flow = flow;
     engine.rocket.accelerator_efficiency = e.number("accelerator_efficiency", {0.0, 1.0, true, false, ""}, 1.0);
+    engine.rocket.accelerator_energy = e.choice("accelerator_energy", {"second_law", "thesis_code"}, "second_law") == "thesis_code"
+                                           ? core::AcceleratorEnergy::thesis_code
+                                           : core::AcceleratorEnergy::second_law;
     engine.rocket.min_throttle = e.number("min_throttle", {0.0, 1.0, true, false, ""}, 1.0);
   } else {
     e.only_keys({"type", "capture_area_m2", "capture_to_cross_section", "burner_exit_temperature_k", "cp_j_kg_k",

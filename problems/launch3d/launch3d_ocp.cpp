@@ -397,7 +397,7 @@ void post_process(const Launch3dProblem& pr, const Built& b, const std::vector<o
   double mdot = 0, fuel_rate = 0;
   for (const auto& f : b.flows.front()) {
     mdot += f.mass_flow;
-    fuel_rate += f.mass_flow * f.accelerator_efficiency * 0.5 * f.exhaust_speed * f.exhaust_speed;
+    fuel_rate += f.mass_flow * f.heating_value();
   }
   const double h_liftoff = mdot > 0 ? fuel_rate / mdot : 0.0;
   E.rotation_lambda_P_KE = h_liftoff > 0 ? std::log1p(0.5 * first.speed * first.speed / h_liftoff) : 0.0;

@@ -162,8 +162,7 @@ TEST(Dynamics3d, EnergyLedgerReducesToThePlanarLedger) {
     g.mass_flow = f.mass_flow;
     g.thrust = f.mass_flow * f.exhaust_speed;
     g.exhaust_speed = f.exhaust_speed;
-    g.heating_value = f.accelerator_efficiency * f.exhaust_speed * f.exhaust_speed / 2;
-    g.accelerator_efficiency = f.accelerator_efficiency;
+    g.heating_value = f.heating_value();
     planar.push_back(g);
   }
   const double climb = core::dot3(r, v) / norm(r);
@@ -196,7 +195,8 @@ TEST(Dynamics3d, LostWorkMechanismsSumToTheLostWorkRate) {
   const core::EnergyRates3d<double> e = core::energy_rates_3d(r, v, 20000.0, u, d, flows);
   const double sum = e.exhaust + e.steering + e.drag + e.accelerator;
   EXPECT_NEAR(sum / e.lost_work_rate, 1.0, 1e-12);
-  const double h = 0.9 * 4581.8 * 4581.8 / 2, v2 = core::dot3(v, v);
+  EXPECT_GT(e.accelerator, 0.0);  // (1 - rae) H with the second-law booking
+  const double h = 4581.8 * 4581.8 / 2 / 0.9, v2 = core::dot3(v, v);
   EXPECT_NEAR((e.propellant_to_kinetic + e.propellant_to_potential) * (h + v2 / 2) / e.useful_power, 1.0, 1e-12);
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/dynamics.hpp"
+#include "core/propulsion.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace {
@@ -66,13 +67,13 @@ TEST(Eq81, ReproducesTables53And54) {
   }
 }
 
-std::vector<EngineFlow<double>> rocket(double mdot, double c, double rae = 1.0) {
+std::vector<EngineFlow<double>> rocket(double mdot, double c, double rae = 1.0,
+                                       AcceleratorEnergy booking = AcceleratorEnergy::second_law) {
   EngineFlow<double> f;
   f.mass_flow = mdot;
   f.thrust = mdot * c;
   f.exhaust_speed = c;
-  f.heating_value = rae * c * c / 2.0;
-  f.accelerator_efficiency = rae;
+  f.heating_value = rocket_heating_value(c, rae, booking);
   return {f};
 }
 
@@ -207,7 +208,7 @@ TEST(Impulse, LedgerClosesAndCollinearBurnHasNoSteering) {
   const double m = 5000, c = 2866.482;
   for (double gamma : {0.0, 0.05, 0.3, -0.2}) {
     const double v = 7400, vc = 7790;
-    const ImpulseLedger imp = impulse_ledger(m, v, gamma, vc, c, 1.0);
+    const ImpulseLedger imp = impulse_ledger(m, v, gamma, vc, c, c * c / 2.0);
     const double dke = 0.5 * imp.final_mass * vc * vc - 0.5 * m * v * v;
     EXPECT_NEAR(imp.lost_work, imp.fuel - dke, 1e-12 * imp.fuel) << gamma;
     EXPECT_NEAR(imp.exhaust + imp.steering + imp.accelerator, imp.lost_work, 1e-12 * imp.fuel);
@@ -248,6 +249,32 @@ TEST(Potential, SpecificPotentialIsTheIntegralOfGravity) {
   EXPECT_NEAR(specific_potential(g, h1, h0), sum, 1e-6 * sum);
   g.kind = GravityModel::Kind::constant;
   EXPECT_DOUBLE_EQ(specific_potential(g, h1, h0), 9.81 * h1);
+}
+
+// The accelerator efficiency under the second-law booking (core/propulsion.hpp):
+// H = C^2 / (2 rae), so the lost-work rate mdot (H + V^2/2) - (T cos eps - D) V
+// >= mdot (C - V)^2 / 2 + D V >= 0 at every state, and the accelerator loss is
+// exactly (1 - rae) mdot H. Under the thesis code's H = rae C^2 / 2 a rocket
+// whose exhaust is at rest (V = C) has a negative lost-work rate,
+// -(1 - rae) mdot C^2 / 2: the finding the booking fixes.
+TEST(LostWorkRate, NeverNegativeForAnyAcceleratorEfficiencyUnderTheSecondLawBooking) {
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int negative_thesis = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double rae = i == 0 ? 1.0 : 0.01 + 0.99 * u(rng), c = 1500 + 3000 * u(rng), mdot = 1 + 1000 * u(rng);
+    const double v = i % 4 == 0 ? c : 1 + 1.3 * c * u(rng);  // every fourth exactly at V = C
+    const double eps = (u(rng) - 0.5) * 1.2, drag = i % 3 == 0 ? 0.0 : 1e5 * u(rng);
+    const auto e = energy_rates(1e5, v, 100.0, 5.0, 9.5, eps, drag, rocket(mdot, c, rae));
+    EXPECT_GE(e.lost_work_rate, 0.0) << "rae " << rae << " V " << v << " C " << c;
+    EXPECT_GE(e.accelerator, 0.0);
+    EXPECT_NEAR(e.accelerator, (1 - rae) * mdot * c * c / (2 * rae), 1e-12 * mdot * c * c / rae);
+    EXPECT_NEAR(e.exhaust + e.steering + e.drag + e.accelerator, e.lost_work_rate, 1e-9 * std::abs(e.fuel_power));
+    const auto t = energy_rates(1e5, v, 100.0, 5.0, 9.5, eps, drag, rocket(mdot, c, rae, AcceleratorEnergy::thesis_code));
+    EXPECT_NEAR(t.accelerator, -(1 - rae) * mdot * c * c / 2, 1e-12 * mdot * c * c);
+    if (t.lost_work_rate < 0.0) ++negative_thesis;
+  }
+  EXPECT_GT(negative_thesis, 100);  // the thesis code's booking does break the second law
 }
 
 }  // namespace

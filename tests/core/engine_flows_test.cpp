@@ -41,8 +41,10 @@ TEST(EngineFlows, RocketThrustIsCountTimesMassFlowTimesExhaustSpeedTimesThrottle
   EXPECT_EQ(f.flow[0].thrust, 1125000.0);
   EXPECT_EQ(f.flow[0].thrust / f.flow[0].mass_flow, 3000.0);  // throttling keeps the exhaust speed
   EXPECT_EQ(f.flow[0].exhaust_speed, 3000.0);
-  EXPECT_EQ(f.flow[0].heating_value, 0.5 * 3000.0 * 3000.0 / 2.0);  // rae C^2 / 2
-  EXPECT_EQ(f.flow[0].accelerator_efficiency, 0.5);
+  EXPECT_EQ(f.flow[0].heating_value, 3000.0 * 3000.0 / 2.0 / 0.5);  // C^2 / (2 rae), the second-law booking
+  const std::vector<RocketBurn<double>> thesis{{3.0, 250.0, 3000.0, 0.5, 0.5, -1, AcceleratorEnergy::thesis_code}};
+  EXPECT_EQ(engine_flows<4>(thesis, std::vector<AirBreatherBurn>{}, kAir, 1500.0, 5.0, 1.4, kCutOff).flow[0].heating_value,
+            0.5 * 3000.0 * 3000.0 / 2.0);  // rae C^2 / 2, the thesis code's
   EXPECT_EQ(f.thrust, 1125000.0);
   EXPECT_EQ(f.mass_flow, 375.0);
   EXPECT_FALSE(f.air_breathing);
@@ -58,9 +60,10 @@ TEST(EngineFlows, FullThrottleRocketMatchesTheEngineModel) {
     engine.exhaust_speed = c(rng);
     engine.mass_flow = mdot(rng);
     engine.accelerator_efficiency = rae(rng);
+    engine.accelerator_energy = i % 2 ? AcceleratorEnergy::thesis_code : AcceleratorEnergy::second_law;
     const int count = 1 + i % 9;
-    const std::vector<RocketBurn<double>> rockets{
-        {double(count), engine.mass_flow, engine.exhaust_speed, engine.accelerator_efficiency, 1.0, -1}};
+    const std::vector<RocketBurn<double>> rockets{{double(count), engine.mass_flow, engine.exhaust_speed,
+                                                   engine.accelerator_efficiency, 1.0, -1, engine.accelerator_energy}};
     const auto f = engine_flows<1>(rockets, std::vector<AirBreatherBurn>{}, kAir, 100.0, 0.3, 1.4, kCutOff);
     EXPECT_EQ(f.flow[0].thrust, count * engine.thrust());
     EXPECT_EQ(f.flow[0].mass_flow, count * engine.mass_flow);

@@ -59,16 +59,21 @@ TEST(RocketEngine, ThrustOverMassFlowRecoversExhaustSpeedAtRandomInputs) {
   }
 }
 
-// Heating value rae C^2 / 2: rae = 0.5, C = 3000 gives 2.25e6 J/kg exactly
-// (all intermediate products exact in binary), and rae = 1 gives C^2/2, the
-// jet kinetic energy per kg.
-TEST(RocketEngine, HeatingValueIsEfficiencyTimesHalfExhaustSpeedSquared) {
+// Heating value (core/propulsion.hpp): the second-law booking C^2 / (2 rae),
+// rae = 0.5 and C = 3000 giving 9e6 J/kg, twice the jet's 4.5e6; the thesis
+// code's rae C^2 / 2 gives 2.25e6 (Appendix A), less than the jet carries.
+// All products exact in binary. At rae = 1 both are C^2/2.
+TEST(RocketEngine, HeatingValueUnderBothBookings) {
   RocketEngine r;
   r.exhaust_speed = 3000.0;
   r.mass_flow = 1.0;
   r.accelerator_efficiency = 0.5;
+  EXPECT_EQ(r.heating_value(), 9e6);  // the default: second_law
+  r.accelerator_energy = ascentopt::core::AcceleratorEnergy::thesis_code;
   EXPECT_EQ(r.heating_value(), 2.25e6);
   r.accelerator_efficiency = 1.0;
+  EXPECT_EQ(r.heating_value(), 4.5e6);
+  r.accelerator_energy = ascentopt::core::AcceleratorEnergy::second_law;
   EXPECT_EQ(r.heating_value(), 4.5e6);
 }
 

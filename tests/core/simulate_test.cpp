@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "problems/ascent/mission_config.hpp"
 #include "tests/support/test_paths.hpp"
@@ -145,15 +146,31 @@ TEST(Integration, AdaptiveAndFixedStepAgree) {
   }
 }
 
-TEST(Integration, FinalMassConvergesWithTheTolerance) {
-  // Tightening the adaptive tolerance must not move the final mass by more
-  // than the coarser run's error scale (1e-6 relative between 1e-8 and 1e-11).
-  core::Mission m = load("delta2.yaml");
-  m.simulation.integrator.relative_tolerance = 1e-8;
-  const double coarse = core::simulate(m).final_mass;
-  m.simulation.integrator.relative_tolerance = 1e-11;
-  const double fine = core::simulate(m).final_mass;
-  EXPECT_NEAR(coarse, fine, 1e-6 * fine);
+TEST(Integration, TheErrorFallsWithTheToleranceDownTo1e12) {
+  // The absolute tolerances scale with relative_tolerance (core/simulate.cpp),
+  // so tightening it keeps paying down to 1e-12; with fixed ones the final
+  // mass stopped moving below 1e-10. Reference: the same flight at 1e-14 (a
+  // fixed-step reference this accurate would take minutes). Measured on
+  // these two missions: relative final-mass error 120-700 times the
+  // tolerance for 1e-12 ... 1e-8; bound at about twice that, 1500 times.
+  for (const std::string cfg : {"delta2.yaml", "apollo11.yaml"}) {
+    core::Mission m = load(cfg);
+    m.simulation.integrator.relative_tolerance = 1e-14;
+    const core::SimulationResult reference = core::simulate(m);
+    ASSERT_TRUE(reference.reached_orbit) << cfg;
+    double previous = std::numeric_limits<double>::infinity();
+    for (double rtol : {1e-8, 1e-9, 1e-10, 1e-11, 1e-12}) {
+      m.simulation.integrator.relative_tolerance = rtol;
+      const core::SimulationResult r = core::simulate(m);
+      ASSERT_TRUE(r.reached_orbit) << cfg << " rtol " << rtol;
+      const double error = std::abs(r.final_mass - reference.final_mass) / reference.final_mass;
+      std::printf("%s rtol %.0e: final-mass error %.2e (%.0f x rtol), %ld RHS\n", cfg.c_str(), rtol, error, error / rtol,
+                  r.stats.rhs_evaluations);
+      EXPECT_LT(error, 1500.0 * rtol) << cfg << " rtol " << rtol;
+      EXPECT_LT(error, previous) << cfg << " rtol " << rtol;
+      previous = error;
+    }
+  }
 }
 
 TEST(Failures, SteepTipOverDropsBelowNinetyPercent) {
@@ -282,6 +299,46 @@ INSTANTIATE_TEST_SUITE_P(ShippedMissions, EnergyLedger,
                            std::string n = info.param.substr(0, info.param.find('.'));
                            return n;
                          });
+
+// Every rocket at an accelerator efficiency of 0.9: the flight is the same
+// (thrust is mdot C), the fuel energy is H = C^2 / (2 rae), 1/0.9 of the
+// rae = 1 flight's, the accelerator loss the extra (1/0.9 - 1) of it, and the
+// lost-work rate never negative on any output row. With the thesis code's
+// booking the fuel energy is 0.9 of it and the accelerator loss negative
+// (its Appendix A books less energy than the jet carries). Eq 14 closes in
+// all three. Tolerances: the ledger states take part in the step control,
+// so the three flights differ at the integrator's level (1e-7 relative).
+TEST(EnergyLedger, AcceleratorEfficiencyUnderBothBookings) {
+  const core::Mission base = load("delta2.yaml");
+  const auto with = [&](double rae, core::AcceleratorEnergy booking) {
+    core::Mission m = base;
+    for (auto& st : m.vehicle.stages) {
+      st.engine->rocket.accelerator_efficiency = rae;
+      st.engine->rocket.accelerator_energy = booking;
+    }
+    return core::simulate(m);
+  };
+  const core::SimulationResult one = with(1.0, core::AcceleratorEnergy::second_law);
+  const core::SimulationResult second = with(0.9, core::AcceleratorEnergy::second_law);
+  const core::SimulationResult thesis = with(0.9, core::AcceleratorEnergy::thesis_code);
+  for (const auto* r : {&one, &second, &thesis}) {
+    ASSERT_TRUE(r->reached_orbit) << r->failure_message;
+    EXPECT_LT(r->energy.closure_rel, 1e-8);
+    EXPECT_NEAR(r->final_mass, one.final_mass, 1e-7 * one.final_mass);
+  }
+  EXPECT_EQ(one.energy.accelerator, 0.0);
+  EXPECT_NEAR(second.energy.fuel, one.energy.fuel / 0.9, 1e-7 * one.energy.fuel);
+  EXPECT_NEAR(second.energy.accelerator, one.energy.fuel * (1 / 0.9 - 1), 1e-6 * one.energy.fuel);
+  EXPECT_NEAR(thesis.energy.fuel, one.energy.fuel * 0.9, 1e-7 * one.energy.fuel);
+  EXPECT_NEAR(thesis.energy.accelerator, -0.1 * one.energy.fuel, 1e-6 * one.energy.fuel);
+  int negative_thesis_rows = 0;
+  for (const auto& row : second.trajectory) {
+    EXPECT_GE(row.lost_work_rate, 0.0) << "t = " << row.time;
+    EXPECT_GE(row.accelerator_loss_rate, 0.0) << "t = " << row.time;
+  }
+  for (const auto& row : thesis.trajectory) negative_thesis_rows += row.lost_work_rate < 0.0;
+  EXPECT_GT(negative_thesis_rows, 0);
+}
 
 TEST(EnergyLedger, ClosureFallsWithTheTolerance) {
   // The closure error is integration error of m V^2/2 (a quadratic function
