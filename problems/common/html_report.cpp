@@ -341,8 +341,12 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
   }
 
   const json& e = s.at("energy");
-  const Scale unit = si_scale(number(e, "fuel_J"), "J");
-  const auto energy = [&](double v) { return num(v / unit.factor, "{:.5g}") + " " + unit.unit; };
+  // Each energy with the prefix its own size asks for (182 GJ, not 0.182 TJ).
+  const auto energy = [](double v) {
+    if (!std::isfinite(v)) return std::string("—");
+    const Scale unit = si_scale(std::abs(v), "J");
+    return num(v / unit.factor, "{:.4g}") + " " + unit.unit;
+  };
   const double fuel = number(e, "fuel_J");
   const auto share = [](double part, double whole) { return whole != 0 ? num(100.0 * part / whole, "{:.2f}") + " %" : "—"; };
   page.heading("On-board energy (eq 14)");

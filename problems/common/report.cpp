@@ -277,7 +277,7 @@ std::vector<Plot> column_plots(const CsvTable& table, const std::string& file) {
     std::string safe;  // a column name as a gnuplot string and a file stem
     for (char c : name) safe += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '-';
     plots.push_back({"column_" + safe, name + " against " + x,
-                     fmt::format("set datafile separator ','\nset grid\nset xlabel '{}' noenhanced\nset ylabel '{}' noenhanced\n"
+                     fmt::format("set datafile separator ','\nset grid\nset format y '%.4s%c'\nset xlabel '{}' noenhanced\nset ylabel '{}' noenhanced\n"
                                  "plot '{}' every ::1 using 1:{} with lines lw 2 lc rgb '{}' notitle\n",
                                  x, safe, file, i + 1, kColours[0]),
                      700, 420});
