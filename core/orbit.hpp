@@ -2,10 +2,28 @@
 // Circular orbit speed and the impulsive circularisation of eqs 77-79.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ascentopt::core {
 
 inline double circular_speed(double mu, double radius) { return std::sqrt(mu / radius); }
+
+// Perigee and apogee altitudes above a sphere of radius RE of the Kepler orbit
+// through radius r at speed v and flight-path angle gamma (vis-viva and the
+// angular momentum r v cos gamma). An escape (or a radial) trajectory has no
+// apogee: +inf.
+struct ApsisAltitudes {
+  double perigee, apogee;  // m
+};
+inline ApsisAltitudes apsis_altitudes(double mu, double re, double r, double v, double gamma) {
+  const double energy = 0.5 * v * v - mu / r;
+  const double h = r * v * std::cos(gamma);
+  const double e = std::sqrt(std::max(0.0, 1.0 + 2.0 * energy * h * h / (mu * mu)));
+  const double p = h * h / mu;  // semi-latus rectum
+  const double rp = p / (1.0 + e);
+  const double ra = e < 1.0 ? p / (1.0 - e) : std::numeric_limits<double>::infinity();
+  return {rp - re, ra - re};
+}
 
 struct CircularisationBurn {
   double circular_speed;  // m/s

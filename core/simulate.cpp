@@ -583,6 +583,10 @@ SimulationResult MissionSimulator::run() {
             y[kPath] = 0.0;
             result_.final_mass = burn.final_mass;
             result_.reached_orbit = true;
+            const ApsisAltitudes apses =
+                apsis_altitudes(models_.constants.mu(), re_, y[kRadius], y[kSpeed], y[kPath]);
+            result_.perigee_altitude = apses.perigee;
+            result_.apogee_altitude = apses.apogee;
             log_event("circularisation", t, y);
             close_stage_entry("circularisation", before, snapshot(t, y));
             mode.cut_off = true;

@@ -1,5 +1,6 @@
 #pragma once
 // Forward simulation of a mission under the thesis's hand-tuned guidance.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,11 @@ struct SimulationResult {
 
   double final_mass = 0;        // kg in orbit after circularisation
   double circularisation_delta_v = 0, circularisation_propellant = 0, circular_speed = 0;
+  // The orbit the flight ends in (after the circularisation), from its
+  // final state in the simulator's own gravity (mu of core/constants.hpp);
+  // NaN when no orbit was reached.
+  double perigee_altitude = std::numeric_limits<double>::quiet_NaN();
+  double apogee_altitude = std::numeric_limits<double>::quiet_NaN();
   double attached_inert_mass = 0;       // inert still attached in orbit
   double unused_propellant = 0;         // propellant still attached in orbit (after circularisation)
   double dropped_propellant = 0;        // propellant jettisoned with spent stages

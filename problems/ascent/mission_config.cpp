@@ -66,14 +66,13 @@ void read_constants(ConfigMap& root, core::Mission& m) {
     c.earth_radius = k->number("earth_radius_m", Range::positive_up_to(1e10, "m"), c.earth_radius);
     c.gas_constant = k->number("gas_constant_j_kg_k", Range::positive_up_to(1e5, "J/(kg K)"), c.gas_constant);
     c.gamma = k->number("gamma", {1.0, 5.0 / 3.0, true, false, ""}, c.gamma);
-    if (auto mu = k->optional_number("gravitational_parameter_m3_s2", Range::positive_up_to(1e22, "m^3/s^2"))) {
-      c.gravitational_constant = *mu / c.earth_mass;
-    }
+    if (auto mu = k->optional_number("gravitational_parameter_m3_s2", Range::positive_up_to(1e22, "m^3/s^2")))
+      c.gravitational_parameter = *mu;
   }
   m.models.atmosphere.g0 = c.g0;
   m.models.atmosphere.gas_constant = c.gas_constant;
   m.models.atmosphere.top_altitude = c.atmosphere_top;
-  m.models.gravity.g0 = c.g0;
+  m.models.gravity.g0 = c.surface_gravity();  // inverse-square: g0 Re^2 = mu
   m.models.gravity.earth_radius = c.earth_radius;
   m.models.aero.gamma = c.gamma;
   m.models.aero.gas_constant = c.gas_constant;

@@ -37,7 +37,11 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
                 {"reached", r.reached_orbit},
                 {"circular_speed_m_s", r.circular_speed},
                 {"circularisation_delta_v_m_s", r.circularisation_delta_v},
-                {"circularisation_propellant_kg", r.circularisation_propellant}};
+                {"circularisation_propellant_kg", r.circularisation_propellant},
+                {"perigee_altitude_m", r.reached_orbit ? nlohmann::json(r.perigee_altitude) : nlohmann::json(nullptr)},
+                {"apogee_altitude_m", r.reached_orbit && std::isfinite(r.apogee_altitude) ? nlohmann::json(r.apogee_altitude)
+                                                                                         : nlohmann::json(nullptr)},
+                {"gravitational_parameter_m3_s2", mission.models.constants.mu()}};
   j["burnout"] = {{"time_s", r.burnout_time}, {"altitude_m", r.burnout_altitude}, {"speed_m_s", r.burnout_speed}};
   j["max_dynamic_pressure_pa"] = r.max_dynamic_pressure;
   j["max_axial_accel_g"] = r.max_axial_accel_g;

@@ -20,26 +20,26 @@ void expect_quoted(const std::string& output, const std::string& line) {
 TEST(Tutorial, TheQuotedSimulationFigures) {
   const CommandResult r = run("simulate " + kConfig);
   ASSERT_EQ(r.code, 0) << r.output;
-  expect_quoted(r.output, "reached the 200000 m circular orbit: final mass 388.1 kg (payload 300.0 kg, margin +58.1 kg)");
+  expect_quoted(r.output, "reached the 200000 m circular orbit: final mass 388.6 kg (payload 300.0 kg, margin +58.6 kg)");
   expect_quoted(r.output, "lambda: P 0.9082 (KE 0.3332, PE 0.0608, LOSS 0.5142)");
-  expect_quoted(r.output, "circularisation dV 420.8 m/s");
+  expect_quoted(r.output, "circularisation dV 417.3 m/s");
   expect_quoted(r.output, "max q 157488 Pa, max axial acceleration 9.29 g");
-  expect_quoted(r.output, "ideal 10617.3 = achieved 7779.3 + gravity 989.8 + drag 854.3 + steering 993.9 m/s");
+  expect_quoted(r.output, "ideal 10613.9 = achieved 7787.9 + gravity 989.8 + drag 854.3 + steering 981.9 m/s");
 }
 
 TEST(Tutorial, TheQuotedOptimumAndComparison) {
   const CommandResult o = run("optimize " + kConfig);
   ASSERT_EQ(o.code, 0) << o.output;
-  expect_quoted(o.output, "final mass in orbit: optimal 450.00 kg, hand-tuned 388.13 kg (+61.87 kg)");
+  expect_quoted(o.output, "final mass in orbit: optimal 450.00 kg, hand-tuned 388.60 kg (+61.40 kg)");
   expect_quoted(o.output, "solver: success after 12 iterations, 3 mesh iterations");
   const CommandResult c = run("compare " + kConfig);
   ASSERT_EQ(c.code, 0) << c.output;
-  expect_quoted(c.output, "tune: sbplx (xtol_reached), 188 evaluations");
-  expect_quoted(c.output, "76 of 188 trials failed");
-  expect_quoted(c.output, "final mass in orbit (kg)                        388.13          420.45          450.00");
-  expect_quoted(c.output, "  lambda_P,LOSS                                 0.5142          0.5203          0.3870");
-  expect_quoted(c.output, "delta-v loss: drag (m/s)                         854.3           896.8            94.3");
-  expect_quoted(c.output, "delta-v loss: steering (m/s)                     993.9           718.1           249.2");
+  expect_quoted(c.output, "tune: sbplx (xtol_reached), 187 evaluations");
+  expect_quoted(c.output, "76 of 187 trials failed");
+  expect_quoted(c.output, "final mass in orbit (kg)                        388.60          420.81          450.00");
+  expect_quoted(c.output, "  lambda_P,LOSS                                 0.5142          0.5202          0.3876");
+  expect_quoted(c.output, "delta-v loss: drag (m/s)                         854.3           896.8            91.5");
+  expect_quoted(c.output, "delta-v loss: steering (m/s)                     981.9           707.1           284.6");
 }
 
 TEST(Tutorial, TheMistakeItSuggestsIsReportedWithItsKeyPath) {

@@ -116,4 +116,28 @@ TEST(Circularise, PropellantFollowsRocketEquation) {
   EXPECT_GT(burn.propellant, 0.0);
 }
 
+// Perigee and apogee from vis-viva and the angular momentum: a circular
+// state gives its own altitude twice; states anywhere on an ellipse built
+// from chosen apsides (radius r(nu) = p / (1 + e cos nu), speed from
+// vis-viva, flight-path angle tan(gamma) = e sin nu / (1 + e cos nu)) give
+// those apsides back. 1e-6 m: a few roundings on 7e6 m.
+TEST(ApsisAltitudes, RecoverTheApsesOfAKnownEllipse) {
+  using ascentopt::core::apsis_altitudes;
+  const double r = kRe + 200000.0;
+  const auto circ = apsis_altitudes(kMu, kRe, r, circular_speed(kMu, r), 0.0);
+  EXPECT_NEAR(circ.perigee, 200000.0, 1e-6);
+  EXPECT_NEAR(circ.apogee, 200000.0, 1e-6);
+  const double rp = kRe + 171000.0, ra = kRe + 950000.0;
+  const double a = (rp + ra) / 2, e = (ra - rp) / (ra + rp), p = a * (1 - e * e);
+  for (double nu : {0.0, 0.7, 2.0, kPi, 4.5}) {
+    const double rr = p / (1 + e * std::cos(nu));
+    const double v = std::sqrt(kMu * (2 / rr - 1 / a));
+    const double gamma = std::atan2(e * std::sin(nu), 1 + e * std::cos(nu));
+    const auto ap = apsis_altitudes(kMu, kRe, rr, v, gamma);
+    EXPECT_NEAR(ap.perigee, 171000.0, 1e-6) << nu;
+    EXPECT_NEAR(ap.apogee, 950000.0, 1e-6) << nu;
+  }
+  EXPECT_TRUE(std::isinf(apsis_altitudes(kMu, kRe, r, 1.5 * std::sqrt(2 * kMu / r), 0.0).apogee));  // escape
+}
+
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -171,6 +172,63 @@ TEST(Integration, TheErrorFallsWithTheToleranceDownTo1e12) {
       previous = error;
     }
   }
+}
+
+// Finds the largest altitude excursion over one revolution of a coasting
+// point mass started horizontally at radius re + h with speed v, in the
+// simulator's own gravity (eq 46 as the mission's GravityModel computes it;
+// the orbit is above the 105 km atmosphere top): RK4 in polar coordinates,
+// 0.5 s steps (truncation far below a millimetre).
+double altitude_excursion(const core::GravityModel& g, double h, double v) {
+  const double re = g.earth_radius;
+  std::array<double, 3> y{re + h, 0.0, v / (re + h)};  // r, dr/dt, dtheta/dt
+  const auto f = [&](const std::array<double, 3>& s) {
+    return std::array<double, 3>{s[1], s[0] * s[2] * s[2] - g.at(s[0] - re), -2.0 * s[1] * s[2] / s[0]};
+  };
+  const double period = 2 * M_PI * (re + h) / v, dt = 0.5;
+  double excursion = 0;
+  for (double t = 0; t < period; t += dt) {
+    const auto k1 = f(y);
+    std::array<double, 3> a{}, b{}, c{};
+    for (int i = 0; i < 3; ++i) a[i] = y[i] + 0.5 * dt * k1[i];
+    const auto k2 = f(a);
+    for (int i = 0; i < 3; ++i) b[i] = y[i] + 0.5 * dt * k2[i];
+    const auto k3 = f(b);
+    for (int i = 0; i < 3; ++i) c[i] = y[i] + dt * k3[i];
+    const auto k4 = f(c);
+    for (int i = 0; i < 3; ++i) y[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    excursion = std::max(excursion, std::abs(y[0] - re - h));
+  }
+  return excursion;
+}
+
+TEST(Orbit, TheCircularisedOrbitIsCircularInTheSimulatorsGravity) {
+  // One gravitational parameter (core/constants.hpp) for the dynamics and the
+  // circularisation: the orbit the flight ends in stays at its altitude to
+  // 1 m over a revolution. The thesis code's pair (g0 Re^2 in the dynamics,
+  // G M = 3.982e14 for the circular speed) leaves an ellipse whose perigee is
+  // tens of kilometres low; the same check sees it.
+  for (const std::string cfg : {"delta2.yaml", "apollo11.yaml"}) {
+    const core::Mission m = load(cfg);
+    const core::SimulationResult r = core::simulate(m);
+    ASSERT_TRUE(r.reached_orbit) << cfg;
+    const double h = m.target.orbital_altitude;
+    EXPECT_NEAR(r.perigee_altitude, h, 1e-3) << cfg;
+    EXPECT_NEAR(r.apogee_altitude, h, 1e-3) << cfg;
+    EXPECT_LT(altitude_excursion(m.models.gravity, h, r.circular_speed), 1.0) << cfg;
+    const double thesis_code_speed = std::sqrt(6.67e-11 * 5.97e24 / (m.models.constants.earth_radius + h));
+    EXPECT_GT(altitude_excursion(m.models.gravity, h, thesis_code_speed), 10000.0) << cfg;
+  }
+  // A configured mu moves the dynamics with it (eq 46's sea-level gravity mu / Re^2).
+  core::Mission m = problems::load_mission_from_string(
+                        ascentopt::testing::read_text(source_path("configs/delta2.yaml")) +
+                        "constants:\n  gravitational_parameter_m3_s2: 3.986004418e14\n")
+                        .mission;
+  EXPECT_NEAR(m.models.gravity.g0, 3.986004418e14 / (6378137.0 * 6378137.0), 1e-12);
+  const core::SimulationResult r = core::simulate(m);
+  ASSERT_TRUE(r.reached_orbit);
+  EXPECT_NEAR(r.circular_speed, std::sqrt(3.986004418e14 / (6378137.0 + m.target.orbital_altitude)), 1e-9);
+  EXPECT_LT(altitude_excursion(m.models.gravity, m.target.orbital_altitude, r.circular_speed), 1.0);
 }
 
 TEST(Failures, SteepTipOverDropsBelowNinetyPercent) {
