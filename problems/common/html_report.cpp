@@ -302,6 +302,10 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
                                                  num(number(orbit, "circularisation_delta_v_m_s"), "{:.1f}"),
                                                  kg(number(orbit, "circularisation_propellant_kg")),
                                                  num(number(orbit, "circular_speed_m_s"), "{:.1f}"))});
+  if (orbit.contains("perigee_altitude_m") && orbit["perigee_altitude_m"].is_number())
+    rows.push_back({"orbit after insertion (perigee / apogee)",
+                    num(number(orbit, "perigee_altitude_m") / 1000, "{:.3f}") + " / " +
+                        num(number(orbit, "apogee_altitude_m") / 1000, "{:.3f}") + " km"});
   rows.push_back({"maximum dynamic pressure", num(number(s, "max_dynamic_pressure_pa") / 1000, "{:.2f}") + " kPa"});
   rows.push_back({"maximum axial acceleration", num(number(s, "max_axial_accel_g"), "{:.2f}") + " g"});
   if (s.contains("resimulation")) {
