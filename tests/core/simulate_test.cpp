@@ -87,11 +87,12 @@ TEST(Rabcc, ReachesOrbitWithTheThesisStructuralFraction) {
 
 TEST(Apollo11, FollowsTheFlightEventsOfTable52) {
   // Table 5.2 (press kit) altitude and range at each event time, compared with
-  // the simulated trajectory at the same times. Bounds: altitude within
-  // 31 km, the thesis's own simulation error at the stage-1/2 transition
-  // (Table 5.5 hf = 98.2 km against Table 5.4 67.6 km); range within 10 % of
-  // the event's range plus 50 km, since the planar non-rotating model cannot
-  // carry the 409 m/s of Earth rotation the real ascent had.
+  // the simulated trajectory at the same times. Achieved: altitude within
+  // 7.9 km (S-IC centre cut-off), range within 47 km (insertion), the
+  // orbital altitude reached 25 s before the press kit's insertion. Bounds at
+  // about twice those: 16 km, 95 km, 50 s. (The planar non-rotating model
+  // cannot carry the 409 m/s of Earth rotation the real ascent had; the
+  // velocity column, inertial, is not compared.)
   const core::Mission m = load("apollo11.yaml");
   const core::SimulationResult r = core::simulate(m);
   ASSERT_TRUE(r.reached_orbit) << r.failure_message;
@@ -106,15 +107,14 @@ TEST(Apollo11, FollowsTheFlightEventsOfTable52) {
     const double dr = row.downrange - e["range"].as<double>();
     std::printf("  %-30s t %6.1f s  h %8.0f m (%+7.0f)  range %9.0f m (%+8.0f)\n", e["event"].as<std::string>().c_str(), t,
                 row.altitude, dh, row.downrange, dr);
-    EXPECT_LT(std::abs(dh), 31000.0) << e["event"].as<std::string>();
-    EXPECT_LT(std::abs(dr), 0.1 * e["range"].as<double>() + 50000.0) << e["event"].as<std::string>();
+    EXPECT_LT(std::abs(dh), 16000.0) << e["event"].as<std::string>();
+    EXPECT_LT(std::abs(dr), 95000.0) << e["event"].as<std::string>();
     worst_h = std::max(worst_h, std::abs(dh));
     worst_range = std::max(worst_range, std::abs(dr));
   }
   std::printf("Apollo 11: worst altitude error %.0f m, worst range error %.0f m\n", worst_h, worst_range);
-  // Parking orbit insertion at 710.1 s (Table 5.2); the simulated insertion
-  // must be within the same minute.
-  EXPECT_NEAR(find_event(r, "orbital altitude reached")->time, 710.1, 60.0);
+  // Parking orbit insertion at 710.1 s (Table 5.2).
+  EXPECT_NEAR(find_event(r, "orbital altitude reached")->time, 710.1, 50.0);
 }
 
 struct ModeComparison {
@@ -135,14 +135,16 @@ ModeComparison compare_modes(const std::string& config) {
 }
 
 TEST(Integration, AdaptiveAndFixedStepAgree) {
-  // Final masses within 0.1 %. Both integrate the same
-  // equations; the bound is far above either method's truncation error, so a
-  // failure means an event or mode switch is handled differently.
+  // Final masses within 7e-7 relative: measured 1.8e-8 (delta2), 1.2e-7
+  // (rabcc) and 3.4e-7 (apollo11, the RK4's truncation at dt = 0.01 s over
+  // 700 s), bound at about twice the largest. A failure means an event or a
+  // mode switch is handled differently, or one integrator lost accuracy.
   for (const std::string cfg : {"delta2.yaml", "rabcc.yaml", "apollo11.yaml"}) {
     const ModeComparison c = compare_modes(cfg);
-    std::printf("%s: adaptive %.3f kg (%ld RHS), fixed dt=0.01 s %.3f kg (%ld RHS)\n", cfg.c_str(), c.adaptive_mass,
-                c.adaptive_rhs, c.fixed_mass, c.fixed_rhs);
-    EXPECT_NEAR(c.adaptive_mass, c.fixed_mass, 1e-3 * c.fixed_mass) << cfg;
+    std::printf("%s: adaptive %.6f kg (%ld RHS), fixed dt=0.01 s %.6f kg (%ld RHS), relative difference %.2e\n", cfg.c_str(),
+                c.adaptive_mass, c.adaptive_rhs, c.fixed_mass, c.fixed_rhs,
+                std::abs(c.adaptive_mass - c.fixed_mass) / c.fixed_mass);
+    EXPECT_NEAR(c.adaptive_mass, c.fixed_mass, 7e-7 * c.fixed_mass) << cfg;
     EXPECT_LT(c.adaptive_rhs, c.fixed_rhs) << cfg;
   }
 }
@@ -290,7 +292,11 @@ TEST(Failures, CoolBurnerOverheatsBeforeTransitionMach) {
   EXPECT_LT(last.mach, 10.0);
 }
 
-TEST(Failures, WeakRocketHitsTheGround) {
+TEST(Failures, ShallowLaunchDropsBelowNinetyPercentBeforeTheGround) {
+  // Under the hand-tuned guidance the thesis's 90 % rule (altitude below 0.9
+  // of the highest so far) fires before the ground (1 m below it): from a
+  // sea-level launch the highest altitude is at least 0, so 0.9 of it is
+  // crossed first.
   core::Mission m = load("delta2.yaml");
   m.guidance.thrust_vector.reset();
   m.guidance.launch_angle = 5.0 * core::kDegToRad;
@@ -298,9 +304,35 @@ TEST(Failures, WeakRocketHitsTheGround) {
   m.vehicle.geometry.wing_area = 0.0;
   const core::SimulationResult r = core::simulate(m);
   EXPECT_FALSE(r.reached_orbit);
-  EXPECT_TRUE(r.failure == core::FailureReason::ground_impact ||
-              r.failure == core::FailureReason::below_90_percent_of_max_altitude)
-      << core::to_string(r.failure);
+  EXPECT_EQ(r.failure, core::FailureReason::below_90_percent_of_max_altitude) << core::to_string(r.failure);
+}
+
+TEST(Failures, ThrustTowardTheGroundHitsIt) {
+  // A replayed schedule (the optimiser's controls) has no 90 % rule: a
+  // vehicle launched from a 2 km plateau 10 deg above the horizon with its
+  // thrust 45 deg below the velocity dives into the ground. The impact is a
+  // located event: the last row is at the ground event's altitude (-1 m)
+  // within the event tolerance, after the seconds a 2 km dive takes.
+  core::Mission m = load("delta2.yaml");
+  m.launch.altitude = 2000.0;
+  core::ControlSchedule sc;
+  sc.phase_durations = {60.0, 60.0, 60.0, 60.0};
+  sc.end_time = 300.0;
+  sc.launch_angle = 10.0 * core::kDegToRad;
+  sc.time = {0.0, sc.end_time};
+  sc.thrust_angle = {-45.0 * core::kDegToRad, -45.0 * core::kDegToRad};
+  sc.wing_angle = {0.0, 0.0};
+  m.schedule = sc;
+  m.simulation.max_time = 400.0;
+  const core::SimulationResult r = core::simulate(m);
+  EXPECT_FALSE(r.reached_orbit);
+  ASSERT_EQ(r.failure, core::FailureReason::ground_impact) << core::to_string(r.failure) << ": " << r.failure_message;
+  ASSERT_FALSE(r.trajectory.empty());
+  EXPECT_NEAR(r.trajectory.back().altitude, -1.0, 1e-3);
+  EXPECT_GT(r.trajectory.back().time, 5.0);
+  EXPECT_LT(r.trajectory.back().time, 60.0);
+  EXPECT_LT(r.trajectory.back().flight_path_angle, 0.0);
+  EXPECT_LT(r.energy.closure_rel, 1e-8);  // the ledger is whole up to the impact
 }
 
 class EnergyLedger : public ::testing::TestWithParam<std::string> {};
