@@ -55,7 +55,7 @@ struct Derived {
 };
 
 struct PhaseSnapshot {
-  double time, speed, altitude, mass, fuel, lost_work, propellant_used;
+  double time, speed, altitude, mass, fuel, lost_work, propellant_used, airbreather_cycle;
 };
 
 class MissionSimulator {
@@ -89,7 +89,8 @@ class MissionSimulator {
     return y.segment(kStageBase, static_cast<Eigen::Index>(n_stages_)).sum();
   }
   PhaseSnapshot snapshot(double t, const StateVector& y) const {
-    return {t, y[kSpeed], y[kRadius] - re_, y[kMass], y[ledger(kFuel)], y[ledger(kLostWork)], propellant_used(y)};
+    return {t, y[kSpeed], y[kRadius] - re_, y[kMass], y[ledger(kFuel)], y[ledger(kLostWork)], propellant_used(y),
+            y[ledger(kCycle)]};
   }
   void fill_energy_report(const StateVector& y);
   void close_stage_entry(const std::string& name, const PhaseSnapshot& a, const PhaseSnapshot& b);
@@ -236,6 +237,7 @@ void MissionSimulator::close_stage_entry(const std::string& name, const PhaseSna
   st.initial_altitude = a.altitude;
   st.final_altitude = b.altitude;
   st.lost_work_integrated = b.lost_work - a.lost_work;
+  st.airbreather_cycle = b.airbreather_cycle - a.airbreather_cycle;
   st.lost_work_eq81 = lost_work_eq81(st.heating_value, a.speed, b.speed, st.propellant_used, a.mass, a.altitude,
                                      b.altitude, models_.constants.g0);
   result_.energy.stages.push_back(st);

@@ -28,6 +28,13 @@ struct StageEnergy {
   std::string name;
   double heating_value = 0, initial_speed = 0, final_speed = 0, propellant_used = 0, initial_mass = 0;
   double initial_altitude = 0, final_altitude = 0, lost_work_integrated = 0, lost_work_eq81 = 0;
+  // The air-breather cycle's share of lost_work_integrated: the one term
+  // that can be negative. Eq 54's ideal nozzle expands the captured air to
+  // 0 K, spending its enthalpy as jet power the fuel did not supply, so at
+  // high Mach the cycle "loss" is negative; exhaust, drag, steering and the
+  // accelerator are never negative. A segment's lost work below zero is this
+  // model artefact (simulate warns), not a second-law violation of the code.
+  double airbreather_cycle = 0;
 };
 
 struct EnergyReport {

@@ -391,12 +391,14 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
     const double integral = number(st, "lost_work_integrated_J"), eq81 = number(st, "lost_work_eq81_J");
     stages.push_back({st.value("name", std::string()), kg(number(st, "dm_kg")), num(number(st, "Vi_m_s"), "{:.1f}"),
                       num(number(st, "Vf_m_s"), "{:.1f}"), num(number(st, "hi_m") / 1000, "{:.2f}"),
-                      num(number(st, "hf_m") / 1000, "{:.2f}"), energy(integral), energy(eq81),
-                      integral != 0 ? num(eq81 / integral, "{:.4f}") : "—"});
+                      num(number(st, "hf_m") / 1000, "{:.2f}"), energy(integral), energy(number(st, "airbreather_cycle_J")),
+                      energy(eq81), integral != 0 ? num(eq81 / integral, "{:.4f}") : "—"});
   }
   page.table({"stage", "propellant burned", "Vi (m/s)", "Vf (m/s)", "hi (km)", "hf (km)", "lost work, integrated",
-              "lost work, eq 81", "eq 81 / integral"},
+              "of which air-breather cycle", "lost work, eq 81", "eq 81 / integral"},
              stages, "stages");
+  page.note("Only the air-breather cycle term can be negative: eq 54's ideal nozzle expands the captured air to 0 K "
+            "and spends its enthalpy as jet power (a model artefact, not a second-law result).");
   if (thesis && !thesis->lost_work_eq81.empty()) {
     std::vector<std::vector<std::string>> t;
     for (const ThesisFigure& f : thesis->lost_work_eq81) t.push_back({f.quantity, energy(f.value), f.source});

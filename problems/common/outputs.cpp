@@ -88,6 +88,7 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
                       {"hi_m", st.initial_altitude},
                       {"hf_m", st.final_altitude},
                       {"lost_work_integrated_J", st.lost_work_integrated},
+                      {"airbreather_cycle_J", st.airbreather_cycle},
                       {"lost_work_eq81_J", st.lost_work_eq81}});
   }
   j["stages"] = stages;

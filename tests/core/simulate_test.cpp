@@ -430,6 +430,33 @@ TEST(EnergyLedger, AcceleratorEfficiencyUnderBothBookings) {
   EXPECT_GT(negative_thesis_rows, 0);
 }
 
+// Each burn segment's lost work is non-negative except for the air-breather
+// cycle term (core/simulate.hpp StageEnergy): exhaust (C - V)^2/2, drag D V,
+// steering T V (1 - cos eps) and the accelerator (1 - rae) H are each >= 0.
+// rabcc_constant_altitude's constant-altitude leg books about -1.48e10 J, all
+// of it the cycle term of eq 54's 0 K expansion. 1e-6 relative: the segment
+// sums are differences of integrated ledger states.
+TEST(EnergyLedger, EverySegmentsLostWorkIsNonNegativeApartFromTheAirBreatherCycle) {
+  for (const std::string cfg : {"delta2.yaml", "apollo11.yaml", "rabcc.yaml", "rabcc_constant_altitude.yaml"}) {
+    const core::SimulationResult r = core::simulate(load(cfg));
+    ASSERT_TRUE(r.reached_orbit) << cfg;
+    double cycle = 0.0;
+    for (const auto& st : r.energy.stages) {
+      EXPECT_GE(st.lost_work_integrated - st.airbreather_cycle, -1e-6 * r.energy.lost_work) << cfg << ": " << st.name;
+      cycle += st.airbreather_cycle;
+    }
+    EXPECT_NEAR(cycle, r.energy.airbreather_cycle, 1e-6 * r.energy.lost_work) << cfg;
+  }
+  const core::SimulationResult r = core::simulate(load("rabcc_constant_altitude.yaml"));
+  bool negative_segment = false;
+  for (const auto& st : r.energy.stages)
+    if (st.lost_work_integrated < 0.0) {
+      negative_segment = true;
+      EXPECT_LT(st.airbreather_cycle, st.lost_work_integrated) << st.name;  // the cycle term carries it below zero
+    }
+  EXPECT_TRUE(negative_segment);  // the finding, still there: a model artefact, now named
+}
+
 TEST(EnergyLedger, ClosureFallsWithTheTolerance) {
   // The closure error is integration error of m V^2/2 (a quadratic function
   // of the states), so it must shrink as the tolerance tightens.
