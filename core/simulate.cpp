@@ -115,6 +115,7 @@ class MissionSimulator {
   std::vector<bool> dropped_;
   double max_altitude_ = 0.0;  // running maximum, for the thesis's 90 % check
   double dropped_energy_ = 0.0; // kinetic and potential energy carried off by jettisoned masses
+  double dropped_potential_ = 0.0;  // its potential part
   double initial_kinetic_ = 0.0;
   long negative_cycle_steps_ = 0;  // steps where eq 54 returns more jet power than the fuel supplies
 };
@@ -251,6 +252,7 @@ void MissionSimulator::fill_energy_report(const StateVector& y) {
   e.potential = y[ledger(kPotential)];
   e.lost_work = y[ledger(kLostWork)];
   e.dropped = dropped_energy_;
+  e.dropped_potential = dropped_potential_;
   e.closure_rel = e.fuel > 0.0 ? std::abs(e.fuel - e.kinetic - e.potential - e.lost_work - e.dropped) / e.fuel : 0.0;
   e.exhaust = y[ledger(kExhaust)];
   e.drag = y[ledger(kDragLoss)];
@@ -272,6 +274,14 @@ void MissionSimulator::fill_energy_report(const StateVector& y) {
   budget.payload = vehicle_.payload_mass;
   e.lambda = lambda_breakdown(budget);
   e.mean_heating_value = used > 0.0 ? e.fuel / used : 0.0;
+  e.lambda_energy_integrals = e.lambda;  // P, UP, D, PL are the same mass fractions
+  if (e.mean_heating_value > 0.0) {
+    const double hm = e.mean_heating_value * m0;  // eqs 24-26: each energy over H m_i
+    e.lambda_energy_integrals.P_KE = e.kinetic / hm;
+    e.lambda_energy_integrals.P_PE = (e.potential + e.dropped_potential) / hm;
+    e.lambda_energy_integrals.P_LOSS = e.lost_work / hm;
+    e.dropped_kinetic_share = (e.dropped - e.dropped_potential) / hm;
+  }
   e.lambda_velocity_change = velocity_change_breakdown(e.lambda, e.mean_heating_value, mission_.launch.speed, y[kSpeed],
                                                        mission_.launch.altitude, y[kRadius] - re_, models_.constants.g0,
                                                        e.lost_work, m0);
@@ -510,8 +520,10 @@ SimulationResult MissionSimulator::run() {
             // The jettisoned mass takes its kinetic energy and its share of the
             // potential integral with it: its own ledger line.
             dropped_energy_ += dropped_mass * specific_energy;
-            y[ledger(kPotential)] -= dropped_mass * specific_potential(models_.gravity, y[kRadius] - re_,
-                                                                       mission_.launch.altitude);
+            const double carried_potential =
+                dropped_mass * specific_potential(models_.gravity, y[kRadius] - re_, mission_.launch.altitude);
+            dropped_potential_ += carried_potential;
+            y[ledger(kPotential)] -= carried_potential;
             y[kMass] -= dropped_mass;
             result_.dropped_propellant += left;
             y[kStageBase + static_cast<Eigen::Index>(s)] = vehicle_.stages[s].total_propellant();

@@ -42,10 +42,21 @@ struct EnergyReport {
   // potential is the integral of m g dh less the share jettisoned masses
   // carried off, which is in dropped together with their kinetic energy.
   double fuel = 0, kinetic = 0, potential = 0, lost_work = 0, dropped = 0;
+  double dropped_potential = 0;  // J, the part of `dropped` that is the potential integral of the dropped masses
   double closure_rel = 0;  // |fuel - kinetic - potential - lost_work - dropped| / fuel
   // The lost work by mechanism (J); they sum to lost_work.
   double exhaust = 0, drag = 0, steering = 0, airbreather_cycle = 0, accelerator = 0;
-  LambdaBreakdown lambda, lambda_velocity_change;
+  // lambda: the propellant split as the thesis's Appendix A code allocates
+  // it (dm_KE, dm_PE: m d(V^2/2) and m g dh over H + V^2/2, per instant), the
+  // split compared with the thesis's figures. lambda_energy_integrals: eqs
+  // 24-26 as written, each energy integral over H m_i (H the mission's mean
+  // heating value), with the potential integral over every mass while it
+  // flew (unlike `potential`, which leaves out what dropped stages carried
+  // off); dropped_kinetic_share is the kinetic energy the dropped stages
+  // carried off over H m_i, the term that closes eq 14 for a staged vehicle
+  // (P_KE + P_PE + P_LOSS + dropped_kinetic_share = P; 0 for one stage).
+  LambdaBreakdown lambda, lambda_velocity_change, lambda_energy_integrals;
+  double dropped_kinetic_share = 0;
   double eta_mission = 0;      // eq 18
   double vehicle_exergy = 0;   // eq 20, J
   double mean_heating_value = 0;

@@ -328,11 +328,23 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
   page.heading("Mass fractions of the liftoff mass (eqs 14-34)");
   std::vector<std::string> header{"fraction", "second-law analysis (Fig 5.7)", "velocity-change analysis (Fig 5.8)"};
   std::vector<const json*> columns{&s.at("lambda"), &s.at("lambda_velocity_change")};
+  if (s.contains("lambda_eqs_24_26")) {
+    header.push_back("eqs 24-26 as written");
+    columns.push_back(&s["lambda_eqs_24_26"]);
+  }
   if (s.contains("lambda_optimal_nlp")) {
     header.push_back("the NLP's own ledger");
     columns.push_back(&s["lambda_optimal_nlp"]);
   }
-  page.table(header, lambda_rows(columns), "lambda");
+  std::vector<std::vector<std::string>> lambda_table = lambda_rows(columns);
+  std::vector<std::string> dropped_ke{"dropped stages' kinetic energy (closes eqs 24-26 for a staged vehicle)"};
+  for (const json* c : columns)
+    dropped_ke.push_back(c->contains("dropped_kinetic_share") ? num(number(*c, "dropped_kinetic_share"), "{:.5f}") : "—");
+  lambda_table.insert(lambda_table.begin() + 4, dropped_ke);
+  page.table(header, lambda_table, "lambda");
+  page.note("Second-law analysis: the thesis's Appendix A allocation of each instant's propellant to kinetic and "
+            "potential energy (dm/(H + V^2/2)), the split its figures show. Eqs 24-26 as written: each energy "
+            "integral over H m_i, the potential integral over every mass while it flew.");
   const std::optional<ThesisReference> thesis = thesis_reference(s.value("mission", std::string()));
   if (thesis && !thesis->mass_fractions.empty()) {
     std::vector<std::vector<std::string>> t;

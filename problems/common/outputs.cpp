@@ -57,6 +57,7 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
                  {"potential_J", e.potential},
                  {"lost_work_J", e.lost_work},
                  {"dropped_mass_J", e.dropped},
+                 {"dropped_mass_potential_J", e.dropped_potential},
                  {"closure_rel", e.closure_rel},
                  {"mean_heating_value_J_kg", e.mean_heating_value}};
   auto lambda_json = [](const core::LambdaBreakdown& l) {
@@ -65,6 +66,10 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
   };
   j["lambda"] = lambda_json(e.lambda);
   j["lambda_velocity_change"] = lambda_json(e.lambda_velocity_change);
+  // The same fractions by eqs 24-26 as written (core/simulate.hpp): `lambda`
+  // is the thesis code's allocation, the one its figures show.
+  j["lambda_eqs_24_26"] = lambda_json(e.lambda_energy_integrals);
+  j["lambda_eqs_24_26"]["dropped_kinetic_share"] = e.dropped_kinetic_share;
   j["eta_mission"] = e.eta_mission;
   j["vehicle_exergy_J"] = e.vehicle_exergy;
   j["losses_J"] = {{"exhaust", e.exhaust},

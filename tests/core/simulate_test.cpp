@@ -457,6 +457,28 @@ TEST(EnergyLedger, EverySegmentsLostWorkIsNonNegativeApartFromTheAirBreatherCycl
   EXPECT_TRUE(negative_segment);  // the finding, still there: a model artefact, now named
 }
 
+// Eqs 24-26 as written beside the Appendix A allocation: each energy
+// integral over H m_i (H the mean heating value). With the dropped stages'
+// kinetic energy (the term eq 22 has no place for) they add up to lambda_P,
+// to eq 14's closure; the potential integral counts every mass while it flew
+// (potential + the dropped masses' share). The two splits differ (the
+// allocation divides by H + V^2/2 at each instant) but share P, UP, D, PL.
+TEST(EnergyLedger, Eqs24To26AsWrittenAddUpWithTheDroppedKineticEnergy) {
+  for (const std::string cfg : {"delta2.yaml", "apollo11.yaml", "rabcc.yaml"}) {
+    const core::SimulationResult r = core::simulate(load(cfg));
+    ASSERT_TRUE(r.reached_orbit) << cfg;
+    const core::EnergyReport& e = r.energy;
+    const core::LambdaBreakdown& w = e.lambda_energy_integrals;
+    EXPECT_NEAR(w.P_KE + w.P_PE + w.P_LOSS + e.dropped_kinetic_share, w.P, 1e-8 * w.P) << cfg;
+    EXPECT_GT(e.dropped_kinetic_share, 0.0) << cfg;  // every one drops stages at speed
+    EXPECT_NEAR(w.P_KE * e.mean_heating_value * load(cfg).vehicle.liftoff_mass(), e.kinetic, 1e-9 * e.kinetic) << cfg;
+    EXPECT_EQ(w.P, e.lambda.P);
+    EXPECT_EQ(w.UP, e.lambda.UP);
+    std::printf("%s: Appendix A KE %.4f PE %.4f LOSS %.4f; eqs 24-26 KE %.4f PE %.4f LOSS %.4f dropped KE %.4f\n",
+                cfg.c_str(), e.lambda.P_KE, e.lambda.P_PE, e.lambda.P_LOSS, w.P_KE, w.P_PE, w.P_LOSS, e.dropped_kinetic_share);
+  }
+}
+
 TEST(EnergyLedger, ClosureFallsWithTheTolerance) {
   // The closure error is integration error of m V^2/2 (a quadratic function
   // of the states), so it must shrink as the tolerance tightens.
