@@ -83,9 +83,17 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
   for (int k : r.intervals) fmt::print(" {}", k);
   fmt::print("), max violation {:.2e}, wall {:.3f} s (evaluations {:.3f} s), max defect error {:.2e}\n",
              r.solver.max_violation, r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
-  fmt::print("final mass in orbit: optimal {:.2f} kg, {} {:.2f} kg ({:+.2f} kg)\n", r.final_mass,
-             from_tuned ? "tuned seed" : "hand-tuned",
-             r.hand_tuned_final_mass, r.final_mass - r.hand_tuned_final_mass);
+  if (r.solver.success) {
+    fmt::print("final mass in orbit: optimal {:.2f} kg, {} {:.2f} kg ({:+.2f} kg)\n", r.final_mass,
+               from_tuned ? "tuned seed" : "hand-tuned", r.hand_tuned_final_mass, r.final_mass - r.hand_tuned_final_mass);
+  } else {
+    // A failed or infeasible solve has no optimum: its last iterate is
+    // reported as what it is, never as "optimal".
+    fmt::print("no optimum: Ipopt stopped with \"{}\"; its last iterate ({:.2f} kg in orbit, max violation {:.2e}) is not "
+               "an optimum; {} {:.2f} kg\n",
+               r.solver.status, r.final_mass, r.solver.max_violation, from_tuned ? "tuned seed" : "hand-tuned",
+               r.hand_tuned_final_mass);
+  }
   double t = 0.0;
   for (std::size_t p = 0; p < r.trajectory.size(); ++p) {
     t += r.trajectory[p].duration;
@@ -102,6 +110,7 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
     nlohmann::json j = problems::summary_json(loaded.mission, r.resimulation);
     j["final_mass_kg"] = r.final_mass;
     j["objective"] = r.final_mass;
+    j["optimal"] = r.solver.success;  // false: the last iterate of a failed solve, not an optimum
     j["hand_tuned_final_mass_kg"] = r.hand_tuned_final_mass;
     j["lambda_optimal_nlp"] = {{"P", r.lambda.P}, {"P_KE", r.lambda.P_KE}, {"P_PE", r.lambda.P_PE},
                                {"P_LOSS", r.lambda.P_LOSS}, {"UP", r.lambda.UP}, {"D", r.lambda.D}, {"PL", r.lambda.PL}};

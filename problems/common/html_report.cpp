@@ -282,6 +282,8 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
                                           ? s["failure"].value("message", std::string("failed"))
                                           : std::string("failed"))});
   rows.push_back({"mass in orbit", kg(number(s, "final_mass_kg"))});
+  if (optimum && s.contains("optimal") && !s.value("optimal", true))
+    rows.push_back({"optimum", "none: Ipopt did not converge; the figures are its last iterate's"});
   if (optimum && s.contains("hand_tuned_final_mass_kg"))
     rows.push_back({"hand-tuned mass in orbit (the same file)",
                     kg(number(s, "hand_tuned_final_mass_kg")) +

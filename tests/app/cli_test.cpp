@@ -220,6 +220,30 @@ TEST(Cli, InterruptedOptimizeKeepsTheBestPointAndWholeFiles) {
   EXPECT_GT(rows, 10);
   for (const auto& entry : std::filesystem::directory_iterator(dir + "/out"))
     EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+  // A stopped solve has no optimum: no number is printed as "optimal".
+  EXPECT_EQ(output.find("optimal "), std::string::npos) << output;
+  EXPECT_NE(output.find("no optimum: Ipopt stopped with \"user requested stop\""), std::string::npos) << output;
+  EXPECT_FALSE(j["optimal"].get<bool>());
+}
+
+TEST(Cli, AnUnconvergedSolvePrintsNoOptimum) {
+  // Ipopt stopped by its iteration limit: exit 1, the last iterate reported
+  // as such, summary.json "optimal": false.
+  std::string text = read_text(source_path("configs/delta2.yaml"));
+  const std::string key = "  mesh_iterations: 3\n";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, key.size(), "  mesh_iterations: 1\n  ipopt: {max_iter: 3}\n");
+  const std::string dir = temp_dir("unconverged");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/m.yaml") << text;
+  const CommandResult r = run("optimize " + dir + "/m.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_EQ(r.output.find("optimal "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no optimum: Ipopt stopped with \"maximum iterations exceeded\""), std::string::npos)
+      << r.output;
+  std::ifstream s(dir + "/out/summary.json");
+  EXPECT_FALSE(nlohmann::json::parse(s)["optimal"].get<bool>());
 }
 
 TEST(Cli, MissionFailureExitsOneWithAdvice) {
