@@ -329,42 +329,72 @@ BenchReport run_bench_suite(const BenchOptions& options) {
   return report;
 }
 
-std::string bench_table(const BenchReport& report) {
-  std::string out = fmt::format("{:<14} {:>14} {:>14} {:>10} {:>6} {:>6} {:>9} {:>8} {:>6} {:>8}  {}\n", "case", "objective",
-                                "reference", "rel.err", "iters", "interv", "median s", "cpu s", "eval%", "peak MB", "check");
-  for (const BenchRow& r : report.rows) {
-    auto f = [](double v, int prec) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : std::string("-"); };
-    const int prec = std::abs(r.reference) > 100.0 ? 3 : 7;
-    std::string check = !r.supported ? "unsupported" : r.correct ? "ok" : "FAIL";
-    std::string rel = std::isfinite(r.relative_error) ? fmt::format("{:+.2e}", r.relative_error) : "-";
-    if (r.reference_kind == "hand-tuned" && std::isfinite(r.relative_error)) rel = fmt::format("{:+.2f}%", 100 * r.relative_error);
-    out += fmt::format("{:<14} {:>14} {:>14} {:>10} {:>6} {:>6} {:>9.4f} {:>8.4f} {:>6.1f} {:>8.1f}  {}{}\n", r.name,
-                       f(r.objective, prec), f(r.reference, prec), rel, r.iterations, r.nodes, r.median_wall_s, r.cpu_s,
-                       100.0 * r.eval_share, r.peak_rss_kb / 1024.0, check, r.note.empty() ? "" : " (" + r.note + ")");
+namespace {
+
+// A table's columns: the title, the width in the text table (negative:
+// left-aligned) and the Markdown alignment rule.
+struct TableColumn {
+  const char* title;
+  int width;
+};
+
+// One table, two renderings: fixed-width text for the console, Markdown
+// for docs/bench.md.
+std::string render_table(const std::vector<TableColumn>& columns, const std::vector<std::vector<std::string>>& rows,
+                         bool markdown) {
+  std::string out;
+  const auto line = [&](const std::vector<std::string>& cells) {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const int w = columns[i].width;
+      if (markdown) out += "| " + cells[i] + " ";
+      else out += (i == 0 ? "" : i + 1 == columns.size() ? "  " : " ") +
+                  (w < 0 ? fmt::format("{:<{}}", cells[i], -w) : fmt::format("{:>{}}", cells[i], w));
+    }
+    out += markdown ? "|\n" : "\n";
+  };
+  std::vector<std::string> titles;
+  for (const auto& c : columns) titles.emplace_back(c.title);
+  line(titles);
+  if (markdown) {
+    for (const auto& c : columns) out += c.width < 0 ? "|---" : "|---:";
+    out += "|\n";
   }
-  out += "reference: published optimum (rel.err = |objective - reference| / reference), or the hand-tuned flight of the\n"
-         "same mission (rel.err = the optimum's gain over it); median s: median wall time of the runs; cpu s: CPU time\n"
-         "per run (user + system, not inflated by other load on the cores); eval% = time in function evaluations / wall\n"
-         "time; peak MB = ru_maxrss of the case's own process.\n";
+  for (const auto& r : rows) line(r);
   return out;
 }
 
-std::string bench_markdown(const BenchReport& report) {
-  std::string out =
-      "| case | objective | reference | rel.err | iters | interv | median s | cpu s | eval% | peak MB | check |\n"
-      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+const std::vector<TableColumn> kBenchColumns{{"case", -14},  {"objective", 14}, {"reference", 14}, {"rel.err", 10},
+                                             {"iters", 6},   {"interv", 6},     {"median s", 9},   {"cpu s", 8},
+                                             {"eval%", 6},   {"peak MB", 8},    {"check", -1}};
+
+std::vector<std::vector<std::string>> bench_cells(const BenchReport& report, bool markdown) {
+  std::vector<std::vector<std::string>> rows;
   for (const BenchRow& r : report.rows) {
     auto f = [](double v, int prec) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : std::string("-"); };
     const int prec = std::abs(r.reference) > 100.0 ? 3 : 7;
     std::string rel = std::isfinite(r.relative_error) ? fmt::format("{:+.2e}", r.relative_error) : "-";
-    if (r.reference_kind == "hand-tuned" && std::isfinite(r.relative_error)) rel = fmt::format("{:+.2f} %", 100 * r.relative_error);
+    if (r.reference_kind == "hand-tuned" && std::isfinite(r.relative_error))
+      rel = fmt::format("{:+.2f}", 100 * r.relative_error) + (markdown ? " %" : "%");
     const std::string check = !r.supported ? "unsupported" : r.correct ? "ok" : "FAIL";
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {:.4f} | {:.4f} | {:.1f} | {:.1f} | {}{} |\n", r.name, f(r.objective, prec),
-                       f(r.reference, prec), rel, r.iterations, r.nodes, r.median_wall_s, r.cpu_s, 100.0 * r.eval_share,
-                       r.peak_rss_kb / 1024.0, check, r.note.empty() ? "" : " (" + r.note + ")");
+    rows.push_back({r.name, f(r.objective, prec), f(r.reference, prec), rel, std::to_string(r.iterations),
+                    std::to_string(r.nodes), fmt::format("{:.4f}", r.median_wall_s), fmt::format("{:.4f}", r.cpu_s),
+                    fmt::format("{:.1f}", 100.0 * r.eval_share), fmt::format("{:.1f}", r.peak_rss_kb / 1024.0),
+                    check + (r.note.empty() ? "" : " (" + r.note + ")")});
   }
-  return out;
+  return rows;
 }
+
+}  // namespace
+
+std::string bench_table(const BenchReport& report) {
+  return render_table(kBenchColumns, bench_cells(report, false), false) +
+         "reference: published optimum (rel.err = |objective - reference| / reference), or the hand-tuned flight of the\n"
+         "same mission (rel.err = the optimum's gain over it); median s: median wall time of the runs; cpu s: CPU time\n"
+         "per run (user + system, not inflated by other load on the cores); eval% = time in function evaluations / wall\n"
+         "time; peak MB = ru_maxrss of the case's own process.\n";
+}
+
+std::string bench_markdown(const BenchReport& report) { return render_table(kBenchColumns, bench_cells(report, true), true); }
 
 nlohmann::json bench_json(const BenchReport& report) {
   nlohmann::json rows = nlohmann::json::array();
@@ -440,33 +470,36 @@ ScalingReport run_delta3_scaling(const BenchOptions& options, const std::vector<
   return report;
 }
 
-std::string scaling_table(const ScalingReport& report) {
-  std::string out = fmt::format("{:>9} {:>6} {:>9} {:>9} {:>6} {:>12} {:>10} {:>9} {:>12} {:>6} {:>8}  {}\n", "int/phase",
-                                "nodes", "variables", "constr.", "iters", "m_f kg", "total s", "cpu s", "s/iteration",
-                                "eval%", "peak MB", "status");
-  for (const ScalingRow& r : report.rows) {
-    out += fmt::format("{:>9} {:>6} {:>9} {:>9} {:>6} {:>12.4f} {:>10.4f} {:>9.4f} {:>12.6f} {:>6.1f} {:>8.1f}  {}\n",
-                       r.intervals_per_phase, r.nodes, r.variables, r.constraints, r.iterations, r.objective, r.wall_s,
-                       r.cpu_s, r.per_iteration_s, r.wall_s > 0 ? 100.0 * r.eval_s / r.wall_s : 0.0, r.peak_rss_kb / 1024.0,
-                       r.status);
-  }
-  out += fmt::format("log-log fit against the number of variables: time per iteration ~ n^{:.2f}, total time ~ n^{:.2f}\n",
+namespace {
+
+const std::vector<TableColumn> kScalingColumns{{"int/phase", 9}, {"nodes", 6},    {"variables", 9}, {"constr.", 9},
+                                               {"iters", 6},     {"m_f kg", 12},  {"total s", 10},  {"cpu s", 9},
+                                               {"s/iteration", 12}, {"eval%", 6}, {"peak MB", 8},   {"status", -1}};
+
+std::vector<std::vector<std::string>> scaling_cells(const ScalingReport& report) {
+  std::vector<std::vector<std::string>> rows;
+  for (const ScalingRow& r : report.rows)
+    rows.push_back({std::to_string(r.intervals_per_phase), std::to_string(r.nodes), std::to_string(r.variables),
+                    std::to_string(r.constraints), std::to_string(r.iterations), fmt::format("{:.4f}", r.objective),
+                    fmt::format("{:.4f}", r.wall_s), fmt::format("{:.4f}", r.cpu_s), fmt::format("{:.6f}", r.per_iteration_s),
+                    fmt::format("{:.1f}", r.wall_s > 0 ? 100.0 * r.eval_s / r.wall_s : 0.0),
+                    fmt::format("{:.1f}", r.peak_rss_kb / 1024.0), r.status});
+  return rows;
+}
+
+std::string scaling_fit(const ScalingReport& report) {
+  return fmt::format("log-log fit against the number of variables: time per iteration ~ n^{:.2f}, total time ~ n^{:.2f}\n",
                      report.exponent_per_iteration, report.exponent_total);
-  return out;
+}
+
+}  // namespace
+
+std::string scaling_table(const ScalingReport& report) {
+  return render_table(kScalingColumns, scaling_cells(report), false) + scaling_fit(report);
 }
 
 std::string scaling_markdown(const ScalingReport& report) {
-  std::string out =
-      "| int/phase | nodes | variables | constr. | iters | m_f kg | total s | cpu s | s/iteration | eval% | peak MB | status |\n"
-      "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
-  for (const ScalingRow& r : report.rows)
-    out += fmt::format("| {} | {} | {} | {} | {} | {:.4f} | {:.4f} | {:.4f} | {:.6f} | {:.1f} | {:.1f} | {} |\n",
-                       r.intervals_per_phase, r.nodes, r.variables, r.constraints, r.iterations, r.objective, r.wall_s,
-                       r.cpu_s, r.per_iteration_s, r.wall_s > 0 ? 100.0 * r.eval_s / r.wall_s : 0.0, r.peak_rss_kb / 1024.0,
-                       r.status);
-  out += fmt::format("\nLog-log fit against the number of variables: time per iteration ~ n^{:.2f}, total time ~ n^{:.2f}.\n",
-                     report.exponent_per_iteration, report.exponent_total);
-  return out;
+  return render_table(kScalingColumns, scaling_cells(report), true) + "\n" + scaling_fit(report);
 }
 
 nlohmann::json scaling_json(const ScalingReport& report) {

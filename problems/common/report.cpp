@@ -74,6 +74,24 @@ std::string plot_lines(const std::vector<std::string>& series) {
   return cmd + "\n";
 }
 
+// Several columns of F against time in one SI-prefixed unit sized to the
+// largest of them: the y label and the plot command.
+struct Series {
+  const char* column;
+  const char* title;
+};
+std::string scaled_lines(const std::string& f, const CsvTable& t, const std::string& label, const std::string& unit,
+                         const std::vector<Series>& series) {
+  double largest = 0.0;
+  for (const Series& c : series) largest = std::max(largest, t.max_abs(c.column));
+  const Scale scale = si_scale(largest, unit);
+  std::vector<std::string> lines;
+  for (std::size_t i = 0; i < series.size(); ++i)
+    lines.push_back(line(f, col(t, "time_s"), fmt::format("{}/{:g}", col(t, series[i].column), scale.factor),
+                         series[i].title, static_cast<int>(i)));
+  return fmt::format("set ylabel '{} ({})'\n", label, scale.unit) + plot_lines(lines);
+}
+
 double number_at(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   return it != j.end() && it->is_number() ? it->get<double>() : 0.0;
@@ -146,35 +164,21 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
                       line(f, time, col(t, "body_angle_deg"), "body angle", 1),
                       line(f, time, col(t, "angle_of_attack_deg"), "angle of attack", 2),
                       line(f, time, col(t, "thrust_angle_deg"), "thrust angle", 3)}));
-  const Scale force = si_scale(std::max({t.max_abs("thrust_n"), t.max_abs("lift_n"), t.max_abs("drag_n")}), "N");
-  const std::string fs = fmt::format("/{:g}", force.factor);
   add("forces", "Thrust, lift and drag against time",
-      fmt::format("set ylabel 'force ({})'\n", force.unit) +
-          plot_lines({line(f, time, col(t, "thrust_n") + fs, "thrust", 0), line(f, time, col(t, "lift_n") + fs, "lift", 1),
-                      line(f, time, col(t, "drag_n") + fs, "drag", 2)}));
+      scaled_lines(f, t, "force", "N", {{"thrust_n", "thrust"}, {"lift_n", "lift"}, {"drag_n", "drag"}}));
   add("altitude_downrange", "Altitude against downrange distance",
       "set xlabel 'downrange (km)'\nset ylabel 'altitude (km)'\n" +
           plot_lines({line(f, col(t, "downrange_m") + "/1000", col(t, "altitude_m") + "/1000", "")}));
 
-  const Scale energy = si_scale(t.max_abs("fuel_energy_j"), "J");
-  const std::string es = fmt::format("/{:g}", energy.factor);
-  add("energy_cumulative", "On-board energy usage, accumulated: fuel energy = kinetic + potential + lost work + dropped masses (eq 14, Fig 5.5)",
-      fmt::format("set ylabel 'energy ({})'\n", energy.unit) +
-          plot_lines({line(f, time, col(t, "fuel_energy_j") + es, "fuel", 0),
-                      line(f, time, col(t, "kinetic_energy_j") + es, "kinetic", 1),
-                      line(f, time, col(t, "potential_energy_j") + es, "potential", 2),
-                      line(f, time, col(t, "lost_work_j") + es, "lost work", 3),
-                      line(f, time, col(t, "dropped_energy_j") + es, "dropped masses", 4)}));
-  const Scale step = si_scale(std::max({t.max_abs("d_fuel_energy_j"), t.max_abs("d_kinetic_energy_j"),
-                                        t.max_abs("d_potential_energy_j"), t.max_abs("d_lost_work_j")}),
-                              "J");
-  const std::string ss = fmt::format("/{:g}", step.factor);
+  add("energy_cumulative",
+      "On-board energy usage, accumulated: fuel energy = kinetic + potential + lost work + dropped masses (eq 14, Fig 5.5)",
+      scaled_lines(f, t, "energy", "J",
+                   {{"fuel_energy_j", "fuel"}, {"kinetic_energy_j", "kinetic"}, {"potential_energy_j", "potential"},
+                    {"lost_work_j", "lost work"}, {"dropped_energy_j", "dropped masses"}}));
   add("energy_incremental", "On-board energy usage, incremental: the change over each output step (Fig 5.5)",
-      fmt::format("set ylabel 'energy per output step ({})'\n", step.unit) +
-          plot_lines({line(f, time, col(t, "d_fuel_energy_j") + ss, "fuel", 0),
-                      line(f, time, col(t, "d_kinetic_energy_j") + ss, "kinetic", 1),
-                      line(f, time, col(t, "d_potential_energy_j") + ss, "potential", 2),
-                      line(f, time, col(t, "d_lost_work_j") + ss, "lost work", 3)}));
+      scaled_lines(f, t, "energy per output step", "J",
+                   {{"d_fuel_energy_j", "fuel"}, {"d_kinetic_energy_j", "kinetic"},
+                    {"d_potential_energy_j", "potential"}, {"d_lost_work_j", "lost work"}}));
 
   const nlohmann::json& e = summary.at("energy");
   const Scale pie_energy = si_scale(number_at(e, "fuel_J"), "J");
@@ -204,17 +208,10 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
                      "Vehicle mass fractions, velocity-change analysis (Fig 5.8)",
                      lambda_pie(summary.at("lambda_velocity_change"), "Vehicle mass fractions, velocity-change analysis (Fig 5.8)")});
 
-  const Scale power = si_scale(std::max({t.max_abs("exhaust_loss_w"), t.max_abs("drag_loss_w"), t.max_abs("steering_loss_w"),
-                                         t.max_abs("airbreather_cycle_loss_w"), t.max_abs("accelerator_loss_w")}),
-                               "W");
-  const std::string ps = fmt::format("/{:g}", power.factor);
   add("lost_work_rate", "Rate of lost work by mechanism against time",
-      fmt::format("set ylabel 'lost-work rate ({})'\n", power.unit) +
-          plot_lines({line(f, time, col(t, "exhaust_loss_w") + ps, "exhaust", 0),
-                      line(f, time, col(t, "drag_loss_w") + ps, "drag", 1),
-                      line(f, time, col(t, "steering_loss_w") + ps, "steering", 2),
-                      line(f, time, col(t, "airbreather_cycle_loss_w") + ps, "air-breather cycle", 3),
-                      line(f, time, col(t, "accelerator_loss_w") + ps, "other", 4)}));
+      scaled_lines(f, t, "lost-work rate", "W",
+                   {{"exhaust_loss_w", "exhaust"}, {"drag_loss_w", "drag"}, {"steering_loss_w", "steering"},
+                    {"airbreather_cycle_loss_w", "air-breather cycle"}, {"accelerator_loss_w", "other"}}));
   const nlohmann::json& losses = summary.at("losses_J");
   const Scale loss = si_scale(number_at(e, "lost_work_J"), "J");
   plots.push_back({"lost_work_pie", "Lost work by mechanism over the whole flight",
@@ -225,12 +222,8 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
                                  {"air-breather cycle", number_at(losses, "airbreather_cycle") / loss.factor},
                                  {"other", number_at(losses, "other") / loss.factor}},
                                 fmt::format("{{:.4g}} {}", loss.unit))});
-  const Scale fuel_power = si_scale(std::max(t.max_abs("fuel_power_w"), t.max_abs("lost_work_rate_w")), "W");
-  const std::string fps = fmt::format("/{:g}", fuel_power.factor);
   add("power", "Fuel power and the rate of lost work against time",
-      fmt::format("set ylabel 'power ({})'\n", fuel_power.unit) +
-          plot_lines({line(f, time, col(t, "fuel_power_w") + fps, "fuel power", 0),
-                      line(f, time, col(t, "lost_work_rate_w") + fps, "lost-work rate", 3)}));
+      scaled_lines(f, t, "power", "W", {{"fuel_power_w", "fuel power"}, {"lost_work_rate_w", "lost-work rate"}}));
   add("effectiveness", "Effectiveness (useful share of the fuel power) against time, where the engines burn",
       "set ylabel 'effectiveness'\n" + plot_lines({line(f, time, col(t, "effectiveness"), "")}));
   return plots;
