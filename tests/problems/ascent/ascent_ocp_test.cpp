@@ -114,19 +114,36 @@ struct Optimised {
   problems::OptimizeResult result;
 };
 
-Optimised optimise(const std::string& config, optim::Transcription tr = optim::Transcription::hermite_simpson) {
+Optimised optimise(const core::Mission& mission, const problems::OptimizeSettings& st, const std::string& label) {
   Optimised o;
-  o.mission = problems::load_mission(source_path("configs/" + config)).mission;
-  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/" + config));
-  st.transcription = tr;
+  o.mission = mission;
   o.result = problems::optimize_ascent(o.mission, st);
   const auto& r = o.result;
   std::printf("%s: %s, %d iterations, mesh %d, optimal %.2f kg vs hand-tuned %.2f kg; re-simulation dh %.1f m dV %.3f m/s "
               "dm %.2f kg; lambda KE %.4f PE %.4f LOSS %.4f; %.2f s\n",
-              config.c_str(), r.solver.status.c_str(), r.solver.iterations, r.mesh_iterations, r.final_mass,
+              label.c_str(), r.solver.status.c_str(), r.solver.iterations, r.mesh_iterations, r.final_mass,
               r.hand_tuned_final_mass, r.resim_altitude_error, r.resim_speed_error, r.resim_mass_difference, r.lambda.P_KE,
               r.lambda.P_PE, r.lambda.P_LOSS, r.total_seconds);
   return o;
+}
+
+Optimised optimise(const std::string& config, optim::Transcription tr = optim::Transcription::hermite_simpson) {
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/" + config));
+  st.transcription = tr;
+  return optimise(problems::load_mission(source_path("configs/" + config)).mission, st, config);
+}
+
+// The shipped Delta II's optimum is degenerate: payload plus an untouched
+// Star-48B (4173.10 kg whatever the transcription or limit), so tests of
+// agreement, limits and restarts could not fail on it. This variant, the
+// AJ10-118K circularising itself at fixed thrust, has an objective (the AJ10
+// propellant left) that every change of the path moves.
+core::Mission self_circularising_delta2() { return throttled_delta2(1.0); }
+
+problems::OptimizeSettings delta2_settings(optim::Transcription tr = optim::Transcription::hermite_simpson) {
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  st.transcription = tr;
+  return st;
 }
 
 TEST(OptimalAscent, DeltaIIBeatsHandTunedAndFliesTheExactModels) {
@@ -198,7 +215,7 @@ double peak_q_alpha(const problems::AscentModel& model, const problems::Optimize
 }
 
 TEST(OptimalAscent, QAlphaLimitHoldsAtEveryPoint) {
-  const core::Mission mission = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  const core::Mission mission = self_circularising_delta2();
   problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
   const auto built = problems::build_ascent_nlp(mission, st);
   const problems::OptimizeResult free = problems::optimize_ascent(mission, st);
@@ -212,12 +229,14 @@ TEST(OptimalAscent, QAlphaLimitHoldsAtEveryPoint) {
               free.final_mass, st.max_q_alpha / core::kDegToRad, held.final_mass);
   // Met at every collocation point to Ipopt's tolerance (1e-6 scaled by 1e-4).
   EXPECT_LT(peak_q_alpha(built->model, held), st.max_q_alpha * (1.0 + 1e-6) + 1e-2);
-  // A constraint on the optimum cannot raise the optimal mass.
+  // A constraint on the optimum cannot raise the optimal mass; on this
+  // non-degenerate objective the active limit costs mass (measured 2.3 kg).
   EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
+  EXPECT_LT(held.final_mass, free.final_mass - 0.1);
 }
 
 TEST(OptimalAscent, ThrustAngleRateBoundHoldsBetweenEveryPair) {
-  const core::Mission mission = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  const core::Mission mission = self_circularising_delta2();
   problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
   const problems::OptimizeResult free = problems::optimize_ascent(mission, st);
   ASSERT_TRUE(free.solver.success) << free.solver.status;
@@ -236,6 +255,7 @@ TEST(OptimalAscent, ThrustAngleRateBoundHoldsBetweenEveryPair) {
               free_rate / core::kDegToRad, free.final_mass, st.max_thrust_angle_rate / core::kDegToRad, held.final_mass);
   EXPECT_LT(peak_rate(held), st.max_thrust_angle_rate * (1.0 + 1e-6) + 1e-9);
   EXPECT_LE(held.final_mass, free.final_mass + 1e-3);
+  EXPECT_LT(held.final_mass, free.final_mass - 0.01);  // active, on a non-degenerate objective (measured 0.14 kg)
 }
 
 // A 4 g axial limit the fixed-thrust vehicle cannot meet (the RS-27A alone
@@ -354,21 +374,24 @@ TEST(AscentNlp, AMissionTheOptimiserCannotTakeIsAnInputErrorNamingItsKey) {
 }
 
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
-  // Two transcriptions of the same problem: final masses within 0.1 % (each
-  // carries its own discretisation error, about 1 kg on this mesh).
-  const Optimised hs = optimise("delta2.yaml");
-  const Optimised tr = optimise("delta2.yaml", optim::Transcription::trapezoidal);
+  // Two transcriptions of the same problem, the non-degenerate Delta II:
+  // final masses within 0.1 % (each carries its own discretisation error,
+  // about 1 kg on this mesh).
+  const Optimised hs = optimise(self_circularising_delta2(), delta2_settings(), "delta2, AJ10 circularising");
+  const Optimised tr = optimise(self_circularising_delta2(), delta2_settings(optim::Transcription::trapezoidal),
+                                "delta2, AJ10 circularising, trapezoidal");
   ASSERT_TRUE(hs.result.solver.success);
   ASSERT_TRUE(tr.result.solver.success) << tr.result.solver.status;
   EXPECT_NEAR(tr.result.final_mass, hs.result.final_mass, 1e-3 * hs.result.final_mass);
 }
 
 TEST(OptimalAscent, MultipleShootingAgreesWithCollocation) {
-  // Collocation and multiple shooting within 0.1 % of the
-  // final mass on delta2. Shooting flies each segment with the adaptive
-  // integrator, so its re-simulation differs only by the exact models.
-  const Optimised hs = optimise("delta2.yaml");
-  const Optimised ms = optimise("delta2.yaml", optim::Transcription::multiple_shooting);
+  // Collocation and multiple shooting within 0.1 % of the final mass on
+  // the non-degenerate Delta II. Shooting flies each segment with the
+  // adaptive integrator, so its re-simulation differs only by the exact models.
+  const Optimised hs = optimise(self_circularising_delta2(), delta2_settings(), "delta2, AJ10 circularising");
+  const Optimised ms = optimise(self_circularising_delta2(), delta2_settings(optim::Transcription::multiple_shooting),
+                                "delta2, AJ10 circularising, multiple shooting");
   ASSERT_TRUE(hs.result.solver.success);
   ASSERT_TRUE(ms.result.solver.success) << ms.result.solver.status;
   EXPECT_NEAR(ms.result.final_mass, hs.result.final_mass, 1e-3 * hs.result.final_mass);
@@ -389,7 +412,9 @@ TEST(OptimalAscent, Apollo11BeatsHandTuned) {
 }
 
 TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
-  const Optimised cold = optimise("delta2.yaml");
+  // On the non-degenerate Delta II, where a restart that lost the optimum
+  // would show in the objective.
+  const Optimised cold = optimise(self_circularising_delta2(), delta2_settings(), "delta2, AJ10 circularising");
   ASSERT_TRUE(cold.result.solver.success);
   const std::string dir = ascentopt::testing::scratch_path("warm").string();
   std::filesystem::create_directories(dir);
@@ -398,8 +423,7 @@ TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
   ASSERT_EQ(warm.phases.size(), cold.result.trajectory.size());
   EXPECT_EQ(warm.phase_names, cold.result.phase_names);
   EXPECT_DOUBLE_EQ(warm.phases.back().z.back()[3], cold.result.trajectory.back().z.back()[3]);
-  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
-  const problems::OptimizeResult again = problems::optimize_ascent(cold.mission, st, &warm);
+  const problems::OptimizeResult again = problems::optimize_ascent(cold.mission, delta2_settings(), &warm);
   ASSERT_TRUE(again.solver.success) << again.solver.status;
   // The same optimum (to Ipopt's tolerance on the scaled objective).
   EXPECT_NEAR(again.final_mass, cold.result.final_mass, 1e-3);
