@@ -89,6 +89,24 @@ TEST(Compare, Apollo11OptimalIsAtLeastTuned) {
   EXPECT_DOUBLE_EQ(j["optimal"]["final_mass_kg"].get<double>(), c.optimum.final_mass);
 }
 
+TEST(Compare, RabccOptimalIsAtLeastTunedOnANonDegenerateObjective) {
+  // The Delta II and Apollo 11 optima sit at payload plus an untouched last
+  // stage, so "optimal >= tuned" holds there whatever the NLP does; the
+  // RABCC's optimum uses every stage. One coarse mesh (the claim is the
+  // ordering, not the converged figure).
+  const problems::TuneInput input = problems::read_tune_input(reduced_config("configs/rabcc.yaml", 20, "rabcc_order"));
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/rabcc.yaml"));
+  st.mesh_iterations = 1;
+  const problems::Comparison c = problems::compare_mission(input, st);
+  ASSERT_TRUE(c.hand_tuned.reached_orbit);
+  ASSERT_TRUE(c.tuned.reached_orbit);
+  ASSERT_TRUE(c.optimal.reached_orbit) << c.optimum.solver.status;
+  std::printf("rabcc: hand-tuned %.2f kg, tuned %.2f kg, optimal %.2f kg\n", c.hand_tuned.final_mass, c.tuned.final_mass,
+              c.optimal.final_mass);
+  EXPECT_GE(c.tuned.final_mass, c.hand_tuned.final_mass);
+  EXPECT_GE(c.optimal.final_mass, c.tuned.final_mass - kNlpMassTolerance);
+}
+
 TEST(Compare, OptimizeFromTunedSeedsIpoptWithTheTunedFlight) {
   const std::string cfg = reduced_config("configs/delta2.yaml", 30, "from_tuned");
   const auto r = run("optimize " + cfg + " --from-tuned");
