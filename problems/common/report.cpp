@@ -56,7 +56,7 @@ constexpr std::array<const char*, 8> kColours{"#1f77b4", "#ff7f0e", "#2ca02c", "
 
 // Settings every line plot starts from; data files are CSV with a header.
 constexpr const char* kLinePreamble =
-    "set datafile separator ','\nset grid\nset key below\nset xlabel 'time (s)'\n";  // a key below never hides a curve
+    "set datafile separator ','\nset grid\nset key outside right top\nset xlabel 'time (s)'\n";  // a key outside never hides a curve
 
 // Column number N as gnuplot's using-expression operand.
 std::string col(const CsvTable& t, const std::string& name) { return fmt::format("${}", t.number(name)); }
@@ -99,7 +99,18 @@ double number_at(const nlohmann::json& j, const char* key) {
 
 }  // namespace
 
-std::string pie_commands(const std::string& title, const std::vector<PieSlice>& slices, const std::string& value_format) {
+ValueText decimals(int digits) {
+  return [digits](double v) { return fmt::format("{:.{}f}", v, digits); };
+}
+
+ValueText prefixed_value(const std::string& unit) {
+  return [unit](double v) {
+    const Scale s = si_scale(std::abs(v), unit);
+    return fmt::format("{:.4g} {}", v / s.factor, s.unit);
+  };
+}
+
+std::string pie_commands(const std::string& title, const std::vector<PieSlice>& slices, const ValueText& value_text) {
   double total = 0.0;
   for (const auto& s : slices)
     if (s.value > 0) total += s.value;
@@ -132,7 +143,7 @@ std::string pie_commands(const std::string& title, const std::vector<PieSlice>& 
                          object++, end, start, colour);
       start = end;
     }
-    const std::string value = fmt::format(fmt::runtime(value_format), s.value);
+    const std::string value = value_text(s.value);
     keys += fmt::format("{}NaN with boxes fs solid 1.0 lc rgb '{}' title '{}   {} ({:.1f} %)'", keys.empty() ? "" : ", ",
                         colour, s.label, value, 100.0 * share);
   }
@@ -181,16 +192,13 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
                     {"d_potential_energy_j", "potential"}, {"d_lost_work_j", "lost work"}}));
 
   const nlohmann::json& e = summary.at("energy");
-  const Scale pie_energy = si_scale(number_at(e, "fuel_J"), "J");
-  const std::string energy_format = fmt::format("{{:.4g}} {}", pie_energy.unit);
-  const double pf = pie_energy.factor;
   plots.push_back({"energy_pie", "Where the fuel energy went (eq 14, Fig 5.6)",
                    pie_commands("On-board energy usage (Fig 5.6)",
-                                {{"kinetic energy", number_at(e, "kinetic_J") / pf},
-                                 {"potential energy", number_at(e, "potential_J") / pf},
-                                 {"lost work", number_at(e, "lost_work_J") / pf},
-                                 {"dropped masses", number_at(e, "dropped_mass_J") / pf}},
-                                energy_format)});
+                                {{"kinetic energy", number_at(e, "kinetic_J")},
+                                 {"potential energy", number_at(e, "potential_J")},
+                                 {"lost work", number_at(e, "lost_work_J")},
+                                 {"dropped masses", number_at(e, "dropped_mass_J")}},
+                                prefixed_value("J"))});
   const auto lambda_pie = [](const nlohmann::json& l, const std::string& title) {
     return pie_commands(title,
                         {{"λ_{P,KE}  kinetic energy", number_at(l, "P_KE")},
@@ -199,7 +207,7 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
                          {"λ_{UP}  unused propellant", number_at(l, "UP")},
                          {"λ_{D}  structure", number_at(l, "D")},
                          {"λ_{PL}  payload", number_at(l, "PL")}},
-                        "{:.4f}");
+                        decimals(4));
   };
   plots.push_back({"lambda_pie", "Vehicle mass fractions of the liftoff mass, second-law analysis (eqs 31-34, Fig 5.7)",
                    lambda_pie(summary.at("lambda"), "Vehicle mass fractions (Fig 5.7)")});
@@ -213,15 +221,14 @@ std::vector<Plot> mission_plots(const nlohmann::json& summary, const CsvTable& t
                    {{"exhaust_loss_w", "exhaust"}, {"drag_loss_w", "drag"}, {"steering_loss_w", "steering"},
                     {"airbreather_cycle_loss_w", "air-breather cycle"}, {"accelerator_loss_w", "other"}}));
   const nlohmann::json& losses = summary.at("losses_J");
-  const Scale loss = si_scale(number_at(e, "lost_work_J"), "J");
   plots.push_back({"lost_work_pie", "Lost work by mechanism over the whole flight",
                    pie_commands("Lost work by mechanism",
-                                {{"exhaust", number_at(losses, "exhaust") / loss.factor},
-                                 {"drag", number_at(losses, "drag") / loss.factor},
-                                 {"steering", number_at(losses, "steering") / loss.factor},
-                                 {"air-breather cycle", number_at(losses, "airbreather_cycle") / loss.factor},
-                                 {"other", number_at(losses, "other") / loss.factor}},
-                                fmt::format("{{:.4g}} {}", loss.unit))});
+                                {{"exhaust", number_at(losses, "exhaust")},
+                                 {"drag", number_at(losses, "drag")},
+                                 {"steering", number_at(losses, "steering")},
+                                 {"air-breather cycle", number_at(losses, "airbreather_cycle")},
+                                 {"other", number_at(losses, "other")}},
+                                prefixed_value("J"))});
   add("power", "Fuel power and the rate of lost work against time",
       scaled_lines(f, t, "power", "W", {{"fuel_power_w", "fuel power"}, {"lost_work_rate_w", "lost-work rate"}}));
   add("effectiveness", "Effectiveness (useful share of the fuel power) against time, where the engines burn",

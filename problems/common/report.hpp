@@ -7,6 +7,8 @@
 // (problems/common/html_report.hpp) embeds the same plots as SVG. Plotting is
 // optional: without gnuplot the data files and the script are still written.
 #include <nlohmann/json.hpp>
+
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,7 +42,11 @@ struct PieSlice {
   std::string label;  // gnuplot enhanced text
   double value = 0;
 };
-std::string pie_commands(const std::string& title, const std::vector<PieSlice>& slices, const std::string& value_format);
+// How a slice's value is written in the key.
+using ValueText = std::function<std::string(double)>;
+ValueText decimals(int digits);               // fixed, e.g. 0.3281
+ValueText prefixed_value(const std::string& unit);  // 4 digits with the value's own prefix: 182 GJ, 1.752 TJ
+std::string pie_commands(const std::string& title, const std::vector<PieSlice>& slices, const ValueText& value_text);
 
 // The flight's figures from its summary.json (problems/common/outputs.hpp
 // summary_json) and its trajectory.csv, columns found by name.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
@@ -140,15 +141,18 @@ TEST(ReportInBrowser, TheFlightReportRendersWholeInChromium) {
   EXPECT_EQ(images_in_browser(dir + "/report.html", "flight", &console), "images=18 decoded=18");
   EXPECT_EQ(console, "") << "console messages while loading the page";
   const std::string shot = scratch_path("flight.png").string();
-  const Shell s = shell(chromium("flight-shot") + "--window-size=1280,3000 --screenshot=" + shot + " file://" + dir +
+  const Shell s = shell(chromium("flight-shot") + "--window-size=1280,7000 --screenshot=" + shot + " file://" + dir +
                             "/report.html",
                         "flight-shot");
   ASSERT_EQ(s.code, 0) << s.err;
   const Pixels p = read_png(shot);
   EXPECT_EQ(p.width, 1280);
-  EXPECT_EQ(p.height, 3000);
-  // Tables and plots: a blank or unstyled-error page is nearly all white
-  // and has a handful of colours.
+  EXPECT_EQ(p.height, 7000);
+  std::printf("screenshot: %.1f %% non-white, %zu colours\n", 100 * p.non_white, p.colours);
+  // The whole page, tables and the 18 plots (7000 px at 1280 wide): a blank
+  // or unstyled-error page is nearly all white and has a handful of colours
+  // (the broken-page test below measures one); the report measured 7 %
+  // non-white and 542 colours (4 bits a channel).
   EXPECT_GT(p.non_white, 0.03);
   EXPECT_GT(p.colours, 50u);
 }
@@ -169,6 +173,7 @@ TEST(ReportInBrowser, TheChecksSeeABrokenImageAndABlankPage) {
   const Shell s = shell(chromium("blank-shot") + "--window-size=800,600 --screenshot=" + shot + " file://" + noisy, "blank-shot");
   ASSERT_EQ(s.code, 0) << s.err;
   const Pixels p = read_png(shot);
+  std::printf("blank page: %.2f %% non-white, %zu colours\n", 100 * p.non_white, p.colours);
   EXPECT_LT(p.non_white, 0.03);
   EXPECT_LT(p.colours, 50u);
 }

@@ -39,7 +39,7 @@ std::vector<double> arc_lengths(const std::string& commands) {
 }
 
 TEST(Report, PieArcsAreTheSharesOfTheWhole) {
-  const std::string c = problems::pie_commands("t", {{"a", 1.0}, {"b", 3.0}, {"none", 0.0}, {"c", 4.0}}, "{:.1f}");
+  const std::string c = problems::pie_commands("t", {{"a", 1.0}, {"b", 3.0}, {"none", 0.0}, {"c", 4.0}}, problems::decimals(1));
   const std::vector<double> arcs = arc_lengths(c);
   ASSERT_EQ(arcs.size(), 3u);  // no slice for a zero share
   EXPECT_NEAR(arcs[0], 45.0, 1e-5);
@@ -47,7 +47,9 @@ TEST(Report, PieArcsAreTheSharesOfTheWhole) {
   EXPECT_NEAR(arcs[2], 180.0, 1e-5);
   EXPECT_NE(c.find("title 'b   3.0 (37.5 %)'"), std::string::npos) << c;
   EXPECT_NE(c.find("title 'none   0.0 (0.0 %)'"), std::string::npos) << c;  // still in the key
-  const std::string empty = problems::pie_commands("t", {{"a", 0.0}}, "{:.1f}");
+  const std::string empty = problems::pie_commands("t", {{"a", 0.0}}, problems::decimals(1));
+  EXPECT_EQ(problems::prefixed_value("J")(1.8198e11), "182 GJ");  // each value with its own prefix
+  EXPECT_EQ(problems::prefixed_value("J")(1.752e12), "1.752 TJ");
   EXPECT_TRUE(arc_lengths(empty).empty());
   EXPECT_NE(empty.find("nothing to show"), std::string::npos);
 }
