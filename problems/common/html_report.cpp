@@ -268,7 +268,9 @@ std::string kg(double v) { return num(v, "{:.2f}") + (std::isfinite(v) ? " kg" :
 
 void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlReport& report, std::string& subtitle) {
   const bool optimum = s.contains("solver");
+  const bool tuned = !optimum && s.contains("tuned") && s["tuned"].is_object();
   subtitle = optimum ? "optimize: the Ipopt optimum, its controls re-flown open loop with the exact models"
+             : tuned ? "tune: the hand-tuned guidance with its constants searched by NLopt"
                      : "simulate: the hand-tuned guidance of the mission file";
   const bool reached = s.value("status", "") == "orbit";
   const json& orbit = s.at("orbit");
@@ -284,10 +286,11 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
   rows.push_back({"mass in orbit", kg(number(s, "final_mass_kg"))});
   if (optimum && s.contains("optimal") && !s.value("optimal", true))
     rows.push_back({"optimum", "none: Ipopt did not converge; the figures are its last iterate's"});
-  if (optimum && s.contains("hand_tuned_final_mass_kg"))
+  if ((optimum || tuned) && s.contains("hand_tuned_final_mass_kg"))
     rows.push_back({"hand-tuned mass in orbit (the same file)",
                     kg(number(s, "hand_tuned_final_mass_kg")) +
-                        fmt::format(" (optimum {:+.2f} kg)", number(s, "final_mass_kg") - number(s, "hand_tuned_final_mass_kg"))});
+                        fmt::format(" ({} {:+.2f} kg)", optimum ? "optimum" : "tuned",
+                                    number(s, "final_mass_kg") - number(s, "hand_tuned_final_mass_kg"))});
   rows.push_back({"payload (configured)", kg(number(s, "payload_mass_kg"))});
   rows.push_back({"payload margin (propellant left in orbit)", kg(number(s, "payload_margin_kg"))});
   rows.push_back({"deliverable payload (payload + margin)", kg(number(s, "deliverable_payload_kg"))});
@@ -426,13 +429,34 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
     page.heading("Solver");
     page.table({"quantity", "value"}, solver, "solver");
   }
+  if (tuned) {
+    std::vector<std::vector<std::string>> values;
+    for (auto it = s["tuned"].begin(); it != s["tuned"].end(); ++it) values.push_back({it.key(), scalar_text(*it)});
+    page.heading("Tuned parameters");
+    page.paragraph(fmt::format("NLopt {} after {} evaluations.", scalar_text(s.value("algorithm", json())),
+                               scalar_text(s.value("evaluations", json()))));
+    page.table({"key", "tuned value"}, values, "tuned");
+  }
   if (s.contains("warnings") && !s["warnings"].empty()) {
     page.heading("Warnings");
     std::string list = "<ul>\n";
     for (const json& w : s["warnings"]) list += "<li>" + html_escape(scalar_text(w)) + "</li>\n";
     page.raw(list + "</ul>\n");
   }
-  add_figures(page, report, run_dir, {"trajectory.csv"}, mission_plots(s, read_csv(run_dir + "/trajectory.csv")));
+  if (fs::exists(run_dir + "/trajectory.csv")) {
+    add_figures(page, report, run_dir, {"trajectory.csv"}, mission_plots(s, read_csv(run_dir + "/trajectory.csv")));
+  } else if (tuned && fs::exists(run_dir + "/tune_history.csv")) {
+    const CsvTable history = read_csv(run_dir + "/tune_history.csv");
+    const std::string objective = fmt::format("${}", history.number("objective_kg"));
+    const std::string feasible = fmt::format("${}", history.number("feasible"));
+    add_figures(page, report, run_dir, {"tune_history.csv"},
+                {{"tune_history", "Mass in orbit of each trial of the search (failed trials left out)",
+                  fmt::format("set datafile separator ','\nset grid\nset xlabel 'trial'\nset ylabel 'mass in orbit (kg)'\n"
+                              "plot 'tune_history.csv' every ::1 using 1:({} > 0 ? {} : NaN) with points pt 7 ps 0.6 notitle\n",
+                              feasible, objective)}});
+  } else {
+    page.note("No trajectory.csv in the folder: no figures.");
+  }
 }
 
 void comparison_page(const std::string& run_dir, const json& c, Page& page, HtmlReport& report, std::string& subtitle) {

@@ -134,6 +134,29 @@ TEST(HtmlReport, AnOptimumShowsItsSolverAndTheHandTunedFigure) {
   EXPECT_NE(html.find("<table id=\"thesis_eq81\">"), std::string::npos);  // Table 5.4 beside the Saturn V stages
 }
 
+TEST(HtmlReport, ATuneFolderShowsTheTunedParametersAndTheSearch) {
+  // `tune --out` writes summary.json (the tuned flight plus `tuned`) and
+  // tune_history.csv, no trajectory.csv.
+  const std::string dir = flight_folder("configs/delta2.yaml", "report_tune");
+  nlohmann::json s = problems::read_json_file(dir + "/summary.json");
+  s["tuned"] = {{"guidance.launch_angle_deg", 89.98}};
+  s["algorithm"] = "sbplx";
+  s["evaluations"] = 3;
+  s["hand_tuned_final_mass_kg"] = s["final_mass_kg"].get<double>() - 41.5;
+  problems::write_file_atomically(dir + "/summary.json", s.dump());
+  fs::remove(dir + "/trajectory.csv");
+  problems::write_file_atomically(dir + "/tune_history.csv",
+                                  "evaluation,time_s,objective_kg,feasible,reason\n1,0.1,3800,1,\"\"\n2,0.2,-1,0,\"fell\"\n"
+                                  "3,0.3,3841.5,1,\"\"\n");
+  const problems::HtmlReport r = problems::html_report(dir, "test");
+  EXPECT_NE(r.html.find("tune: the hand-tuned guidance with its constants searched by NLopt"), std::string::npos);
+  EXPECT_NE(row_of(r.html, "guidance.launch_angle_deg").find("89.98"), std::string::npos);
+  EXPECT_NE(row_of(r.html, "hand-tuned mass in orbit (the same file)").find("(tuned +41.50 kg)"), std::string::npos);
+  if (gnuplot_available()) {
+    EXPECT_EQ(r.figures, 1);
+  }
+}
+
 TEST(HtmlReport, ComparisonAndOptimumFolders) {
   const std::string dir = ascentopt::testing::scratch_path("report_comparison").string();
   fs::create_directories(dir);
