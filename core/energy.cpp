@@ -8,8 +8,7 @@ namespace ascentopt::core {
 
 double specific_potential(const GravityModel& gravity, double altitude, double reference_altitude) {
   if (gravity.kind == GravityModel::Kind::constant) return gravity.g0 * (altitude - reference_altitude);
-  const double mu = gravity.g0 * gravity.earth_radius * gravity.earth_radius;  // eq 46's (core/constants.hpp mu)
-  return mu * (1.0 / (gravity.earth_radius + reference_altitude) - 1.0 / (gravity.earth_radius + altitude));
+  return gravity.mu() * (1.0 / (gravity.earth_radius + reference_altitude) - 1.0 / (gravity.earth_radius + altitude));
 }
 
 namespace {

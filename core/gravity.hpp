@@ -40,6 +40,10 @@ struct GravityModel {
     }
   }
 
+  // The inverse-square field's gravitational parameter, g0 Re^2 (the
+  // mission's constants.mu(), core/constants.hpp, sets g0 from it).
+  double mu() const { return g0 * earth_radius * earth_radius; }
+
   template <class T>
   T at(const T& altitude) const {
     const double h = value_of(altitude);

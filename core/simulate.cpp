@@ -597,8 +597,9 @@ SimulationResult MissionSimulator::run() {
             y[kPath] = 0.0;
             result_.final_mass = burn.final_mass;
             result_.reached_orbit = true;
-            const ApsisAltitudes apses =
-                apsis_altitudes(models_.constants.mu(), re_, y[kRadius], y[kSpeed], y[kPath]);
+            // In the field the dynamics fly (the gravity model's mu), so a
+            // circular speed from another mu would show as an ellipse here.
+            const ApsisAltitudes apses = apsis_altitudes(models_.gravity.mu(), re_, y[kRadius], y[kSpeed], y[kPath]);
             result_.perigee_altitude = apses.perigee;
             result_.apogee_altitude = apses.apogee;
             log_event("circularisation", t, y);

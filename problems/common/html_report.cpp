@@ -76,17 +76,30 @@ std::optional<ThesisReference> thesis_reference(const std::string& mission_name)
   return std::nullopt;
 }
 
-RunFolderKind run_folder_kind(const std::string& run_dir) {
+namespace {
+
+// The folder's main file and what it holds, read once.
+struct RunFolder {
+  RunFolderKind kind;
+  std::string file;
+  json data;
+};
+
+RunFolder read_run_folder(const std::string& run_dir) {
   if (!fs::is_directory(run_dir)) throw ReportInputError(run_dir + ": not a folder");
-  if (fs::exists(run_dir + "/comparison.json")) return RunFolderKind::comparison;
+  if (fs::exists(run_dir + "/comparison.json"))
+    return {RunFolderKind::comparison, run_dir + "/comparison.json", read_json_file(run_dir + "/comparison.json")};
   if (!fs::exists(run_dir + "/summary.json"))
     throw ReportInputError(run_dir + ": no summary.json or comparison.json: not the output folder (--out) of "
-                           "simulate, optimize or compare");
-  const json summary = read_json_file(run_dir + "/summary.json");
-  return summary.contains("events") && summary.contains("energy") && summary.contains("lambda_velocity_change")
-             ? RunFolderKind::flight
-             : RunFolderKind::optimum;
+                           "simulate, optimize, tune or compare");
+  json summary = read_json_file(run_dir + "/summary.json");
+  const bool flight = summary.contains("events") && summary.contains("energy") && summary.contains("lambda_velocity_change");
+  return {flight ? RunFolderKind::flight : RunFolderKind::optimum, run_dir + "/summary.json", std::move(summary)};
 }
+
+}  // namespace
+
+RunFolderKind run_folder_kind(const std::string& run_dir) { return read_run_folder(run_dir).kind; }
 
 namespace {
 
@@ -555,15 +568,15 @@ void optimum_page(const std::string& run_dir, const json& s, Page& page, HtmlRep
 }  // namespace
 
 HtmlReport html_report(const std::string& run_dir, const std::string& version) {
-  const RunFolderKind kind = run_folder_kind(run_dir);
+  const RunFolder folder = read_run_folder(run_dir);
+  const json& data = folder.data;
+  const std::string& file = folder.file;
   HtmlReport report;
   Page page;
   std::string subtitle, title;
-  const std::string file = run_dir + (kind == RunFolderKind::comparison ? "/comparison.json" : "/summary.json");
-  const json data = read_json_file(file);
   try {
     title = data.value("mission", data.value("name", std::string("ascentopt run")));
-    switch (kind) {
+    switch (folder.kind) {
       case RunFolderKind::flight: flight_page(run_dir, data, page, report, subtitle); break;
       case RunFolderKind::comparison: comparison_page(run_dir, data, page, report, subtitle); break;
       case RunFolderKind::optimum: optimum_page(run_dir, data, page, report, subtitle); break;

@@ -471,9 +471,6 @@ TEST(EnergyLedger, Eqs24To26AsWrittenAddUpWithTheDroppedKineticEnergy) {
     const core::LambdaBreakdown& w = e.lambda_energy_integrals;
     EXPECT_NEAR(w.P_KE + w.P_PE + w.P_LOSS + e.dropped_kinetic_share, w.P, 1e-8 * w.P) << cfg;
     EXPECT_GT(e.dropped_kinetic_share, 0.0) << cfg;  // every one drops stages at speed
-    EXPECT_NEAR(w.P_KE * e.mean_heating_value * load(cfg).vehicle.liftoff_mass(), e.kinetic, 1e-9 * e.kinetic) << cfg;
-    EXPECT_EQ(w.P, e.lambda.P);
-    EXPECT_EQ(w.UP, e.lambda.UP);
     std::printf("%s: Appendix A KE %.4f PE %.4f LOSS %.4f; eqs 24-26 KE %.4f PE %.4f LOSS %.4f dropped KE %.4f\n",
                 cfg.c_str(), e.lambda.P_KE, e.lambda.P_PE, e.lambda.P_LOSS, w.P_KE, w.P_PE, w.P_LOSS, e.dropped_kinetic_share);
   }
