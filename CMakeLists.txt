@@ -76,7 +76,10 @@ add_library(ascentopt_problems
   problems/launch3d/launch3d_config.cpp
   problems/launch3d/launch3d_ocp.cpp
   problems/power_limited/power_limited.cpp
-  problems/tuning/tune.cpp)
+  problems/tuning/tune.cpp
+  problems/study/study.cpp
+  problems/study/study_plots.cpp
+  problems/study/study_runner.cpp)
 target_link_libraries(ascentopt_problems PUBLIC ascentopt_core ascentopt_optim yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 
 # The names a consumer links, the same in this build (add_subdirectory) as
@@ -97,6 +100,16 @@ file(GLOB ASCENTOPT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/*.cp
 add_executable(ascentopt ${ASCENTOPT_APP_SOURCES})
 target_compile_definitions(ascentopt PRIVATE ASCENTOPT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ascentopt PRIVATE ascentopt_bench_suite CLI11::CLI11 fmt::fmt)
+# Studies across machines: `mpirun -n N ascentopt study ...` spreads the
+# cases over the ranks when the binary is built with MPI; without it a
+# study runs on the cores of one machine (--jobs).
+find_package(MPI COMPONENTS CXX QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(ASCENTOPT_WITH_MPI "Build ascentopt study with MPI (OpenMPI)" ON "MPI_CXX_FOUND" OFF)
+if(ASCENTOPT_WITH_MPI)
+  target_link_libraries(ascentopt PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(ascentopt PRIVATE ASCENTOPT_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 set_target_properties(ascentopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(ASCENTOPT_BUILD_TESTS)
@@ -113,6 +126,9 @@ if(ASCENTOPT_BUILD_TESTS)
       ASCENTOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       ASCENTOPT_BINARY="$<TARGET_FILE:ascentopt>")
     add_dependencies(${name} ascentopt)
+    if(ASCENTOPT_WITH_MPI)
+      target_compile_definitions(${name} PRIVATE ASCENTOPT_TEST_MPIRUN="${MPIEXEC_EXECUTABLE}")
+    endif()
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${ASCENTOPT_TEST_TIMEOUT})
   endforeach()
   # The browser test reads Chromium's screenshot.

@@ -10,6 +10,7 @@ std::string commands_for_kind(const std::string& kind) {
   if (kind == "launch") return "ascentopt simulate, optimize, tune or compare";
   if (kind == "launch3d" || problems::find_benchmark(kind)) return "ascentopt optimize";
   if (kind == "power_limited") return "ascentopt powerlimited";
+  if (kind == "study") return "ascentopt study";
   return "";
 }
 

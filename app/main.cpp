@@ -18,6 +18,7 @@
 #include "app/powerlimited_command.hpp"
 #include "app/report_command.hpp"
 #include "app/simulate_command.hpp"
+#include "app/study_command.hpp"
 #include "app/tune_command.hpp"
 #include "core/errors.hpp"
 #include "problems/common/config_reader.hpp"
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
       std::make_unique<app::SimulateCommand>(cli), std::make_unique<app::LimitsCommand>(cli),
       std::make_unique<app::OptimizeCommand>(cli), std::make_unique<app::PowerLimitedCommand>(cli),
       std::make_unique<app::BenchCommand>(cli),    std::make_unique<app::TuneCommand>(cli),
-      std::make_unique<app::CompareCommand>(cli),  std::make_unique<app::ReportCommand>(cli)};
+      std::make_unique<app::CompareCommand>(cli),  std::make_unique<app::StudyCommand>(cli),
+      std::make_unique<app::ReportCommand>(cli)};
 
   cli.set_version_flag("--version", std::string("ascentopt ") + ASCENTOPT_VERSION);
   // A first word that is no subcommand: CLI11 would only say "A subcommand

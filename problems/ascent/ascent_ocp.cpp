@@ -508,6 +508,34 @@ std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const 
   return out;
 }
 
+namespace {
+// A warm start from a converged solution of the same transcription starts
+// on that solution's mesh: interpolated onto the coarse first mesh it would
+// be refined again, solve after solve, back to where it was.
+void reuse_warm_mesh(const WarmStart& warm, const OptimizeSettings& settings, optim::OcpSpec& spec) {
+  if (warm.transcription != optim::transcription_name(settings.transcription) ||
+      settings.transcription == optim::Transcription::multiple_shooting || warm.phases.size() != spec.phases.size())
+    return;
+  const std::size_t step = settings.transcription == optim::Transcription::hermite_simpson ? 2 : 1;
+  std::vector<std::vector<double>> meshes;
+  for (const optim::PhaseTrajectory& ph : warm.phases) {
+    const std::size_t n = ph.tau.size();
+    if (n < step + 1 || (n - 1) % step != 0) return;
+    std::vector<double> mesh;
+    for (std::size_t k = 0; k < n; k += step) mesh.push_back(ph.tau[k]);
+    if (mesh.front() != 0.0 || mesh.back() != 1.0) return;
+    for (std::size_t k = 1; k < mesh.size(); ++k)
+      if (!(mesh[k] > mesh[k - 1])) return;
+    if (static_cast<int>(mesh.size()) - 1 > settings.max_intervals) return;
+    meshes.push_back(std::move(mesh));
+  }
+  for (std::size_t p = 0; p < spec.phases.size(); ++p) {
+    spec.phases[p].intervals = static_cast<int>(meshes[p].size()) - 1;
+    spec.phases[p].mesh = std::move(meshes[p]);
+  }
+}
+}  // namespace
+
 OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings, const WarmStart* warm) {
   const auto start = std::chrono::steady_clock::now();
   OptimizeResult out;
@@ -524,6 +552,9 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
                                           "); it must come from the same vehicle and optimize settings"}});
   }
 
+  if (warm) reuse_warm_mesh(*warm, settings, b.spec);
+  out.attached_inert_mass = b.attached_inert;
+  out.transcription = optim::transcription_name(settings.transcription);
   std::vector<optim::PhaseTrajectory> previous =
       settings.transcription == optim::Transcription::multiple_shooting
           ? solve_on_meshes<optim::MultipleShooting<Model>>(b, settings, hand, warm, out)
@@ -629,6 +660,7 @@ nlohmann::json solution_json(const OptimizeResult& r) {
                       {"controls", std::move(u)}});
   }
   return {{"format", "ascentopt solution 2"},
+          {"transcription", r.transcription},
           {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad", "fuel_energy_GJ",
                       "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg",
                       "variable_flow_stage_burned_kg"}},
@@ -637,24 +669,31 @@ nlohmann::json solution_json(const OptimizeResult& r) {
 }
 
 WarmStart load_warm_start(const std::string& dir) {
-  WarmStart w;
-  w.source = dir + "/solution.json";
-  auto fail = [&](const std::string& path, const std::string& message) {
-    throw ConfigError(w.source, {{path, 0, 0, message}});
-  };
-  std::ifstream in(w.source);
-  if (!in) fail("", "cannot read the warm start (write one with `ascentopt optimize CONFIG --out DIR`)");
+  const std::string source = dir + "/solution.json";
+  std::ifstream in(source);
+  if (!in)
+    throw ConfigError(source, {{"", 0, 0, "cannot read the warm start (write one with `ascentopt optimize CONFIG --out DIR`)"}});
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    fail("", std::string("not valid JSON: ") + e.what());
+    throw ConfigError(source, {{"", 0, 0, std::string("not valid JSON: ") + e.what()}});
   }
+  return warm_start_from_json(j, source);
+}
+
+WarmStart warm_start_from_json(const nlohmann::json& j, const std::string& source) {
+  WarmStart w;
+  w.source = source;
+  auto fail = [&](const std::string& path, const std::string& message) {
+    throw ConfigError(w.source, {{path, 0, 0, message}});
+  };
   // Format 1 (before throttling) had no throttle: it reads as full thrust.
   const std::string format = j.is_object() ? j.value("format", "") : "";
   if (format != "ascentopt solution 2" && format != "ascentopt solution 1")
     fail("format", "expected \"ascentopt solution 2\" (or 1)");
   const bool format1 = format == "ascentopt solution 1";
+  if (j.contains("transcription") && j["transcription"].is_string()) w.transcription = j["transcription"].get<std::string>();
   if (!j.contains("phases") || !j["phases"].is_array() || j["phases"].empty()) fail("phases", "expected a non-empty list");
   for (std::size_t p = 0; p < j["phases"].size(); ++p) {
     const nlohmann::json& ph = j["phases"][p];

@@ -226,6 +226,8 @@ struct OptimizeResult {
   core::LambdaBreakdown lambda;          // from the NLP's ledger states
   double max_defect_error = 0.0;
   double total_seconds = 0.0;
+  double attached_inert_mass = 0.0;      // kg: stages the phase plan never drops, in orbit with the payload
+  std::string transcription;             // optim::transcription_name of the solve
 };
 
 // Reads the mission's `optimize:` section (defaults when absent); errors are
@@ -249,6 +251,9 @@ std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const 
 // phases as written to DIR/solution.json.
 struct WarmStart {
   std::string source;                     // the file, for messages
+  // The transcription that wrote it: the same one starts on its mesh
+  // (intervals taken from the points' tau) instead of the settings' first.
+  std::string transcription;
   std::vector<std::string> phase_names;
   std::vector<optim::PhaseTrajectory> phases;
 };
@@ -258,6 +263,8 @@ nlohmann::json solution_json(const OptimizeResult& result);
 // Reads DIR/solution.json; a missing, unreadable or malformed file is a
 // ConfigError naming the file and the JSON path.
 WarmStart load_warm_start(const std::string& dir);
+// The same from solution_json's document (a study's neighbour); source names it in messages.
+WarmStart warm_start_from_json(const nlohmann::json& solution, const std::string& source);
 
 // Builds the model from the mission, seeds it with the hand-tuned
 // simulation (or the warm start, whose phases must be this mission's),

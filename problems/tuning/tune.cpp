@@ -325,6 +325,72 @@ struct Search {
 
 }  // namespace
 
+std::optional<TuneParameter> locate_parameter(const std::string& text, const YAML::Node& doc, const std::string& key_path,
+                                              std::string& problem) {
+  const Located l = locate(doc, key_path);
+  problem = l.problem;
+  std::optional<ScalarSlot> slot;
+  if (problem.empty()) slot = scalar_slot(text, l.node, problem);
+  if (!slot) {
+    problem = fmt::format("'{}' {}", key_path, problem);
+    return std::nullopt;
+  }
+  TuneParameter tp;
+  tp.key_path = key_path;
+  tp.slots.push_back(*slot);
+  tp.slots_a = 1;
+  tp.initial = slot->original;
+  return tp;
+}
+
+std::optional<TuneParameter> locate_split_parameter(const std::string& text, const YAML::Node& doc, const std::string& a,
+                                                    const std::string& b, std::string& problem) {
+  TuneParameter tp;
+  tp.split = true;
+  tp.key_path = "split:" + a + "/" + b;
+  const std::string names[2] = {a, b};
+  for (int k = 0; k < 2; ++k) {
+    const std::string stage_path = "vehicle.stages." + names[k];
+    const Located st_node = locate(doc, stage_path);
+    if (!st_node.problem.empty()) {
+      problem = fmt::format("{}: {}", stage_path, st_node.problem);
+      return std::nullopt;
+    }
+    const YAML::Node& sn = st_node.node;
+    if (!sn["engine"].IsDefined()) {
+      problem = fmt::format("stage '{}' has no engine: it carries no propellant to split", names[k]);
+      return std::nullopt;
+    }
+    int count = 1;
+    if (sn["count"].IsDefined()) {
+      try {
+        count = sn["count"].as<int>();
+      } catch (const YAML::Exception&) {
+        problem = fmt::format("{}.count is not an integer", stage_path);
+        return std::nullopt;
+      }
+    }
+    (k == 0 ? tp.count_a : tp.count_b) = std::max(count, 1);
+    std::vector<std::string> keys = {"fueled_mass_kg", "empty_mass_kg"};
+    if (sn["engine"].IsMap() && sn["engine"]["burn_time_s"].IsDefined()) keys.push_back("engine.burn_time_s");
+    for (const std::string& key : keys) {
+      const Located l = locate(sn, key);
+      std::string slot_problem = l.problem;
+      std::optional<ScalarSlot> slot;
+      if (slot_problem.empty()) slot = scalar_slot(text, l.node, slot_problem);
+      if (!slot || slot->original <= 0.0) {
+        problem = fmt::format("{}.{} {}", stage_path, key, slot_problem.empty() ? "must be positive" : slot_problem);
+        return std::nullopt;
+      }
+      tp.slots.push_back(*slot);
+    }
+    if (k == 0) tp.slots_a = tp.slots.size();
+  }
+  const double fa = tp.slots[0].original, fb = tp.slots[tp.slots_a].original;
+  tp.initial = tp.count_a * fa / (tp.count_a * fa + tp.count_b * fb);
+  return tp;
+}
+
 namespace {
 TuneSettings read_tune_section(ConfigReader& reader) {
   const std::string& text = reader.text();
@@ -365,71 +431,35 @@ TuneSettings read_tune_section(ConfigReader& reader) {
         p.error("split", "expected two different stage names: [first, second]");
         continue;
       }
-      tp.split = true;
-      tp.key_path = "split:" + names[0] + "/" + names[1];
-      bool ok = true;
-      for (int k = 0; k < 2; ++k) {
-        const std::string stage_path = "vehicle.stages." + names[static_cast<std::size_t>(k)];
-        const Located st_node = locate(doc, stage_path);
-        if (!st_node.problem.empty()) {
-          p.error("split", fmt::format("{}: {}", stage_path, st_node.problem));
-          ok = false;
-          continue;
-        }
-        const YAML::Node& sn = st_node.node;
-        if (!sn["engine"].IsDefined()) {
-          p.error("split", fmt::format("stage '{}' has no engine: it carries no propellant to split", names[k]));
-          ok = false;
-          continue;
-        }
-        int count = 1;
-        if (sn["count"].IsDefined()) {
-          try {
-            count = sn["count"].as<int>();
-          } catch (const YAML::Exception&) {
-            ok = false;
-          }
-        }
-        (k == 0 ? tp.count_a : tp.count_b) = std::max(count, 1);
-        std::vector<std::string> keys = {"fueled_mass_kg", "empty_mass_kg"};
-        if (sn["engine"].IsMap() && sn["engine"]["burn_time_s"].IsDefined()) keys.push_back("engine.burn_time_s");
-        for (const std::string& key : keys) {
-          const Located l = locate(sn, key);
-          std::string problem = l.problem;
-          std::optional<ScalarSlot> slot;
-          if (problem.empty()) slot = scalar_slot(text, l.node, problem);
-          if (!slot || slot->original <= 0.0) {
-            p.error("split", fmt::format("{}.{} {}", stage_path, key, problem.empty() ? "must be positive" : problem));
-            ok = false;
-            continue;
-          }
-          tp.slots.push_back(*slot);
-        }
-        if (k == 0) tp.slots_a = tp.slots.size();
+      std::string problem;
+      std::optional<TuneParameter> found = locate_split_parameter(text, doc, names[0], names[1], problem);
+      if (!found) {
+        p.error("split", problem);
+        continue;
       }
-      if (!ok) continue;
-      const double fa = tp.slots[0].original, fb = tp.slots[tp.slots_a].original;
-      tp.initial = tp.count_a * fa / (tp.count_a * fa + tp.count_b * fb);
+      found->lo = lo;
+      found->hi = hi;
+      found->line = tp.line;
+      tp = std::move(*found);
       if (bounds_ok && (lo <= 0.0 || hi >= 1.0))
         p.error(lo <= 0.0 ? "lo" : "hi", "a split is the first stage's share of the pair's fueled mass: lo and hi must lie in (0, 1)");
     } else {
-      tp.key_path = p.string("key");
+      const std::string key = p.string("key");
       if (!p.valid("key")) continue;
-      const Located l = locate(doc, tp.key_path);
-      std::string problem = l.problem;
-      std::optional<ScalarSlot> slot;
-      if (problem.empty()) slot = scalar_slot(text, l.node, problem);
-      if (!slot) {
-        p.error("key", fmt::format("'{}' {}", tp.key_path, problem));
-        continue;
-      }
-      if (tp.key_path.rfind("tune", 0) == 0) {
+      if (key.rfind("tune", 0) == 0) {
         p.error("key", "the tune section itself cannot be tuned");
         continue;
       }
-      tp.slots.push_back(*slot);
-      tp.slots_a = 1;
-      tp.initial = slot->original;
+      std::string problem;
+      std::optional<TuneParameter> found = locate_parameter(text, doc, key, problem);
+      if (!found) {
+        p.error("key", problem);
+        continue;
+      }
+      found->lo = lo;
+      found->hi = hi;
+      found->line = tp.line;
+      tp = std::move(*found);
     }
     bool overlap = false;
     for (const ScalarSlot& s : tp.slots) {
@@ -459,9 +489,14 @@ TuneSettings read_tune_settings(const std::string& text, const std::string& name
 }
 
 std::string apply_tuned_values(const std::string& text, const TuneSettings& settings, const std::vector<double>& x) {
+  return apply_parameter_values(text, settings.parameters, x);
+}
+
+std::string apply_parameter_values(const std::string& text, const std::vector<TuneParameter>& parameters,
+                                   const std::vector<double>& x) {
   std::vector<std::pair<ScalarSlot, double>> edits;
-  for (std::size_t i = 0; i < settings.parameters.size(); ++i) {
-    const TuneParameter& p = settings.parameters[i];
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const TuneParameter& p = parameters[i];
     const std::vector<double> v = slot_values(p, x.at(i));
     for (std::size_t k = 0; k < p.slots.size(); ++k) edits.emplace_back(p.slots[k], v[k]);
   }

@@ -81,6 +81,17 @@ TuneSettings read_tune_settings(const std::string& text, const std::string& name
 
 // The text with each parameter set to x (same order as settings.parameters).
 std::string apply_tuned_values(const std::string& text, const TuneSettings& settings, const std::vector<double>& x);
+std::string apply_parameter_values(const std::string& text, const std::vector<TuneParameter>& parameters,
+                                   const std::vector<double>& x);
+
+// Where a parameter lives in a mission file's text (doc: its parsed root):
+// a key path naming a plain numeric scalar, or the split of two stages'
+// fueled mass. Without one, `problem` says why (from the key path on), for
+// the caller to attach to its own key; lo, hi and line are the caller's.
+std::optional<TuneParameter> locate_parameter(const std::string& text, const YAML::Node& doc, const std::string& key_path,
+                                              std::string& problem);
+std::optional<TuneParameter> locate_split_parameter(const std::string& text, const YAML::Node& doc, const std::string& a,
+                                                    const std::string& b, std::string& problem);
 
 struct TuneEvaluation {
   int index = 0;                   // 1-based
