@@ -34,6 +34,14 @@
 //  monotone only while the band is wide enough (about 190 m at 47 km, where
 //  the jump is largest); the default 500 m is.
 //
+// density_scale (default 1) multiplies pressure AND density at every
+// altitude, temperature unchanged, for both kinds and both variants (a
+// dispersion of air density, e.g. Monte Carlo). So p = rho R T still holds
+// and the speed of sound and Mach number are unchanged, while the dynamic
+// pressure, the aerodynamic forces and an air-breather's air mass flow scale
+// with it. It is applied in at(), the one place a state is produced, as one
+// multiplication (1 leaves every value bit for bit as it was).
+//
 // All evaluation is templated on the scalar type T (double, dual numbers);
 // branches look only at value_of(x). Call validate() once after building a
 // model; at() does not re-validate.
@@ -88,6 +96,7 @@ struct AtmosphereModel {
   double exp_scale_height = 7000.0;        // m
   double exp_temperature = 230.0;          // K
   double smoothing_band = 500.0;           // m, half-width of the C1 blends
+  double density_scale = 1.0;              // multiplies p and rho everywhere, T unchanged
 
   void validate() const {
     auto positive = [](double v, const char* name) {
@@ -100,6 +109,7 @@ struct AtmosphereModel {
     positive(g0, "g0");
     positive(gas_constant, "gas_constant");
     positive(smoothing_band, "smoothing_band");
+    positive(density_scale, "density_scale");
     if (kind == AtmosphereKind::exponential) {
       positive(exp_surface_pressure, "exp_surface_pressure");
       positive(exp_scale_height, "exp_scale_height");
@@ -161,6 +171,8 @@ struct AtmosphereModel {
         s.temperature = s.temperature * keep + w * raw_temperature_at_top();
       }
     }
+    s.pressure = s.pressure * density_scale;
+    s.density = s.density * density_scale;
     return s;
   }
 

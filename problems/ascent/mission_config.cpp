@@ -39,11 +39,15 @@ std::optional<double> if_valid(const ConfigMap& map, const std::string& key, dou
 void read_models(ConfigMap& root, core::Mission& m) {
   auto models = root.map("models", false);
   if (!models) return;
-  models->only_keys({"atmosphere", "smooth_atmosphere", "earth", "gravity", "wing_aerodynamics", "prandtl_meyer_inverse"});
+  models->only_keys({"atmosphere", "smooth_atmosphere", "density_scale", "earth", "gravity", "wing_aerodynamics",
+                     "prandtl_meyer_inverse"});
   m.models.atmosphere.kind = models->choice("atmosphere", {"seven_region", "exponential"}, "seven_region") == "exponential"
                                  ? core::AtmosphereKind::exponential
                                  : core::AtmosphereKind::seven_region;
   m.models.atmosphere.smooth = models->boolean("smooth_atmosphere", false);
+  // Pressure and density at every altitude times this factor, temperature
+  // unchanged (core/atmosphere.hpp): an air-density dispersion.
+  m.models.atmosphere.density_scale = models->number("density_scale", Range::positive_up_to(10.0), 1.0);
   m.models.earth = models->choice("earth", {"round", "flat"}, "round") == "flat" ? core::EarthShape::flat
                                                                                   : core::EarthShape::round;
   m.models.gravity.kind = models->choice("gravity", {"inverse_square", "constant"}, "inverse_square") == "constant"

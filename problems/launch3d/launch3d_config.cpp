@@ -33,17 +33,23 @@ void read_earth(ConfigMap& root, Launch3dProblem& p, double& g0) {
 void read_atmosphere(ConfigMap& root, Launch3dProblem& p) {
   core::Atmosphere3d& a = p.body.atmosphere;
   if (auto m = root.map("atmosphere", false)) {
-    m->only_keys({"model", "surface_density_kg_m3", "scale_height_m"});
+    m->only_keys({"model", "surface_density_kg_m3", "scale_height_m", "density_scale"});
     const std::string model = m->choice("model", {"exponential", "seven_region", "none"}, "exponential");
+    // Density at every altitude times this factor (an air-density
+    // dispersion), as models.density_scale of a launch mission.
+    if (model == "none" && m->has("density_scale")) m->error("density_scale", "not for model: none");
+    const double scale = model == "none" ? 1.0 : m->number("density_scale", Range::positive_up_to(10.0), 1.0);
     if (model == "seven_region") {
       if (m->has("surface_density_kg_m3")) m->error("surface_density_kg_m3", "only for model: exponential");
       if (m->has("scale_height_m")) m->error("scale_height_m", "only for model: exponential");
       a.kind = core::Atmosphere3d::Kind::seven_region;
       a.seven_region.smooth = true;  // C1 for the optimiser
       a.seven_region.kind = core::AtmosphereKind::seven_region;
+      a.seven_region.density_scale = scale;
       return;
     }
     a.surface_density = model == "none" ? 0.0 : m->number("surface_density_kg_m3", Range::closed(0.0, 1e3, "kg/m^3"), 1.225);
+    a.surface_density *= scale;  // rho0 exp(-h/H): scaling rho0 scales every altitude
     a.scale_height = m->number("scale_height_m", Range::positive_up_to(1e7, "m"), 7200.0);
   }
 }

@@ -492,6 +492,62 @@ TEST(Atmosphere, SpeedOfSound) {
   EXPECT_THROW(m.speed_of_sound(std::numeric_limits<double>::quiet_NaN(), 1.4), ModelDomainError);
 }
 
+// density_scale s: pressure and density are s times the unscaled model's at
+// every altitude, temperature unchanged, for both kinds and both variants
+// (rel 1e-14: it is one multiplication; in fact equal doubles). Probed at
+// three points inside every layer, at each interior boundary and just above
+// it, inside the smooth blends (hb +- 100 m), in the top fade, below the
+// ground and above the top (zero stays zero). So p = rho R T is kept as
+// well as the unscaled model keeps it (exponential: rel 1e-14), and the
+// dual-number derivative scales the same way.
+TEST(Atmosphere, DensityScaleMultipliesPressureAndDensityOnly) {
+  std::vector<double> hs{-1000.0, -500.0, 0.0, 104800.0, 104999.0, 105000.0, 105001.0, 2.0e5};
+  for (const RefLayer& r : ref().layers) {
+    for (double f : {0.1, 0.5, 0.9}) hs.push_back(r.h1 + f * (r.h2 - r.h1));
+  }
+  for (double hb : interior_boundaries()) {
+    hs.insert(hs.end(), {hb - 100.0, hb, std::nextafter(hb, kInf), hb + 100.0});
+  }
+  for (AtmosphereKind kind : {AtmosphereKind::seven_region, AtmosphereKind::exponential}) {
+    for (bool smooth : {false, true}) {
+      AtmosphereModel base;
+      base.kind = kind;
+      base.smooth = smooth;
+      base.validate();
+      for (double scale : {0.8, 1.2, 1.0 / 3.0, 10.0}) {
+        AtmosphereModel scaled = base;
+        scaled.density_scale = scale;
+        scaled.validate();
+        for (double h : hs) {
+          SCOPED_TRACE(::testing::Message() << "kind " << static_cast<int>(kind) << " smooth " << smooth
+                                            << " scale " << scale << " h " << h);
+          const auto a = base.at(h);
+          const auto b = scaled.at(h);
+          EXPECT_EQ(b.temperature, a.temperature);
+          if (a.density == 0.0) {
+            EXPECT_GT(h, 104000.0);  // only above the top, or at it in the smooth fade
+            EXPECT_EQ(b.density, 0.0);
+            EXPECT_EQ(b.pressure, 0.0);
+            continue;
+          }
+          EXPECT_LT(rel_err(b.density, scale * a.density), 1e-14);
+          EXPECT_LT(rel_err(b.pressure, scale * a.pressure), 1e-14);
+          if (kind == AtmosphereKind::exponential) {
+            EXPECT_LT(rel_err(b.pressure, b.density * base.gas_constant * b.temperature), 1e-14);
+          }
+          const auto da = base.at(Dual(h, 1.0));
+          const auto db = scaled.at(Dual(h, 1.0));
+          EXPECT_EQ(db.temperature.d, da.temperature.d);
+          EXPECT_LT(std::abs(db.density.d - scale * da.density.d), 1e-14 * std::abs(scale * da.density.d));
+          EXPECT_LT(std::abs(db.pressure.d - scale * da.pressure.d), 1e-14 * std::abs(scale * da.pressure.d));
+        }
+      }
+    }
+  }
+  // The default is 1 and leaves every value as it was (bit for bit).
+  EXPECT_EQ(AtmosphereModel{}.density_scale, 1.0);
+}
+
 // validate(): defaults pass; non-positive or non-finite parameters and
 // inconsistent smoothing geometry throw std::invalid_argument.
 TEST(Atmosphere, ValidateRejectsBadParameters) {
@@ -524,6 +580,14 @@ TEST(Atmosphere, ValidateRejectsBadParameters) {
     m.exp_surface_pressure = 101325.0;
     m.exp_temperature = bad;
     expect_bad(m, "exp_temperature");
+  }
+  for (double bad : {0.0, -1.0, nan, kInf}) {
+    for (AtmosphereKind kind : {AtmosphereKind::seven_region, AtmosphereKind::exponential}) {
+      AtmosphereModel m;
+      m.kind = kind;
+      m.density_scale = bad;
+      expect_bad(m, "density_scale");
+    }
   }
   AtmosphereModel m;
   m.top_altitude = 90000.0;  // at or below the last layer base

@@ -606,6 +606,69 @@ TEST(Failures, ModelDomainErrorEndsTheRunKeepingThePartialTrajectory) {
   EXPECT_GT(r.trajectory.back().altitude, 5000.0);
 }
 
+// models.density_scale (an air-density dispersion): written out as 1.0 it
+// flies the default Delta II bit for bit; 1.2 loses strictly more to drag
+// than 0.8 (lost work D V and the drag delta-v). On the 1.2 flight every
+// row's Mach number is the unscaled atmosphere's (temperature unchanged)
+// and its dynamic pressure 1.2 times the unscaled density's (rel 1e-12).
+core::Mission delta2_with_density_scale(const std::string& scale) {
+  std::string text = ascentopt::testing::read_text(source_path("configs/delta2.yaml"));
+  const std::string from = "atmosphere: seven_region";
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos);
+  if (pos != std::string::npos) text.replace(pos, from.size(), from + "\n  density_scale: " + scale);
+  return problems::load_mission_from_string(text, "delta2_density_" + scale + ".yaml").mission;
+}
+
+TEST(DensityScale, OneIsTheDefaultAndMoreAirMeansMoreDragLoss) {
+  const core::Mission base = load("delta2.yaml");
+  const core::Mission one = delta2_with_density_scale("1.0");
+  ASSERT_EQ(one.models.atmosphere.density_scale, 1.0);
+  const core::SimulationResult a = core::simulate(base);
+  const core::SimulationResult b = core::simulate(one);
+  ASSERT_TRUE(a.reached_orbit) << a.failure_message;
+  EXPECT_EQ(b.reached_orbit, a.reached_orbit);
+  EXPECT_EQ(b.final_mass, a.final_mass);
+  EXPECT_EQ(b.energy.drag, a.energy.drag);
+  EXPECT_EQ(b.energy.dv_drag, a.energy.dv_drag);
+  EXPECT_EQ(b.energy.lost_work, a.energy.lost_work);
+  EXPECT_EQ(b.max_dynamic_pressure, a.max_dynamic_pressure);
+  EXPECT_EQ(b.stats.rhs_evaluations, a.stats.rhs_evaluations);
+  ASSERT_EQ(b.trajectory.size(), a.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    const core::TrajectoryRow &x = a.trajectory[i], &y = b.trajectory[i];
+    ASSERT_EQ(y.time, x.time) << i;
+    ASSERT_EQ(y.altitude, x.altitude) << i;
+    ASSERT_EQ(y.speed, x.speed) << i;
+    ASSERT_EQ(y.mass, x.mass) << i;
+    ASSERT_EQ(y.drag, x.drag) << i;
+    ASSERT_EQ(y.dynamic_pressure, x.dynamic_pressure) << i;
+  }
+
+  const core::SimulationResult thin = core::simulate(delta2_with_density_scale("0.8"));
+  const core::SimulationResult thick = core::simulate(delta2_with_density_scale("1.2"));
+  EXPECT_TRUE(thin.reached_orbit) << thin.failure_message;
+  EXPECT_TRUE(thick.reached_orbit) << thick.failure_message;
+  EXPECT_GT(thick.energy.drag, thin.energy.drag);
+  EXPECT_GT(thick.energy.dv_drag, thin.energy.dv_drag);
+  EXPECT_GT(thick.energy.drag, a.energy.drag);
+  EXPECT_GT(a.energy.drag, thin.energy.drag);
+  std::printf("Delta II drag loss: scale 0.8 %.4e J (dv %.2f m/s), 1.0 %.4e J (dv %.2f m/s), 1.2 %.4e J (dv %.2f m/s)\n",
+              thin.energy.drag, thin.energy.dv_drag, a.energy.drag, a.energy.dv_drag, thick.energy.drag,
+              thick.energy.dv_drag);
+
+  core::AtmosphereModel unscaled = base.models.atmosphere;
+  ASSERT_EQ(unscaled.density_scale, 1.0);
+  const double gamma = base.models.aero.gamma;
+  for (const core::TrajectoryRow& row : thick.trajectory) {
+    const auto atm = unscaled.at(row.altitude);
+    const double a0 = unscaled.speed_of_sound(atm.temperature, gamma);
+    EXPECT_LT(std::abs(row.mach - row.speed / a0), 1e-12 * row.mach) << row.time;
+    const double q = 0.5 * 1.2 * atm.density * row.speed * row.speed;
+    EXPECT_LE(std::abs(row.dynamic_pressure - q), 1e-12 * q) << row.time;
+  }
+}
+
 TEST(Trajectory, RowsAreTimeOrderedAndPhysical) {
   const core::SimulationResult r = core::simulate(load("delta2.yaml"));
   ASSERT_GT(r.trajectory.size(), 100u);

@@ -55,6 +55,18 @@ TEST(ShippedConfigs, DeltaIIUnitsConvertToSI) {
   EXPECT_EQ(m.vehicle.phases.size(), 4u);
 }
 
+// models.density_scale: default 1, read into the atmosphere model, (0, 10].
+TEST(ShippedConfigs, DensityScaleIsRead) {
+  const std::string text = read_text(source_path("configs/delta2.yaml"));
+  EXPECT_EQ(problems::load_mission_from_string(text).mission.models.atmosphere.density_scale, 1.0);
+  for (double scale : {1.2, 0.8, 1e-3, 10.0}) {
+    SCOPED_TRACE(scale);
+    const std::string with = replaced(text, "atmosphere: seven_region",
+                                      "atmosphere: seven_region\n  density_scale: " + std::to_string(scale));
+    EXPECT_EQ(problems::load_mission_from_string(with).mission.models.atmosphere.density_scale, std::stod(std::to_string(scale)));
+  }
+}
+
 struct BadCase {
   std::string name;
   std::string from;        // text in configs/delta2.yaml
@@ -103,6 +115,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "must not exceed the orbital altitude"},
         BadCase{"liftoff_mismatch", "liftoff_mass_kg: 230746.1", "liftoff_mass_kg: 230000", "vehicle.liftoff_mass_kg", "add up to"},
         BadCase{"bad_choice", "atmosphere: seven_region", "atmosphere: us1976", "models.atmosphere", "expected one of"},
+        BadCase{"density_scale_zero", "atmosphere: seven_region", "atmosphere: seven_region\n  density_scale: 0",
+                "models.density_scale", "out of range"},
+        BadCase{"density_scale_negative", "atmosphere: seven_region", "atmosphere: seven_region\n  density_scale: -1",
+                "models.density_scale", "out of range"},
+        BadCase{"density_scale_above_ten", "atmosphere: seven_region", "atmosphere: seven_region\n  density_scale: 11",
+                "models.density_scale", "out of range"},
+        BadCase{"density_scale_string", "atmosphere: seven_region", "atmosphere: seven_region\n  density_scale: thick",
+                "models.density_scale", "expected a number"},
         BadCase{"two_isp", "engine: {type: rocket, isp_s: 319.2, thrust_n: 43580}",
                 "engine: {type: rocket, isp_s: 319.2, exhaust_speed_m_s: 3000, thrust_n: 43580}", "vehicle.stages[3].engine",
                 "exactly one of isp_s or exhaust_speed_m_s"},

@@ -205,6 +205,42 @@ TEST(Launch3d, BadConfigExitsTwoWithTheKeyPath) {
   std::filesystem::remove(bad_path);
 }
 
+// atmosphere.density_scale (as models.density_scale of a launch mission):
+// density times the factor at every altitude for both models (rel 1e-15:
+// one multiplication, placed differently); (0, 10], not for model: none.
+TEST(Launch3d, AtmosphereDensityScale) {
+  const std::string text = read_text(source_path("configs/delta3_betts.yaml"));
+  const std::string expo = "  model: exponential              # rho = 1.225 exp(-h / 7200), h = |r| - R_e\n"
+                           "  surface_density_kg_m3: 1.225\n  scale_height_m: 7200\n";
+  const std::size_t at = text.find(expo);
+  ASSERT_NE(at, std::string::npos);
+  auto with = [&](const std::string& block) {
+    std::string t = text;
+    t.replace(at, expo.size(), block);
+    return t;
+  };
+  auto load = [&](const std::string& block) { return problems::load_launch3d_from_string(with(block), "scale.yaml").problem; };
+  for (const std::string model : {"exponential", "seven_region"}) {
+    SCOPED_TRACE(model);
+    const auto base = load("  model: " + model + "\n");
+    const auto scaled = load("  model: " + model + "\n  density_scale: 1.2\n");
+    for (double h : {0.0, 5000.0, 30000.0, 80000.0, 104000.0}) {
+      const double want = 1.2 * base.body.atmosphere.density(h);
+      EXPECT_LE(std::abs(scaled.body.atmosphere.density(h) - want), 1e-15 * want) << h;
+    }
+  }
+  for (const std::string bad : {"0", "-1", "11", "thick"}) {
+    SCOPED_TRACE(bad);
+    try {
+      load("  model: seven_region\n  density_scale: " + bad + "\n");
+      ADD_FAILURE() << "expected a ConfigError";
+    } catch (const problems::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("atmosphere.density_scale"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(load("  model: none\n  density_scale: 1.2\n"), problems::ConfigError);
+}
+
 TEST(Launch3d, FileKind) {
   problems::ConfigReader launch3d(source_path("configs/delta3_betts.yaml"));
   EXPECT_EQ(problems::file_kind(launch3d), "launch3d");
