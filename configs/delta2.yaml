@@ -13,6 +13,7 @@ models:
   gravity: inverse_square         # deck: 1 (g(alt), eq 46)
   wing_aerodynamics: shock_expansion   # deck: lift and drag model 1 (oblique shock + expansion)
   prandtl_meyer_inverse: exact    # the thesis used curve fits; exact is the default here
+  density_scale: 1.0              # air density and pressure factor (1: the 7-region model; a Monte Carlo disperses it)
 
 launch:
   altitude_m: 0.0

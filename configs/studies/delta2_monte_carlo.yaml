@@ -21,6 +21,7 @@ monte_carlo:
     - {key: vehicle.stages.stage1.empty_mass_kg, distribution: normal, sigma: 0.02}
     - {key: vehicle.stages.stage2.empty_mass_kg, distribution: normal, sigma: 0.02}
     - {key: aerodynamics.body_drag_coefficient, distribution: uniform, bounds: [-0.05, 0.05]}
+    - {key: models.density_scale, distribution: normal, sigma: 0.05}
 plots:
   outputs: [mass_in_orbit_kg, payload_margin_kg, lambda_P_LOSS, lost_work_drag_J]
   scatter: [lost_work_drag_J, mass_in_orbit_kg]
