@@ -20,7 +20,7 @@ using Clock = std::chrono::steady_clock;
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(Nlp& nlp, SolveResult& result) : nlp_(nlp), result_(result) {}
+  Adapter(Nlp& nlp, SolveResult& result, const PrimalDualStart* start) : nlp_(nlp), result_(result), start_(start) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -45,11 +45,20 @@ class Adapter : public Ipopt::TNLP {
     g_hi_ = d;
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*,
-                          Ipopt::Index, bool, Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
+                          Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
     if (init_x) {
-      const Eigen::VectorXd x0 = nlp_.initial_guess();
+      const Eigen::VectorXd x0 = start_ ? start_->x : nlp_.initial_guess();
       for (Ipopt::Index i = 0; i < n; ++i) x[i] = std::clamp(x0[i], x_lo_[i], x_hi_[i]);
+    }
+    if (init_z) {
+      if (!start_) return false;
+      std::copy(start_->lower_bound_multipliers.data(), start_->lower_bound_multipliers.data() + n, z_L);
+      std::copy(start_->upper_bound_multipliers.data(), start_->upper_bound_multipliers.data() + n, z_U);
+    }
+    if (init_lambda) {
+      if (!start_) return false;
+      std::copy(start_->multipliers.data(), start_->multipliers.data() + m, lambda);
     }
     return true;
   }
@@ -123,11 +132,13 @@ class Adapter : public Ipopt::TNLP {
     if (const IterationObserver observe = iteration_observer.load()) observe(iter);
     return !stop_requested.load();
   }
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda,
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_L,
+                         const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda,
                          Ipopt::Number obj, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     result_.x = Eigen::Map<const Eigen::VectorXd>(x, n);
     result_.multipliers = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    result_.lower_bound_multipliers = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    result_.upper_bound_multipliers = Eigen::Map<const Eigen::VectorXd>(z_U, n);
     result_.objective = obj;
     double viol = 0.0;
     for (Ipopt::Index i = 0; i < n; ++i) viol = std::max({viol, x_lo_[i] - x[i], x[i] - x_hi_[i]});
@@ -158,6 +169,7 @@ class Adapter : public Ipopt::TNLP {
   };
   Nlp& nlp_;
   SolveResult& result_;
+  const PrimalDualStart* start_;
   Eigen::VectorXd x_lo_, x_hi_, g_lo_, g_hi_;
   double eval_seconds_ = 0.0;
 };
@@ -189,7 +201,7 @@ void request_solver_stop() { stop_requested.store(true); }
 void clear_solver_stop() { stop_requested.store(false); }
 void set_iteration_observer(IterationObserver observer) { iteration_observer.store(observer); }
 
-SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options) {
+SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options, const PrimalDualStart* point) {
   SolveResult result;
   const auto start = Clock::now();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -211,11 +223,22 @@ SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options) {
   for (const auto& [k, v] : options.string_options) app->Options()->SetStringValue(k, v);
   for (const auto& [k, v] : options.numeric_options) app->Options()->SetNumericValue(k, v);
   for (const auto& [k, v] : options.integer_options) app->Options()->SetIntegerValue(k, v);
+  if (point && !point->fits(nlp.num_variables(), nlp.num_constraints())) point = nullptr;
+  if (point) {
+    auto set_unless_given = [&](const char* name, double value) {
+      if (!options.numeric_options.count(name)) app->Options()->SetNumericValue(name, value);
+    };
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    for (const char* name : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+                             "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+      set_unless_given(name, 1e-9);
+    set_unless_given("mu_init", 1e-6);
+  }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.status = "ipopt initialisation failed";
     return result;
   }
-  Ipopt::SmartPtr<Adapter> adapter = new Adapter(nlp, result);
+  Ipopt::SmartPtr<Adapter> adapter = new Adapter(nlp, result, point);
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(adapter)));
   result.status = status_words(status);
   result.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;

@@ -31,9 +31,22 @@ struct SolveResult {
   double eval_seconds = 0.0;
   Eigen::VectorXd x;             // the last iterate (the solution on success)
   Eigen::VectorXd multipliers;   // constraint multipliers
+  Eigen::VectorXd lower_bound_multipliers, upper_bound_multipliers;  // z_L, z_U (Ipopt's signs: both >= 0)
 };
 
-SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options);
+// A primal-dual start: a converged solution of an NLP of the same
+// structure (a neighbouring problem on the same mesh). Ipopt starts from
+// these multipliers too (warm_start_init_point), with its warm-start bound
+// pushes small so the point stays where it is.
+struct PrimalDualStart {
+  Eigen::VectorXd x, multipliers, lower_bound_multipliers, upper_bound_multipliers;
+  bool fits(int variables, int constraints) const {
+    return x.size() == variables && lower_bound_multipliers.size() == variables &&
+           upper_bound_multipliers.size() == variables && multipliers.size() == constraints;
+  }
+};
+
+SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options, const PrimalDualStart* start = nullptr);
 
 // Set to request that a running solve stops at its next iteration (SIGINT).
 void request_solver_stop();

@@ -152,9 +152,12 @@ struct MeshSolveResult {
 // first_is_warm, that guess is a converged solution and the first solve
 // takes the warm options too. make_nlp(spec) builds the transcription; spec
 // leaves with the last mesh solved.
+// first_start: a primal-dual point of the first mesh's NLP (a neighbour's
+// converged solution on the same mesh), used when its sizes fit.
 template <class NlpT, class MakeNlp, class FirstGuess>
 MeshSolveResult solve_on_meshes(OcpSpec& spec, const OcpSolveSettings& st, const MakeNlp& make_nlp,
-                                const FirstGuess& first_guess, bool first_is_warm = false) {
+                                const FirstGuess& first_guess, bool first_is_warm = false,
+                                const PrimalDualStart* first_start = nullptr) {
   MeshSolveResult out;
   const bool quadratic = st.quadratic_restart && st.transcription == Transcription::hermite_simpson;
   std::vector<double> durations;
@@ -166,7 +169,7 @@ MeshSolveResult solve_on_meshes(OcpSpec& spec, const OcpSolveSettings& st, const
     if (it > 0 || first_is_warm)
       for (const auto& [name, value] : st.warm_options)
         if (!ipopt.numeric_options.count(name)) ipopt.numeric_options[name] = value;
-    out.solver = solve_with_ipopt(nlp, ipopt);
+    out.solver = solve_with_ipopt(nlp, ipopt, it == 0 ? first_start : nullptr);
     if (out.solver.success && out.solver.status != "success" && out.solver.x.size() == nlp.num_variables()) {
       // Stopped at the acceptable level: restart from that point with a
       // small barrier parameter, which usually finishes the last digits.

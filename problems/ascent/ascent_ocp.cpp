@@ -418,7 +418,9 @@ std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSett
     }
   };
   auto make = [&](const optim::OcpSpec& spec) { return make_nlp<NlpT>(b.model, spec, settings); };
-  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess, warm != nullptr);
+  // The neighbour's own NLP point fits only on its mesh (reuse_warm_mesh).
+  const optim::PrimalDualStart* point = warm && warm->point && warm->mesh_reused ? &*warm->point : nullptr;
+  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess, warm != nullptr, point);
   out.solver = std::move(r.solver);
   out.mesh_iterations = r.mesh_iterations;
   out.iterations_per_mesh = std::move(r.iterations_per_mesh);
@@ -512,27 +514,28 @@ namespace {
 // A warm start from a converged solution of the same transcription starts
 // on that solution's mesh: interpolated onto the coarse first mesh it would
 // be refined again, solve after solve, back to where it was.
-void reuse_warm_mesh(const WarmStart& warm, const OptimizeSettings& settings, optim::OcpSpec& spec) {
+bool reuse_warm_mesh(const WarmStart& warm, const OptimizeSettings& settings, optim::OcpSpec& spec) {
   if (warm.transcription != optim::transcription_name(settings.transcription) ||
       settings.transcription == optim::Transcription::multiple_shooting || warm.phases.size() != spec.phases.size())
-    return;
+    return false;
   const std::size_t step = settings.transcription == optim::Transcription::hermite_simpson ? 2 : 1;
   std::vector<std::vector<double>> meshes;
   for (const optim::PhaseTrajectory& ph : warm.phases) {
     const std::size_t n = ph.tau.size();
-    if (n < step + 1 || (n - 1) % step != 0) return;
+    if (n < step + 1 || (n - 1) % step != 0) return false;
     std::vector<double> mesh;
     for (std::size_t k = 0; k < n; k += step) mesh.push_back(ph.tau[k]);
-    if (mesh.front() != 0.0 || mesh.back() != 1.0) return;
+    if (mesh.front() != 0.0 || mesh.back() != 1.0) return false;
     for (std::size_t k = 1; k < mesh.size(); ++k)
-      if (!(mesh[k] > mesh[k - 1])) return;
-    if (static_cast<int>(mesh.size()) - 1 > settings.max_intervals) return;
+      if (!(mesh[k] > mesh[k - 1])) return false;
+    if (static_cast<int>(mesh.size()) - 1 > settings.max_intervals) return false;
     meshes.push_back(std::move(mesh));
   }
   for (std::size_t p = 0; p < spec.phases.size(); ++p) {
     spec.phases[p].intervals = static_cast<int>(meshes[p].size()) - 1;
     spec.phases[p].mesh = std::move(meshes[p]);
   }
+  return true;
 }
 }  // namespace
 
@@ -552,7 +555,12 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
                                           "); it must come from the same vehicle and optimize settings"}});
   }
 
-  if (warm) reuse_warm_mesh(*warm, settings, b.spec);
+  std::optional<WarmStart> warm_on_mesh;
+  if (warm) {
+    warm_on_mesh = *warm;
+    warm_on_mesh->mesh_reused = reuse_warm_mesh(*warm, settings, b.spec);
+    warm = &*warm_on_mesh;
+  }
   out.attached_inert_mass = b.attached_inert;
   out.transcription = optim::transcription_name(settings.transcription);
   std::vector<optim::PhaseTrajectory> previous =
@@ -659,8 +667,16 @@ nlohmann::json solution_json(const OptimizeResult& r) {
                       {"states", std::move(z)},
                       {"controls", std::move(u)}});
   }
+  const auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+  nlohmann::json nlp = nlohmann::json::object();
+  if (r.solver.success && r.solver.x.size() > 0)
+    nlp = {{"x", vec(r.solver.x)},
+           {"multipliers", vec(r.solver.multipliers)},
+           {"lower_bound_multipliers", vec(r.solver.lower_bound_multipliers)},
+           {"upper_bound_multipliers", vec(r.solver.upper_bound_multipliers)}};
   return {{"format", "ascentopt solution 2"},
           {"transcription", r.transcription},
+          {"nlp", std::move(nlp)},
           {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad", "fuel_energy_GJ",
                       "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg",
                       "variable_flow_stage_burned_kg"}},
@@ -694,6 +710,24 @@ WarmStart warm_start_from_json(const nlohmann::json& j, const std::string& sourc
     fail("format", "expected \"ascentopt solution 2\" (or 1)");
   const bool format1 = format == "ascentopt solution 1";
   if (j.contains("transcription") && j["transcription"].is_string()) w.transcription = j["transcription"].get<std::string>();
+  // The NLP point is an accelerator, not the solution: one that is absent or
+  // malformed leaves the start primal only.
+  if (j.contains("nlp") && j["nlp"].is_object()) {
+    const nlohmann::json& n = j["nlp"];
+    auto vector = [&](const char* key, Eigen::VectorXd& v) {
+      if (!n.contains(key) || !n[key].is_array()) return false;
+      v.resize(static_cast<Eigen::Index>(n[key].size()));
+      for (std::size_t i = 0; i < n[key].size(); ++i) {
+        if (!n[key][i].is_number() || !std::isfinite(n[key][i].get<double>())) return false;
+        v[static_cast<Eigen::Index>(i)] = n[key][i].get<double>();
+      }
+      return true;
+    };
+    optim::PrimalDualStart p;
+    if (vector("x", p.x) && vector("multipliers", p.multipliers) && vector("lower_bound_multipliers", p.lower_bound_multipliers) &&
+        vector("upper_bound_multipliers", p.upper_bound_multipliers))
+      w.point = std::move(p);
+  }
   if (!j.contains("phases") || !j["phases"].is_array() || j["phases"].empty()) fail("phases", "expected a non-empty list");
   for (std::size_t p = 0; p < j["phases"].size(); ++p) {
     const nlohmann::json& ph = j["phases"][p];

@@ -5,6 +5,7 @@
 // variants (C1 atmosphere, blended body-drag regime switch).
 #include <limits>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <ranges>
 #include <string>
@@ -254,6 +255,10 @@ struct WarmStart {
   // The transcription that wrote it: the same one starts on its mesh
   // (intervals taken from the points' tau) instead of the settings' first.
   std::string transcription;
+  // The NLP's last iterate and multipliers: on the same mesh Ipopt starts
+  // from them, primal and dual (optim::PrimalDualStart).
+  std::optional<optim::PrimalDualStart> point;
+  bool mesh_reused = false;  // set by optimize_ascent when the solve starts on this solution's mesh
   std::vector<std::string> phase_names;
   std::vector<optim::PhaseTrajectory> phases;
 };

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include "problems/common/outputs.hpp"
 #include "problems/common/report.hpp"
+#include "problems/study/study_plots.hpp"
 
 namespace ascentopt::problems {
 
@@ -87,11 +89,16 @@ struct RunFolder {
 
 RunFolder read_run_folder(const std::string& run_dir) {
   if (!fs::is_directory(run_dir)) throw ReportInputError(run_dir + ": not a folder");
+  if (fs::exists(run_dir + "/study.json") && fs::exists(run_dir + "/results.csv")) {
+    if (!fs::exists(run_dir + "/summary.json"))
+      throw ReportInputError(run_dir + ": a study folder without summary.json (written when the study ends or is interrupted)");
+    return {RunFolderKind::study, run_dir + "/summary.json", read_json_file(run_dir + "/summary.json")};
+  }
   if (fs::exists(run_dir + "/comparison.json"))
     return {RunFolderKind::comparison, run_dir + "/comparison.json", read_json_file(run_dir + "/comparison.json")};
   if (!fs::exists(run_dir + "/summary.json"))
     throw ReportInputError(run_dir + ": no summary.json or comparison.json: not the output folder (--out) of "
-                           "simulate, optimize, tune or compare");
+                           "simulate, optimize, tune, compare or study");
   json summary = read_json_file(run_dir + "/summary.json");
   const bool flight = summary.contains("events") && summary.contains("energy") && summary.contains("lambda_velocity_change");
   return {flight ? RunFolderKind::flight : RunFolderKind::optimum, run_dir + "/summary.json", std::move(summary)};
@@ -565,6 +572,76 @@ void optimum_page(const std::string& run_dir, const json& s, Page& page, HtmlRep
   add_figures(page, report, run_dir, {"trajectory.csv"}, column_plots(read_csv(run_dir + "/trajectory.csv"), "trajectory.csv"));
 }
 
+void study_page(const std::string& run_dir, const json& s, Page& page, HtmlReport& report, std::string& subtitle) {
+  subtitle = fmt::format("study: {} of {} ({}, {})", s.value("design", std::string("sweep")) == "monte_carlo" ? "Monte Carlo" : "sweep",
+                         s.value("mission", std::string("?")), s.value("command", std::string("?")),
+                         fmt::format("{} cases", s.value("cases", 0)));
+  page.heading("Summary");
+  std::vector<std::vector<std::string>> rows = {
+      {"study file", s.value("study", std::string())},
+      {"mission file", s.value("mission", std::string())},
+      {"command per case", s.value("command", std::string())},
+      {"cases", std::to_string(s.value("cases", 0))},
+      {"finished", std::to_string(s.value("finished", 0))},
+      {"succeeded", std::to_string(s.value("succeeded", 0))},
+      {"failure rate", fmt::format("{:.1f} %", 100.0 * s.value("failure_rate", 0.0))}};
+  if (s.value("interrupted", false)) rows.push_back({"interrupted", "yes: the statistics are of the finished cases"});
+  if (s.contains("seed")) rows.push_back({"seed", s["seed"].dump()});
+  page.table({"quantity", "value"}, rows, "summary");
+  if (s.contains("keys")) {
+    std::vector<std::vector<std::string>> keys;
+    for (const auto& k : s["keys"]) {
+      std::string design;
+      if (k.contains("values")) design = fmt::format("{} values, {} to {}", k["values"].size(), k["values"].front().dump(), k["values"].back().dump());
+      else if (k.contains("sigma")) design = fmt::format("normal, sigma {} ({})", k["sigma"].dump(), k.value("relative", true) ? "relative" : "absolute");
+      else if (k.contains("bounds")) design = fmt::format("uniform on [{}, {}] ({})", k["bounds"][0].dump(), k["bounds"][1].dump(), k.value("relative", true) ? "relative" : "absolute");
+      keys.push_back({k.value("key", std::string()), k.contains("nominal") ? fmt::format("{:.6g}", k["nominal"].get<double>()) : "", design});
+    }
+    page.heading("Varied keys");
+    page.table({"key", "file value", "design"}, keys, "keys");
+  }
+  if (s.contains("failure_reasons") && !s["failure_reasons"].empty()) {
+    std::vector<std::vector<std::string>> reasons;
+    for (const auto& [reason, count] : s["failure_reasons"].items()) reasons.push_back({reason, count.dump()});
+    page.heading("Failures by reason");
+    page.table({"reason", "cases"}, reasons, "failures");
+  }
+  if (s.contains("outputs")) {
+    std::vector<std::vector<std::string>> stats;
+    for (const auto& [name, o] : s["outputs"].items()) {
+      if (o.value("count", 0) == 0) continue;
+      auto v = [&](const char* key) { return fmt::format("{:.6g}", o[key].get<double>()); };
+      stats.push_back({name, o["count"].dump(), v("mean"), v("std"), v("p1"), v("p50"), v("p99"), v("min"), v("max")});
+    }
+    page.heading("Statistics over the cases that succeeded");
+    page.table({"output", "count", "mean", "std", "p1", "p50", "p99", "min", "max"}, stats, "statistics");
+  }
+  const StudyTable t = parse_results(read_bytes(run_dir + "/results.csv"), run_dir + "/results.csv");
+  std::vector<std::string> header = {"case"};
+  header.insert(header.end(), t.input_columns.begin(), t.input_columns.end());
+  header.insert(header.end(), {"status", "mass in orbit (kg)", "payload capability (kg)", "λ_P,LOSS", "reason"});
+  std::vector<StudyRow> sorted = t.rows;
+  std::sort(sorted.begin(), sorted.end(), [](const StudyRow& a, const StudyRow& b) { return a.index < b.index; });
+  auto output = [&](const StudyRow& r, const std::string& name) {
+    const auto it = std::find(t.output_columns.begin(), t.output_columns.end(), name);
+    const std::size_t i = static_cast<std::size_t>(it - t.output_columns.begin());
+    return it == t.output_columns.end() || i >= r.outputs.size() || !std::isfinite(r.outputs[i]) ? std::string()
+                                                                                                 : fmt::format("{:.6g}", r.outputs[i]);
+  };
+  std::vector<std::vector<std::string>> cases;
+  for (std::size_t k = 0; k < sorted.size() && k < 200; ++k) {
+    const StudyRow& r = sorted[k];
+    std::vector<std::string> row = {std::to_string(r.index)};
+    for (double x : r.inputs) row.push_back(fmt::format("{:.8g}", x));
+    row.insert(row.end(), {r.ok ? "ok" : "failed", output(r, "mass_in_orbit_kg"), output(r, "payload_capability_kg"),
+                           output(r, "lambda_P_LOSS"), r.reason});
+    cases.push_back(std::move(row));
+  }
+  page.heading(sorted.size() > 200 ? fmt::format("Cases (the first 200 of {}; all in results.csv)", sorted.size()) : "Cases");
+  page.table(header, cases, "cases");
+  add_figures(page, report, run_dir, {"results.csv"}, study_plots(plot_request(s), t, "results.csv"));
+}
+
 }  // namespace
 
 HtmlReport html_report(const std::string& run_dir, const std::string& version) {
@@ -580,6 +657,7 @@ HtmlReport html_report(const std::string& run_dir, const std::string& version) {
       case RunFolderKind::flight: flight_page(run_dir, data, page, report, subtitle); break;
       case RunFolderKind::comparison: comparison_page(run_dir, data, page, report, subtitle); break;
       case RunFolderKind::optimum: optimum_page(run_dir, data, page, report, subtitle); break;
+      case RunFolderKind::study: study_page(run_dir, data, page, report, subtitle); break;
     }
   } catch (const json::exception& e) {
     throw ReportInputError(file + ": not a file ascentopt wrote (" + e.what() + ")");

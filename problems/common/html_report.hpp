@@ -14,7 +14,10 @@
 //     and the overlays;
 //   - any other optimum (benchmarks, launch3d): summary.json and
 //     trajectory.csv: the summary's figures, the solver block and every
-//     trajectory column against time.
+//     trajectory column against time;
+//   - a study (study): study.json, results.csv and summary.json: the design,
+//     the failures by reason, the statistics of every output, the rows (the
+//     first 200) and the figures of problems/study/study_plots.hpp.
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +26,7 @@
 
 namespace ascentopt::problems {
 
-enum class RunFolderKind { flight, comparison, optimum };
+enum class RunFolderKind { flight, comparison, optimum, study };
 
 // What the folder holds; ReportInputError (naming the folder) when it is no
 // run folder (no summary.json, no comparison.json).

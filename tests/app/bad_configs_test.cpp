@@ -122,7 +122,7 @@ std::vector<BadCase> cases() {
       mutate("duplicate_top_key", "delta2", {{"", "name: again\n"}}, "name", "duplicate key 'name'"),
       mutate("duplicate_section", "delta2", {{"", "target:\n  orbital_altitude_m: 1\n"}}, "target", "duplicate key 'target'"),
       D("duplicate_nested_key", "  payload_kg: 2032.1", "  payload_kg: 2032.1\n  payload_kg: 2000", "vehicle.payload_kg",
-        "duplicate key 'payload_kg' (first given at line 52)"),
+        "duplicate key 'payload_kg' (first given at line 53)"),
       D("duplicate_flow_key", "{type: rocket, isp_s: 319.2, thrust_n: 43580}",
         "{type: rocket, isp_s: 319.2, isp_s: 320, thrust_n: 43580}", "vehicle.stages[3].engine.isp_s", "duplicate key"),
       R("duplicate_in_block_engine", "        cp_j_kg_k: 1005.0", "        cp_j_kg_k: 1005.0\n        cp_j_kg_k: 1000.0",

@@ -130,6 +130,14 @@ TEST(StudyCommand, RowsDoNotDependOnTheNumberOfProcesses) {
   EXPECT_EQ(j["finished"], 40);
   EXPECT_EQ(j["succeeded"].get<int>() + j["failed"].get<int>(), 40);
   EXPECT_GT(j["outputs"]["mass_in_orbit_kg"]["count"].get<int>(), 0);
+
+  // The folder's page: the statistics, the cases and the histogram.
+  const CommandResult page = run("report " + serial);
+  ASSERT_EQ(page.code, 0) << page.output;
+  const std::string html = read_text(serial + "/report.html");
+  EXPECT_NE(html.find("Statistics over the cases that succeeded"), std::string::npos);
+  EXPECT_NE(html.find("mass_in_orbit_kg"), std::string::npos);
+  EXPECT_NE(html.find("data:image/svg+xml;base64,"), std::string::npos) << "no figure on the page";
 }
 
 #ifdef ASCENTOPT_TEST_MPIRUN

@@ -612,16 +612,21 @@ TEST(Failures, ModelDomainErrorEndsTheRunKeepingThePartialTrajectory) {
 // row's Mach number is the unscaled atmosphere's (temperature unchanged)
 // and its dynamic pressure 1.2 times the unscaled density's (rel 1e-12).
 core::Mission delta2_with_density_scale(const std::string& scale) {
+  // configs/delta2.yaml writes the key out (its Monte Carlo study disperses
+  // it); an empty scale removes the line, leaving the loader's default.
   std::string text = ascentopt::testing::read_text(source_path("configs/delta2.yaml"));
-  const std::string from = "atmosphere: seven_region";
-  const auto pos = text.find(from);
+  const std::string key = "  density_scale: 1.0";
+  const auto pos = text.find(key);
   EXPECT_NE(pos, std::string::npos);
-  if (pos != std::string::npos) text.replace(pos, from.size(), from + "\n  density_scale: " + scale);
+  if (pos != std::string::npos) {
+    const auto end = text.find('\n', pos);
+    text.replace(pos, end - pos + 1, scale.empty() ? "" : "  density_scale: " + scale + "\n");
+  }
   return problems::load_mission_from_string(text, "delta2_density_" + scale + ".yaml").mission;
 }
 
 TEST(DensityScale, OneIsTheDefaultAndMoreAirMeansMoreDragLoss) {
-  const core::Mission base = load("delta2.yaml");
+  const core::Mission base = delta2_with_density_scale("");  // the key left out: the default
   const core::Mission one = delta2_with_density_scale("1.0");
   ASSERT_EQ(one.models.atmosphere.density_scale, 1.0);
   const core::SimulationResult a = core::simulate(base);

@@ -57,12 +57,15 @@ TEST(ShippedConfigs, DeltaIIUnitsConvertToSI) {
 
 // models.density_scale: default 1, read into the atmosphere model, (0, 10].
 TEST(ShippedConfigs, DensityScaleIsRead) {
+  // configs/delta2.yaml writes it out as 1.0; left out, the default is 1.
   const std::string text = read_text(source_path("configs/delta2.yaml"));
-  EXPECT_EQ(problems::load_mission_from_string(text).mission.models.atmosphere.density_scale, 1.0);
+  const std::string line = "  density_scale: 1.0";
+  ASSERT_NE(text.find(line), std::string::npos);
+  const std::string without = replaced(text, line, "");
+  EXPECT_EQ(problems::load_mission_from_string(without).mission.models.atmosphere.density_scale, 1.0);
   for (double scale : {1.2, 0.8, 1e-3, 10.0}) {
     SCOPED_TRACE(scale);
-    const std::string with = replaced(text, "atmosphere: seven_region",
-                                      "atmosphere: seven_region\n  density_scale: " + std::to_string(scale));
+    const std::string with = replaced(text, line, "  density_scale: " + std::to_string(scale));
     EXPECT_EQ(problems::load_mission_from_string(with).mission.models.atmosphere.density_scale, std::stod(std::to_string(scale)));
   }
 }
