@@ -482,7 +482,8 @@ std::unique_ptr<Launch3dNlp> build_launch3d_nlp(const Launch3dProblem& problem, 
 namespace {
 // Solves on refined meshes with one transcription.
 template <class NlpT>
-std::vector<optim::PhaseTrajectory> solve_meshes(Built& b, const Launch3dSettings& settings, Launch3dResult& out) {
+std::vector<optim::PhaseTrajectory> solve_meshes(Built& b, const Launch3dSettings& settings, Launch3dResult& out,
+                                                 const std::vector<optim::PhaseTrajectory>* warm) {
   auto make = [&](const optim::OcpSpec& spec) {
     if constexpr (std::is_same_v<NlpT, Nlp>) {
       return NlpT(b.model, spec);
@@ -494,10 +495,16 @@ std::vector<optim::PhaseTrajectory> solve_meshes(Built& b, const Launch3dSetting
   };
   auto first_guess = [&](NlpT& nlp) {
     std::vector<double> durations;
+    if (warm) {
+      for (std::size_t p = 0; p < b.spec.phases.size(); ++p)
+        durations.push_back(std::clamp((*warm)[p].duration, b.spec.phases[p].duration_lo, b.spec.phases[p].duration_hi));
+      nlp.set_guess(durations, optim::guess_from_trajectory(*warm, false));
+      return;
+    }
     for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
     nlp.set_guess(durations, cold_guess(b));
   };
-  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess);
+  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess, warm != nullptr);
   out.solver = std::move(r.solver);
   out.mesh_iterations = r.mesh_iterations;
   out.total_iterations = r.total_iterations();
@@ -512,16 +519,19 @@ std::vector<optim::PhaseTrajectory> solve_meshes(Built& b, const Launch3dSetting
 }
 }  // namespace
 
-Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dSettings& settings) {
+Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dSettings& settings,
+                                 const std::vector<optim::PhaseTrajectory>* warm) {
   const auto start = std::chrono::steady_clock::now();
   Built b = build(problem, settings);
   Launch3dResult out;
   for (const auto& p : problem.phases) out.phase_names.push_back(p.name);
   const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
+  if (warm && warm->size() != b.spec.phases.size()) warm = nullptr;  // not this problem's: a cold start
   const std::vector<optim::PhaseTrajectory> previous =
       settings.transcription == optim::Transcription::multiple_shooting
-          ? solve_meshes<optim::MultipleShooting<Model>>(b, settings, out)
-          : solve_meshes<Nlp>(b, settings, out);
+          ? solve_meshes<optim::MultipleShooting<Model>>(b, settings, out, warm)
+          : solve_meshes<Nlp>(b, settings, out, warm);
+  if (out.solver.success) out.solution = previous;
   out.success = out.solver.success;
   out.mesh_converged = out.success && out.max_defect_error <= settings.mesh_tolerance;
   if (!previous.empty()) {
@@ -536,6 +546,45 @@ Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dS
     post_process(problem, b, previous, hs, out);
   }
   out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+nlohmann::json launch3d_solution_json(const Launch3dResult& r) {
+  nlohmann::json phases = nlohmann::json::array();
+  for (const optim::PhaseTrajectory& ph : r.solution) {
+    nlohmann::json z = nlohmann::json::array(), u = nlohmann::json::array();
+    for (const auto& v : ph.z) z.push_back(std::vector<double>(v.data(), v.data() + v.size()));
+    for (const auto& v : ph.u) u.push_back(std::vector<double>(v.data(), v.data() + v.size()));
+    phases.push_back({{"start_time", ph.start_time}, {"duration", ph.duration}, {"tau", ph.tau}, {"states", z}, {"controls", u}});
+  }
+  return {{"format", "ascentopt launch3d solution 1"}, {"units", "canonical"}, {"phases", phases}};
+}
+
+std::optional<std::vector<optim::PhaseTrajectory>> launch3d_solution_from_json(const nlohmann::json& j) {
+  if (!j.is_object() || j.value("format", "") != "ascentopt launch3d solution 1" || !j.contains("phases")) return std::nullopt;
+  std::vector<optim::PhaseTrajectory> out;
+  try {
+    for (const auto& ph : j["phases"]) {
+      optim::PhaseTrajectory tr;
+      tr.start_time = ph.at("start_time").get<double>();
+      tr.duration = ph.at("duration").get<double>();
+      tr.tau = ph.at("tau").get<std::vector<double>>();
+      for (const auto& row : ph.at("states")) {
+        const auto v = row.get<std::vector<double>>();
+        if (v.size() != static_cast<std::size_t>(Model::NX + Model::NQ)) return std::nullopt;
+        tr.z.push_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+      }
+      for (const auto& row : ph.at("controls")) {
+        const auto v = row.get<std::vector<double>>();
+        if (v.size() != static_cast<std::size_t>(Model::NU)) return std::nullopt;
+        tr.u.push_back(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+      }
+      if (tr.tau.size() < 2 || tr.z.size() != tr.tau.size() || tr.u.size() != tr.tau.size()) return std::nullopt;
+      out.push_back(std::move(tr));
+    }
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
   return out;
 }
 

@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "core/dynamics3d.hpp"
@@ -148,6 +149,7 @@ struct Launch3dResult {
   std::vector<double> phase_durations;  // s
   std::vector<Launch3dSample> trajectory;
   Launch3dEnergy energy;
+  std::vector<optim::PhaseTrajectory> solution;  // the NLP's points, canonical units: a neighbour's warm start
 };
 
 // Collocation model in canonical units (length R_e, speed sqrt(mu/R_e),
@@ -213,7 +215,14 @@ struct Launch3dNlp {
 std::unique_ptr<Launch3dNlp> build_launch3d_nlp(const Launch3dProblem& problem, const Launch3dSettings& settings);
 
 // Cold start, solve, refine the mesh, and the ledger of the optimum.
-Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dSettings& settings);
+// warm: a converged solution of a neighbouring problem (Launch3dResult::solution,
+// the same phases), the first guess instead of the cold start.
+Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dSettings& settings,
+                                 const std::vector<optim::PhaseTrajectory>* warm = nullptr);
+// The solution as JSON and back (a study's continuation); the reader
+// returns nothing for a document that is not one.
+nlohmann::json launch3d_solution_json(const Launch3dResult& result);
+std::optional<std::vector<optim::PhaseTrajectory>> launch3d_solution_from_json(const nlohmann::json& j);
 
 // The console report, output files.
 std::string launch3d_report(const Launch3dProblem& problem, const Launch3dResult& result);

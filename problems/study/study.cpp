@@ -165,7 +165,7 @@ StudySpec read_study_file(ConfigReader& reader) {
   spec.file = reader.file();
   spec.text = reader.text();
   ConfigMap root = reader.root();
-  root.only_keys({"kind", "name", "mission", "command", "sweep", "monte_carlo", "continuation", "plots"});
+  root.only_keys({"kind", "name", "mission", "command", "sweep", "monte_carlo", "continuation", "continuation_from", "plots"});
   if (root.has("kind")) {
     const std::string kind = root.string("kind");
     if (root.valid("kind") && kind != "study") root.error("kind", "a study file is kind: study, not " + quoted_value(kind));
@@ -179,6 +179,12 @@ StudySpec read_study_file(ConfigReader& reader) {
     return c == "optimize" ? StudyCommand::optimize : c == "tune" ? StudyCommand::tune : StudyCommand::simulate;
   }();
   spec.continuation = root.boolean("continuation", true);
+  {
+    const std::string from = root.choice("continuation_from", {"middle", "first", "last"}, "middle");
+    spec.chain_start = from == "first" ? StudySpec::ChainStart::first
+                       : from == "last" ? StudySpec::ChainStart::last
+                                        : StudySpec::ChainStart::middle;
+  }
   const bool has_sweep = root.has("sweep"), has_mc = root.has("monte_carlo");
   if (has_sweep == has_mc) root.error("", "give exactly one of `sweep:` (a grid) or `monte_carlo:` (dispersed samples)");
   if (!root.valid("mission")) reader.throw_if_errors();
@@ -367,7 +373,7 @@ std::vector<StudyCase> study_cases(const StudySpec& spec) {
   std::size_t total = 1;
   for (const StudyKey& k : spec.keys) total *= k.values.size();
   const std::size_t line = spec.keys.empty() ? 1 : spec.keys.back().values.size();
-  const bool chained = spec.continuation && spec.command == StudyCommand::optimize && spec.mission_kind == "launch";
+  const bool chained = spec.continuation && spec.command == StudyCommand::optimize;
   for (std::size_t i = 0; i < total; ++i) {
     StudyCase c;
     c.index = static_cast<int>(i);
@@ -379,7 +385,10 @@ std::vector<StudyCase> study_cases(const StudySpec& spec) {
       rest /= n;
     }
     if (chained && line > 1) {
-      const std::size_t j = i % line, middle = (line - 1) / 2;
+      const std::size_t j = i % line;
+      const std::size_t middle = spec.chain_start == StudySpec::ChainStart::first  ? 0
+                                 : spec.chain_start == StudySpec::ChainStart::last ? line - 1
+                                                                                   : (line - 1) / 2;
       if (j > middle) c.predecessor = static_cast<int>(i - 1);
       if (j < middle) c.predecessor = static_cast<int>(i + 1);
     }
@@ -497,11 +506,13 @@ void run_launch(const StudySpec& spec, ConfigReader& file, const std::string* wa
   }
 }
 
-void run_launch3d(ConfigReader& file, CaseOutcome& o) {
+void run_launch3d(ConfigReader& file, const std::string* warm_solution, CaseOutcome& o) {
   const LoadedLaunch3d loaded = load_launch3d(file);
-  const Launch3dResult r = optimize_launch3d(loaded.problem, loaded.settings);
+  std::optional<std::vector<optim::PhaseTrajectory>> warm;
+  if (warm_solution) warm = launch3d_solution_from_json(nlohmann::json::parse(*warm_solution));
+  const Launch3dResult r = optimize_launch3d(loaded.problem, loaded.settings, warm ? &*warm : nullptr);
   o.outputs[kIterations] = r.total_iterations;
-  o.outputs[kWarm] = 0.0;
+  o.outputs[kWarm] = warm ? 1.0 : 0.0;
   o.ok = r.success && std::isfinite(r.final_mass);
   if (!o.ok) {
     o.reason = "Ipopt: " + r.solver.status;
@@ -524,6 +535,7 @@ void run_launch3d(ConfigReader& file, CaseOutcome& o) {
   o.outputs[kSteering] = r.energy.steering;
   o.outputs[kOther] = r.energy.accelerator;
   o.outputs[kBurnout] = r.final_time;
+  o.solution = launch3d_solution_json(r).dump();
 }
 
 std::string csv_number(double x) { return std::isfinite(x) ? fmt::format("{:.12g}", x) : ""; }
@@ -545,7 +557,7 @@ CaseOutcome run_study_case(const StudySpec& spec, const StudyCase& c, const std:
   try {
     ConfigReader file(ConfigReader::FromText{}, case_text(spec, c), case_name(spec, c.index));
     read_guarded(file, [&](ConfigReader& f) {
-      if (spec.mission_kind == "launch3d") run_launch3d(f, o);
+      if (spec.mission_kind == "launch3d") run_launch3d(f, warm_solution, o);
       else run_launch(spec, f, warm_solution, o);
       return 0;
     });

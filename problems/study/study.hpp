@@ -52,6 +52,10 @@ struct StudySpec {
   // along the last key (the one that varies fastest); each line of the grid
   // starts cold at its middle and continues outward both ways.
   bool continuation = true;
+  // Where each line's chain starts cold: its middle (two chains outward),
+  // its first point or its last (one chain), for a line whose one end is the
+  // easy problem.
+  enum class ChainStart { middle, first, last } chain_start = ChainStart::middle;
   std::vector<std::string> plot_outputs;  // results columns plotted against each key, or histogrammed
   std::optional<std::array<std::string, 2>> scatter;  // x and y columns
 };
@@ -92,7 +96,7 @@ struct CaseOutcome {
   bool ok = false;
   std::string reason;                 // failure reason; empty when ok
   std::vector<double> outputs;        // study_output_columns(); NaN where not computed
-  std::string solution;               // optimize (launch): the solution JSON, for a neighbour's warm start
+  std::string solution;               // optimize: the solution JSON, for a neighbour's warm start
 };
 // Runs one case; never throws for a case's own failure (a mission the
 // loader refuses, a failed flight or solve): that is a failed outcome.

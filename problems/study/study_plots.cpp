@@ -87,11 +87,35 @@ std::vector<Plot> study_plots(const StudyPlotRequest& req, const StudyTable& t, 
       for (const std::string& in : req.inputs) {
         const int x = column_number(t, in);
         if (x == 0) continue;
+        // Rows are in the order the cases finished: smooth unique sorts each
+        // series by x. A second swept key draws one line per value.
+        std::vector<std::string> others;
+        for (const std::string& o : req.inputs)
+          if (o != in) others.push_back(o);
+        std::string plot;
+        if (others.empty()) {
+          plot = fmt::format("'{}' every ::1 using {}:{} smooth unique with linespoints lw 2 pt 7 lc rgb '#1f77b4' notitle", file, x, y);
+        } else {
+          std::vector<double> levels;
+          if (others.size() == 1) {
+            levels = values_of(t, others.front());
+            std::sort(levels.begin(), levels.end());
+            levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+          }
+          if (others.size() == 1 && levels.size() <= 10) {
+            const int o = column_number(t, others.front());
+            for (std::size_t k = 0; k < levels.size(); ++k)
+              plot += fmt::format("{}'{}' every ::1 using {}:(abs(${} - ({:.17g})) <= 1e-9 * abs({:.17g}) + 1e-300 ? ${} : NaN) "
+                                  "smooth unique with linespoints lw 2 pt 7 lc {} title '{} = {:.6g}' noenhanced",
+                                  k ? ", " : "", file, x, o, levels[k], levels[k], y, k + 1, others.front(), levels[k]);
+          } else {
+            plot = fmt::format("'{}' every ::1 using {}:{} with points pt 7 lc rgb '#1f77b4' notitle", file, x, y);
+          }
+        }
         plots.push_back({"sweep_" + file_stem(out) + "_vs_" + file_stem(in), out + " against " + in,
-                         fmt::format("{}set xlabel '{}' noenhanced\nset ylabel '{}' noenhanced\n"
-                                     "plot '{}' every ::1 using {}:{} with linespoints lw 2 pt 7 lc rgb '#1f77b4' notitle\n",
-                                     kHeader, in, out, file, x, y),
-                         700, 420});
+                         fmt::format("{}set xlabel '{}' noenhanced\nset ylabel '{}' noenhanced\nset key outside right\nplot {}\n",
+                                     kHeader, in, out, plot),
+                         760, 420});
       }
     }
   }

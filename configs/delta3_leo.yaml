@@ -1,8 +1,9 @@
-# Betts' Delta III launch (configs/delta3_betts.yaml) with the orbit's
-# right ascension of the ascending node left free (the launch time is
-# free): the orbit's inclination can then be changed alone, as the payload
-# versus inclination study does (configs/studies/delta3_payload_vs_inclination.yaml).
-# Everything else is Betts' problem as stated there.
+# Betts' Delta III vehicle (configs/delta3_betts.yaml: the same stages,
+# phases, aerodynamics and launch site at 28.5 deg N over the rotating
+# Earth) into a 400 km circular orbit whose node is free (the launch time
+# free), so that its inclination can be changed alone: the payload versus
+# inclination study (configs/studies/delta3_payload_vs_inclination.yaml).
+# Betts' own target is the transfer orbit of delta3_betts.yaml.
 # Betts' Delta III launch vehicle ascent (J. T. Betts, Practical Methods for
 # Optimal Control and Estimation Using Nonlinear Programming, 2nd ed., 2010,
 # example 6.15): a 3-D point
@@ -11,7 +12,7 @@
 # the target orbit (true anomaly free). Reported optimum 7529.712 kg, t_f
 # about 924.14 s. `ascentopt optimize configs/delta3_betts.yaml`.
 kind: launch3d
-name: Delta III (Betts ex. 6.15), node free
+name: Delta III (Betts ex. 6.15 vehicle) to a 400 km circular orbit
 
 earth:
   mu_m3_s2: 3.986012e14
@@ -84,8 +85,6 @@ vehicle:
       burn: [stage2]
       max_duration_s: 700           # [261, t_f], t_f <= 961 s and free
 
-target:                             # the five elements; the true anomaly is free
-  semi_major_axis_m: 24361140
-  eccentricity: 0.7308
+target:                             # a circular low orbit of this inclination; node free (the launch time free)
+  circular_altitude_m: 400000
   inclination_deg: 28.5
-  argument_of_periapsis_deg: 130.5
