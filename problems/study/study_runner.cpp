@@ -177,7 +177,7 @@ class ProcessWorker final : public CaseWorker {
     }
     pid_ = -1;
   }
-  int fd() const { return result_fd_; }
+  int ready_fd() const override { return result_fd_; }
 
  private:
   pid_t pid_;
@@ -367,7 +367,20 @@ StudyRunSummary run_study(const StudySpec& spec, const std::vector<StudyCase>& c
       s.failed += o->ok ? 0 : 1;
       progress(false);
     }
-    if (!moved) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    if (!moved) {
+      // Sleep until a worker answers: on the pipes of busy processes (woken
+      // by a signal or after 50 ms, to see an interrupt), else briefly.
+      std::vector<pollfd> fds;
+      bool all_fds = true;
+      for (std::size_t w = 0; w < workers.size(); ++w) {
+        if (running[w] < 0) continue;
+        const int fd = workers[w]->ready_fd();
+        if (fd < 0) all_fds = false;
+        else fds.push_back({fd, POLLIN, 0});
+      }
+      if (all_fds && !fds.empty()) (void)::poll(fds.data(), fds.size(), 50);
+      else std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
   }
   for (auto& w : workers) w->stop();
   progress(true);

@@ -33,6 +33,9 @@ class CaseWorker {
   virtual void start(const CaseTask& task) = 0;  // only when idle
   virtual std::optional<CaseOutcome> poll() = 0;  // without blocking: the outcome once the case is done
   virtual void stop() = 0;                        // no more cases; an unfinished one is abandoned
+  // A file descriptor that becomes readable when the running case is done
+  // (a process's pipe), for the coordinator to sleep on; -1: poll instead.
+  virtual int ready_fd() const { return -1; }
 };
 
 // Runs a task in this process, inside start().
