@@ -289,6 +289,12 @@ StudySpec read_study_file(ConfigReader& reader) {
         }
       }
       if (key.name.empty()) continue;
+      if (key.relative && key.where.initial == 0.0) {
+        entry.error(entry.has("split") ? "split" : "key",
+                    fmt::format("'{}' is 0 in the mission file: a relative dispersion of it changes nothing (relative: false "
+                                "disperses it by an absolute amount)", key.name));
+        continue;
+      }
       if (!add_key(entry, key, entry.has("split") ? "split" : "key")) continue;
       spec.keys.push_back(std::move(key));
     }

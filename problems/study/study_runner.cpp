@@ -8,11 +8,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -140,50 +143,123 @@ std::optional<std::string> receive_message(int fd) {
   ::signal(SIGINT, SIG_IGN);
   ::signal(SIGTERM, SIG_DFL);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // Fault injection for the test of a worker that dies in a case.
+  const char* abort_at = std::getenv("ASCENTOPT_STUDY_ABORT_CASE");
+  const int abort_case = abort_at && *abort_at ? std::atoi(abort_at) : -1;
   while (const std::optional<std::string> m = receive_message(task_fd)) {
     if (m->empty()) break;
     const CaseTask t = decode_task(*m);
+    if (t.index == abort_case) std::abort();
     const CaseOutcome o = run_study_case(spec, case_at(cases, t.index), t.warm.empty() ? nullptr : &t.warm);
     if (!send_message(result_fd, encode_outcome(o))) break;
   }
   ::_exit(0);
 }
 
+struct ChildProcess {
+  pid_t pid;
+  int task_fd, result_fd;
+};
+ChildProcess spawn_child(const StudySpec& spec, const std::vector<StudyCase>& cases);
+
+// A worker process; one that dies in a case (a crash in a model or the
+// solver) reports that case failed and is replaced before its next case.
 class ProcessWorker final : public CaseWorker {
  public:
-  ProcessWorker(pid_t pid, int task_fd, int result_fd) : pid_(pid), task_fd_(task_fd), result_fd_(result_fd) {}
+  ProcessWorker(const StudySpec& spec, const std::vector<StudyCase>& cases, ChildProcess child)
+      : spec_(spec), cases_(cases), pid_(child.pid), task_fd_(child.task_fd), result_fd_(child.result_fd) {}
   ~ProcessWorker() override { stop(); }
   void start(const CaseTask& t) override {
-    if (!send_message(task_fd_, encode_task(t))) throw std::runtime_error(fmt::format("study worker {} has gone", pid_));
+    if (pid_ <= 0) {
+      const ChildProcess c = spawn_child(spec_, cases_);
+      pid_ = c.pid;
+      task_fd_ = c.task_fd;
+      result_fd_ = c.result_fd;
+    }
+    index_ = t.index;
     busy_ = true;
+    if (!send_message(task_fd_, encode_task(t))) died_ = true;  // poll reports it
   }
   std::optional<CaseOutcome> poll() override {
     if (!busy_) return std::nullopt;
-    pollfd p{result_fd_, POLLIN, 0};
-    if (::poll(&p, 1, 0) <= 0) return std::nullopt;
-    const std::optional<std::string> m = receive_message(result_fd_);
-    if (!m) throw std::runtime_error(fmt::format("study worker {} ended without its result", pid_));
+    if (!died_) {
+      pollfd p{result_fd_, POLLIN, 0};
+      if (::poll(&p, 1, 0) <= 0) return std::nullopt;
+      if (const std::optional<std::string> m = receive_message(result_fd_)) {
+        busy_ = false;
+        return decode_outcome(*m);
+      }
+    }
+    // The process ended without the result: the case failed with it.
+    CaseOutcome o;
+    o.index = index_;
+    o.outputs.assign(study_output_columns().size(), std::numeric_limits<double>::quiet_NaN());
+    close_pipes();
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    o.reason = WIFSIGNALED(status) ? fmt::format("the case's worker process died: signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)))
+                                   : fmt::format("the case's worker process died: exit status {}", WEXITSTATUS(status));
+    pid_ = -1;
     busy_ = false;
-    return decode_outcome(*m);
+    died_ = false;
+    return o;
   }
   void stop() override {
     if (pid_ <= 0) return;
-    if (busy_) ::kill(pid_, SIGKILL);  // an abandoned case
+    if (busy_ || died_) ::kill(pid_, SIGKILL);  // an abandoned case
     else send_message(task_fd_, std::string());
-    ::close(task_fd_);
-    ::close(result_fd_);
+    close_pipes();
     int status = 0;
     while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
     }
     pid_ = -1;
   }
-  int ready_fd() const override { return result_fd_; }
+  int ready_fd() const override { return pid_ > 0 && !died_ ? result_fd_ : -1; }
+  void close_pipes();
 
  private:
+  const StudySpec& spec_;
+  const std::vector<StudyCase>& cases_;
   pid_t pid_;
   int task_fd_, result_fd_;
-  bool busy_ = false;
+  int index_ = -1;
+  bool busy_ = false, died_ = false;
 };
+
+// The coordinator's own descriptors are closed in each child (all opened
+// O_CLOEXEC, but fork does not exec): a child must not hold its siblings'
+// pipes open, or a sibling that dies would never read as ended.
+std::vector<int> coordinator_fds;
+
+void ProcessWorker::close_pipes() {
+  for (int fd : {task_fd_, result_fd_}) {
+    ::close(fd);
+    coordinator_fds.erase(std::remove(coordinator_fds.begin(), coordinator_fds.end(), fd), coordinator_fds.end());
+  }
+}
+
+ChildProcess spawn_child(const StudySpec& spec, const std::vector<StudyCase>& cases) {
+  int task[2], result[2];
+  if (::pipe2(task, O_CLOEXEC) != 0 || ::pipe2(result, O_CLOEXEC) != 0)
+    throw std::runtime_error("cannot create the study's worker pipes");
+  ::signal(SIGPIPE, SIG_IGN);  // a worker that died: its pipe's write fails instead of killing the coordinator
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot start a study worker process");
+  if (pid == 0) {
+    ::close(task[1]);
+    ::close(result[0]);
+    for (int fd : coordinator_fds) ::close(fd);
+    child_loop(spec, cases, task[0], result[1]);
+  }
+  ::close(task[0]);
+  ::close(result[1]);
+  coordinator_fds.push_back(task[1]);
+  coordinator_fds.push_back(result[0]);
+  return {pid, task[1], result[0]};
+}
 
 // 64-bit FNV-1a: a fingerprint of the study and mission texts, to tell a
 // folder of this study from another's.
@@ -235,25 +311,7 @@ std::unique_ptr<CaseWorker> thread_worker(const StudySpec& spec, const std::vect
 std::vector<std::unique_ptr<CaseWorker>> process_workers(const StudySpec& spec, const std::vector<StudyCase>& cases,
                                                          int count) {
   std::vector<std::unique_ptr<CaseWorker>> out;
-  std::fflush(stdout);
-  std::fflush(stderr);
-  for (int i = 0; i < count; ++i) {
-    int task[2], result[2];
-    if (::pipe2(task, O_CLOEXEC) != 0 || ::pipe2(result, O_CLOEXEC) != 0)
-      throw std::runtime_error("cannot create the study's worker pipes");
-    const pid_t pid = ::fork();
-    if (pid < 0) throw std::runtime_error("cannot start a study worker process");
-    if (pid == 0) {
-      ::close(task[1]);
-      ::close(result[0]);
-      // The earlier workers are the coordinator's: never stopped from here.
-      for (auto& w : out) (void)w.release();
-      child_loop(spec, cases, task[0], result[1]);
-    }
-    ::close(task[0]);
-    ::close(result[1]);
-    out.push_back(std::make_unique<ProcessWorker>(pid, task[1], result[0]));
-  }
+  for (int i = 0; i < count; ++i) out.push_back(std::make_unique<ProcessWorker>(spec, cases, spawn_child(spec, cases)));
   return out;
 }
 
@@ -270,6 +328,10 @@ StudyFolder open_study_folder(const StudySpec& spec, const std::vector<StudyCase
                              {"mission_fingerprint", fingerprint(spec.mission_text)},
                              {"cases", cases.size()},
                              {"header", results_header(spec)}};
+  if (!fs::exists(results))
+    for (const char* other : {"summary.json", "comparison.json", "trajectory.csv"})
+      if (fs::exists(dir + "/" + other))
+        throw StudyFolderError(dir + " holds another command's outputs (" + other + "): use another --out for the study");
   if (fs::exists(results)) {
     nlohmann::json have;
     try {

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <fstream>
@@ -199,6 +200,25 @@ TEST(StudyCommand, CtrlCKeepsTheFinishedRows) {
   EXPECT_EQ(rows_of(dir).size(), 400u);
 }
 
+TEST(StudyCommand, AWorkerThatDiesFailsItsCaseOnly) {
+  // ASCENTOPT_STUDY_ABORT_CASE makes the worker process abort on that case.
+  const std::string study = write_study("crash", "configs/delta2.yaml", monte_carlo(12));
+  const std::string dir = scratch_path("crash_dir").string(), ref = scratch_path("crash_ref").string();
+  ASSERT_EQ(run("study " + study + " --out " + ref + " --jobs 1 --no-plots").code, 0);
+  setenv("ASCENTOPT_STUDY_ABORT_CASE", "5", 1);  // popen's shell inherits it
+  const CommandResult r = run("study " + study + " --out " + dir + " --jobs 2 --no-plots");
+  unsetenv("ASCENTOPT_STUDY_ABORT_CASE");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto rows = rows_of(dir), expected = rows_of(ref);
+  ASSERT_EQ(rows.size(), 12u);
+  const auto& f = rows.at(5);
+  EXPECT_NE(std::find(f.begin(), f.end(), "failed"), f.end());
+  EXPECT_NE(f.back().find("worker process died: signal 6"), std::string::npos) << f.back();
+  rows.erase(5);
+  expected.erase(5);
+  EXPECT_EQ(rows, expected);  // the replacement worker ran the rest as a serial run does
+}
+
 TEST(StudyCommand, AnotherStudysFolderAndBadKeysAreExitTwo) {
   const std::string a = write_study("fa", "configs/delta2.yaml", monte_carlo(3));
   const std::string b = write_study("fb", "configs/delta2.yaml", monte_carlo(4));
@@ -207,6 +227,12 @@ TEST(StudyCommand, AnotherStudysFolderAndBadKeysAreExitTwo) {
   const CommandResult other = run("study " + b + " --out " + dir + " --no-plots");
   EXPECT_EQ(other.code, 2) << other.output;
   EXPECT_NE(other.output.find("different study"), std::string::npos) << other.output;
+  // A simulate's folder is not overwritten by a study.
+  const std::string flight = scratch_path("flight").string();
+  ASSERT_EQ(run("simulate " + source_path("configs/delta2.yaml") + " --out " + flight).code, 0);
+  const CommandResult over = run("study " + a + " --out " + flight + " --no-plots");
+  EXPECT_EQ(over.code, 2) << over.output;
+  EXPECT_NE(over.output.find("another command's outputs"), std::string::npos) << over.output;
 
   const std::string bad = write_study("bad", "configs/delta2.yaml",
                                       "sweep:\n  - {key: vehicle.stages.stage9.fueled_mass_kg, values: [1]}\n");

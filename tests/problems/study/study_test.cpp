@@ -221,6 +221,11 @@ TEST(Study, BadStudiesNameTheStudyFilesLine) {
                                           "  - {key: vehicle.payload_kg, values: [2001]}\n"))
                 .find("already set"),
             std::string::npos);
+  // The launch altitude is 0: relative dispersions of it would change nothing.
+  EXPECT_NE(study_error(write_study("k8", "monte_carlo:\n  samples: 10\n  dispersions:\n"
+                                          "    - {key: launch.altitude_m, distribution: normal, sigma: 0.1}\n"))
+                .find("relative: false"),
+            std::string::npos);
   // A launch3d mission is optimised only.
   const std::string l3 = scratch_path("l3.yaml").string();
   std::ofstream(l3) << "kind: study\nmission: " << source_path("configs/delta3_betts.yaml")
