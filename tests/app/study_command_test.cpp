@@ -146,13 +146,24 @@ TEST(StudyCommand, ThreeMpiRanksGiveTheSerialRows) {
   const std::string study = write_study("mpi", "configs/delta2.yaml", monte_carlo(30));
   const std::string serial = scratch_path("mpi_serial").string(), ranks = scratch_path("mpi_ranks").string();
   ASSERT_EQ(run("study " + study + " --out " + serial + " --jobs 1 --no-plots").code, 0);
-  const std::string cmd = std::string(ASCENTOPT_TEST_MPIRUN) + " --allow-run-as-root --oversubscribe -n 3 " + binary_path() +
-                          " study " + study + " --out " + ranks + " --no-plots 2>&1";
+  // In the sanitizer build: OpenMPI does not free what its dlopen'd
+  // components allocate by MPI_Finalize, which LeakSanitizer reports at every
+  // rank's exit; leaks are not checked on the ranks (the coordinator, the
+  // runner and the cases are, by the --jobs tests above). ASan's other
+  // checks stay on.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string asan_saved = asan ? asan : "";
+  const std::string options = std::string(asan ? asan : "") + (asan && *asan ? ":" : "") + "detect_leaks=0";
+  setenv("ASAN_OPTIONS", options.c_str(), 1);
+  const std::string cmd = std::string(ASCENTOPT_TEST_MPIRUN) + " --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -n 3 " +
+                          binary_path() + " study " + study + " --out " + ranks + " --no-plots 2>&1";
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
   std::string out;
   char buf[4096];
   while (pipe && fgets(buf, sizeof buf, pipe.get())) out += buf;
   const int status = pclose(pipe.release());
+  if (asan) setenv("ASAN_OPTIONS", asan_saved.c_str(), 1);
+  else unsetenv("ASAN_OPTIONS");
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
   EXPECT_NE(out.find("MPI: 3 ranks"), std::string::npos) << out;
   EXPECT_EQ(rows_of(ranks), rows_of(serial));
