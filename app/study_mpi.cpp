@@ -39,7 +39,8 @@ int run_study_on_ranks(const StudyCommand&) { return 2; }
 
 namespace {
 
-constexpr int kTagTask = 1, kTagResult = 2, kTagStop = 3;
+// Tags: a case for slot k is kTagTask + 2k, its result kTagResult + 2k.
+constexpr int kTagTask = 1, kTagResult = 2, kTagStop = 9;
 
 // Debian's sequential MUMPS (linked through Ipopt) defines its own dummy
 // MPI_Init, MPI_Comm_rank, MPI_Finalize and MPI_Wtime, which come before
@@ -63,39 +64,44 @@ std::string receive_bytes(int rank, int tag, MPI_Status& status) {
   return bytes;
 }
 
-// A rank other than 0, seen from the coordinator.
+// One of a rank's two case slots, seen from the coordinator. Each rank
+// other than 0 holds up to two cases (the second queued in MPI while it runs
+// the first), so it never waits for the coordinator, which checks the ranks
+// at most every millisecond; results come back on the slot's tag.
 class RankWorker final : public problems::CaseWorker {
  public:
-  explicit RankWorker(int rank) : rank_(rank) {}
+  RankWorker(int rank, int slot) : rank_(rank), slot_(slot) {}
   void start(const problems::CaseTask& t) override {
-    send_bytes(problems::encode_task(t), rank_, kTagTask);
+    send_bytes(problems::encode_task(t), rank_, kTagTask + 2 * slot_);
     busy_ = true;
   }
   std::optional<problems::CaseOutcome> poll() override {
     if (!busy_) return std::nullopt;
     int flag = 0;
     MPI_Status status;
-    MPI_Iprobe(rank_, kTagResult, MPI_COMM_WORLD, &flag, &status);
+    MPI_Iprobe(rank_, result_tag(), MPI_COMM_WORLD, &flag, &status);
     if (!flag) return std::nullopt;
     busy_ = false;
-    return problems::decode_outcome(receive_bytes(rank_, kTagResult, status));
+    return problems::decode_outcome(receive_bytes(rank_, result_tag(), status));
   }
   void stop() override {
     if (stopped_) return;
     stopped_ = true;
     // A rank still busy finishes its case first (MPI has no cancel); its
-    // result is received and dropped so that it can take the stop.
+    // result is received and dropped. Slot 0 tells the rank to stop: after
+    // any case of slot 1 queued before it, whose result slot 1 drains.
     if (busy_) {
       MPI_Status status;
-      MPI_Probe(rank_, kTagResult, MPI_COMM_WORLD, &status);
-      (void)receive_bytes(rank_, kTagResult, status);
+      MPI_Probe(rank_, result_tag(), MPI_COMM_WORLD, &status);
+      (void)receive_bytes(rank_, result_tag(), status);
       busy_ = false;
     }
-    send_bytes(std::string(), rank_, kTagStop);
+    if (slot_ == 0) send_bytes(std::string(), rank_, kTagStop);
   }
 
  private:
-  int rank_;
+  int result_tag() const { return kTagResult + 2 * slot_; }
+  int rank_, slot_;
   bool busy_ = false, stopped_ = false;
 };
 
@@ -105,10 +111,11 @@ void serve_cases(const problems::StudySpec& spec, const std::vector<problems::St
     MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
     const std::string bytes = receive_bytes(0, status.MPI_TAG, status);
     if (status.MPI_TAG == kTagStop) return;
+    const int slot = (status.MPI_TAG - kTagTask) / 2;
     const problems::CaseTask t = problems::decode_task(bytes);
     const problems::CaseOutcome o = problems::run_study_case(spec, cases.at(static_cast<std::size_t>(t.index)),
                                                              t.warm.empty() ? nullptr : &t.warm);
-    send_bytes(problems::encode_outcome(o), 0, kTagResult);
+    send_bytes(problems::encode_outcome(o), 0, kTagResult + 2 * slot);
   }
 }
 
@@ -136,7 +143,8 @@ int coordinate(const StudyCommand& cmd, const problems::StudySpec& spec, const s
   if (agree(code) != 0) return 2;
   std::vector<std::unique_ptr<problems::CaseWorker>> workers;
   workers.push_back(problems::thread_worker(spec, cases));  // rank 0's own share
-  for (int r = 1; r < size; ++r) workers.push_back(std::make_unique<RankWorker>(r));
+  for (int slot = 0; slot < 2; ++slot)
+    for (int r = 1; r < size; ++r) workers.push_back(std::make_unique<RankWorker>(r, slot));
   std::signal(SIGINT, on_rank_interrupt);
   std::signal(SIGTERM, on_rank_interrupt);
   problems::StudyRunOptions options;

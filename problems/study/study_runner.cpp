@@ -74,27 +74,40 @@ class InlineWorker final : public CaseWorker {
   std::optional<CaseOutcome> done_;
 };
 
+// A case on a thread of this process; the thread writes a byte to a pipe
+// when it is done, so that the coordinator can sleep on it.
 class ThreadWorker final : public CaseWorker {
  public:
-  ThreadWorker(const StudySpec& spec, const std::vector<StudyCase>& cases) : spec_(spec), cases_(cases) {}
-  ~ThreadWorker() override { stop(); }
+  ThreadWorker(const StudySpec& spec, const std::vector<StudyCase>& cases) : spec_(spec), cases_(cases) {
+    if (::pipe2(wake_, O_CLOEXEC) != 0) throw std::runtime_error("cannot create the study thread's pipe");
+  }
+  ~ThreadWorker() override {
+    stop();
+    ::close(wake_[0]);
+    ::close(wake_[1]);
+  }
   void start(const CaseTask& t) override {
     if (thread_.joinable()) thread_.join();
     finished_ = false;
     thread_ = std::thread([this, t] {
       result_ = run_study_case(spec_, case_at(cases_, t.index), t.warm.empty() ? nullptr : &t.warm);
       finished_.store(true, std::memory_order_release);
+      const char byte = 1;
+      (void)!::write(wake_[1], &byte, 1);
     });
   }
   std::optional<CaseOutcome> poll() override {
     if (!thread_.joinable() || !finished_.load(std::memory_order_acquire)) return std::nullopt;
     thread_.join();
+    char byte = 0;
+    (void)!::read(wake_[0], &byte, 1);
     return std::move(result_);
   }
   // A case cannot be abandoned mid-solve on a thread: the last one finishes.
   void stop() override {
     if (thread_.joinable()) thread_.join();
   }
+  int ready_fd() const override { return wake_[0]; }
 
  private:
   const StudySpec& spec_;
@@ -102,6 +115,7 @@ class ThreadWorker final : public CaseWorker {
   std::thread thread_;
   std::atomic<bool> finished_{false};
   CaseOutcome result_;
+  int wake_[2] = {-1, -1};
 };
 
 // Length-prefixed messages over a pipe.
@@ -430,8 +444,10 @@ StudyRunSummary run_study(const StudySpec& spec, const std::vector<StudyCase>& c
       progress(false);
     }
     if (!moved) {
-      // Sleep until a worker answers: on the pipes of busy processes (woken
-      // by a signal or after 50 ms, to see an interrupt), else briefly.
+      // Sleep until a worker answers: on the pipes of busy processes and
+      // threads (woken by a signal or after 50 ms, to see an interrupt);
+      // with a worker that has none (an MPI rank, which holds a second case
+      // queued meanwhile), at most 1 ms.
       std::vector<pollfd> fds;
       bool all_fds = true;
       for (std::size_t w = 0; w < workers.size(); ++w) {
@@ -440,8 +456,12 @@ StudyRunSummary run_study(const StudySpec& spec, const std::vector<StudyCase>& c
         if (fd < 0) all_fds = false;
         else fds.push_back({fd, POLLIN, 0});
       }
-      if (all_fds && !fds.empty()) (void)::poll(fds.data(), fds.size(), 50);
-      else std::this_thread::sleep_for(std::chrono::microseconds(100));
+      if (all_fds && !fds.empty()) {
+        (void)::poll(fds.data(), fds.size(), 50);
+      } else {
+        const timespec wait{0, 1000000};
+        (void)::ppoll(fds.data(), fds.size(), &wait, nullptr);
+      }
     }
   }
   for (auto& w : workers) w->stop();
