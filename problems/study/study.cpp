@@ -48,18 +48,7 @@ std::string first_issue(const ConfigError& e) {
 // section, and the tune: section only for tune cases (its bounds are about
 // the file as written, which a sweep moves away from).
 MissionSections read_case_sections(const StudySpec& spec, ConfigReader& file) {
-  if (spec.command == StudyCommand::tune) return read_mission_sections(file);
-  MissionSections out;
-  std::optional<LoadedMission> mission;
-  try {
-    mission = load_mission(file);
-  } catch (const ConfigError&) {
-    if (!file.has_errors()) throw;
-  }
-  out.optimize = load_optimize_settings(file);
-  file.throw_if_errors();
-  out.mission = std::move(*mission);
-  return out;
+  return read_mission_sections(file, spec.command == StudyCommand::tune);
 }
 
 // Loads a case's text as its command would, whole-file validation included.
@@ -75,31 +64,11 @@ void validate_case_text(const StudySpec& spec, const std::string& text, const st
 
 void read_key(ConfigMap& entry, const StudySpec& spec, const YAML::Node& mission_doc, StudyKey& key) {
   key.line = entry.node().Mark().line + 1;
-  const bool is_split = entry.has("split");
-  if (is_split == entry.has("key")) {
-    entry.error("", "give exactly one of `key` (a key path of the mission file) or `split` (two stage names)");
-    return;
-  }
   std::string problem;
-  std::optional<TuneParameter> where;
-  if (is_split) {
-    const std::vector<std::string> names = entry.string_list("split", true);
-    if (!entry.valid("split")) return;
-    if (names.size() != 2 || names[0] == names[1]) {
-      entry.error("split", "expected two different stage names: [first, second]");
-      return;
-    }
-    where = locate_split_parameter(spec.mission_text, mission_doc, names[0], names[1], problem);
-    if (!where) entry.error("split", problem + " (in " + spec.mission_file + ")");
-  } else {
-    const std::string path = entry.string("key");
-    if (!entry.valid("key")) return;
-    where = locate_parameter(spec.mission_text, mission_doc, path, problem);
-    if (!where) entry.error("key", problem + " (in " + spec.mission_file + ")");
-  }
+  std::optional<TuneParameter> where =
+      read_parameter_entry(entry, spec.mission_text, mission_doc, " (in " + spec.mission_file + ")");
   if (!where) return;
   key.where = std::move(*where);
-  key.where.line = key.line;
   if (entry.has("also")) {
     if (key.where.split) {
       entry.error("also", "a split sets its stages' masses; `also` goes with a `key`");

@@ -391,6 +391,37 @@ std::optional<TuneParameter> locate_split_parameter(const std::string& text, con
   return tp;
 }
 
+std::optional<TuneParameter> read_parameter_entry(ConfigMap& entry, const std::string& text, const YAML::Node& doc,
+                                                  const std::string& context) {
+  const int line = entry.node().Mark().line + 1;
+  const bool is_split = entry.has("split");
+  if (is_split == entry.has("key")) {
+    entry.error("", "give exactly one of `key` (a key path) or `split` (two stage names)");
+    return std::nullopt;
+  }
+  std::string problem;
+  std::optional<TuneParameter> found;
+  if (is_split) {
+    const std::vector<std::string> names = entry.string_list("split", true);
+    if (!entry.valid("split")) return std::nullopt;
+    if (names.size() != 2 || names[0] == names[1]) {
+      entry.error("split", "expected two different stage names: [first, second]");
+      return std::nullopt;
+    }
+    found = locate_split_parameter(text, doc, names[0], names[1], problem);
+  } else {
+    const std::string key = entry.string("key");
+    if (!entry.valid("key")) return std::nullopt;
+    found = locate_parameter(text, doc, key, problem);
+  }
+  if (!found) {
+    entry.error(is_split ? "split" : "key", problem + context);
+    return std::nullopt;
+  }
+  found->line = line;
+  return found;
+}
+
 namespace {
 TuneSettings read_tune_section(ConfigReader& reader) {
   const std::string& text = reader.text();
@@ -410,62 +441,26 @@ TuneSettings read_tune_section(ConfigReader& reader) {
   std::map<std::size_t, std::string> used;  // slot position -> key path that tunes it
   for (ConfigMap& p : t->list_of_maps("parameters", true)) {
     p.only_keys({"key", "split", "lo", "hi"});
-    TuneParameter tp;
-    tp.line = p.node().Mark().line + 1;
-    const bool is_split = p.has("split");
-    if (is_split == p.has("key")) {
-      p.error("", "give exactly one of `key` (a key path) or `split` (two stage names)");
-      continue;
-    }
     const double lo = p.number("lo", Range::any());
     const double hi = p.number("hi", Range::any());
     const bool bounds_ok = p.valid("lo") && p.valid("hi");
     if (bounds_ok && !(lo < hi)) p.error("hi", fmt::format("hi ({}) must be above lo ({})", hi, lo));
+    std::optional<TuneParameter> found = read_parameter_entry(p, text, root.node());
+    if (!found) continue;
+    TuneParameter& tp = *found;
+    if (!tp.split && tp.key_path.rfind("tune", 0) == 0) {
+      p.error("key", "the tune section itself cannot be tuned");
+      continue;
+    }
     tp.lo = lo;
     tp.hi = hi;
-    const YAML::Node doc = root.node();
-    if (is_split) {
-      const std::vector<std::string> names = p.string_list("split", true);
-      if (!p.valid("split")) continue;
-      if (names.size() != 2 || names[0] == names[1]) {
-        p.error("split", "expected two different stage names: [first, second]");
-        continue;
-      }
-      std::string problem;
-      std::optional<TuneParameter> found = locate_split_parameter(text, doc, names[0], names[1], problem);
-      if (!found) {
-        p.error("split", problem);
-        continue;
-      }
-      found->lo = lo;
-      found->hi = hi;
-      found->line = tp.line;
-      tp = std::move(*found);
-      if (bounds_ok && (lo <= 0.0 || hi >= 1.0))
-        p.error(lo <= 0.0 ? "lo" : "hi", "a split is the first stage's share of the pair's fueled mass: lo and hi must lie in (0, 1)");
-    } else {
-      const std::string key = p.string("key");
-      if (!p.valid("key")) continue;
-      if (key.rfind("tune", 0) == 0) {
-        p.error("key", "the tune section itself cannot be tuned");
-        continue;
-      }
-      std::string problem;
-      std::optional<TuneParameter> found = locate_parameter(text, doc, key, problem);
-      if (!found) {
-        p.error("key", problem);
-        continue;
-      }
-      found->lo = lo;
-      found->hi = hi;
-      found->line = tp.line;
-      tp = std::move(*found);
-    }
+    if (tp.split && bounds_ok && (lo <= 0.0 || hi >= 1.0))
+      p.error(lo <= 0.0 ? "lo" : "hi", "a split is the first stage's share of the pair's fueled mass: lo and hi must lie in (0, 1)");
     bool overlap = false;
     for (const ScalarSlot& s : tp.slots) {
       const auto it = used.find(s.pos);
       if (it != used.end()) {
-        p.error(is_split ? "split" : "key", fmt::format("'{}' is already tuned by '{}'", tp.key_path, it->second));
+        p.error(tp.split ? "split" : "key", fmt::format("'{}' is already tuned by '{}'", tp.key_path, it->second));
         overlap = true;
         break;
       }
@@ -473,7 +468,7 @@ TuneSettings read_tune_section(ConfigReader& reader) {
     if (overlap) continue;
     for (const ScalarSlot& s : tp.slots) used[s.pos] = tp.key_path;
     if (bounds_ok && lo < hi && (tp.initial < lo || tp.initial > hi))
-      p.error(is_split ? "split" : "key", fmt::format("the value in the file, {}, lies outside [lo, hi] = [{}, {}]: the search starts from it",
+      p.error(tp.split ? "split" : "key", fmt::format("the value in the file, {}, lies outside [lo, hi] = [{}, {}]: the search starts from it",
                                                       number_text(tp.initial), number_text(lo), number_text(hi)));
     st.parameters.push_back(std::move(tp));
   }
@@ -575,7 +570,7 @@ TuneResult tune_mission(const std::string& text, const std::string& name, const 
   return tune_loaded(text, name, load_mission_from_string(text, name).mission, settings, progress, optimize);
 }
 
-MissionSections read_mission_sections(ConfigReader& file) {
+MissionSections read_mission_sections(ConfigReader& file, bool read_tune) {
   // Each section's reader records its problems on the one ConfigReader and
   // throws at its end; the next still runs, and the last check throws them
   // all. An error not recorded there (none expected) is kept and rethrown.
@@ -592,7 +587,7 @@ MissionSections read_mission_sections(ConfigReader& file) {
   read([&] { mission = load_mission(file); });
   read([&] { out.optimize = load_optimize_settings(file); });
   const YAML::Node root = file.root().node();
-  if (root.IsMap() && root["tune"]) read([&] { out.tune = read_tune_settings(file); });
+  if (read_tune && root.IsMap() && root["tune"]) read([&] { out.tune = read_tune_settings(file); });
   file.throw_if_errors();
   if (unrecorded) std::rethrow_exception(unrecorded);
   out.mission = std::move(*mission);

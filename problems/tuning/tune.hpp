@@ -92,6 +92,12 @@ std::optional<TuneParameter> locate_parameter(const std::string& text, const YAM
                                               std::string& problem);
 std::optional<TuneParameter> locate_split_parameter(const std::string& text, const YAML::Node& doc, const std::string& a,
                                                     const std::string& b, std::string& problem);
+// A parameter entry of a tune: or study file: exactly one of `key` (a key
+// path) or `split` (two different stage names), located in the mission
+// text; errors on the entry's own keys (`context` is appended to a location
+// problem, e.g. the mission file's name). line is the entry's line.
+std::optional<TuneParameter> read_parameter_entry(ConfigMap& entry, const std::string& text, const YAML::Node& doc,
+                                                  const std::string& context = "");
 
 struct TuneEvaluation {
   int index = 0;                   // 1-based
@@ -151,7 +157,9 @@ struct MissionSections {
   OptimizeSettings optimize;
   std::optional<TuneSettings> tune;
 };
-MissionSections read_mission_sections(ConfigReader& file);
+// read_tune false: a tune: section is left unread (a study's simulate and
+// optimize cases, whose values move away from its bounds).
+MissionSections read_mission_sections(ConfigReader& file, bool read_tune = true);
 // The tuning input of a file read whole; a ConfigError when it has no tune:.
 TuneInput tune_input(ConfigReader& file, const MissionSections& sections);
 // From a file the command has parsed (read_mission_sections, then
