@@ -21,11 +21,13 @@
 #include "app/study_command.hpp"
 #include "app/tune_command.hpp"
 #include "core/errors.hpp"
+#include "optim/ipopt_solver.hpp"
 #include "problems/common/config_reader.hpp"
 #include "problems/common/csv_table.hpp"
 
 int main(int argc, char** argv) {
   using namespace ascentopt;
+  optim::keep_solver_memory_in_heap();
   CLI::App cli{"ascentopt: access-to-space trajectory simulation, second-law analysis and optimisation"};
   cli.require_subcommand(1);
 

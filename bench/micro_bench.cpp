@@ -11,13 +11,16 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/aero.hpp"
 #include "core/atmosphere.hpp"
+#include "core/simulate.hpp"
 #include "optim/jet.hpp"
 #include "problems/ascent/ascent_ocp.hpp"
 #include "problems/launch3d/launch3d_config.hpp"
@@ -161,6 +164,39 @@ void BM_Delta3NlpEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_Delta3NlpEvaluation)->Unit(benchmark::kMicrosecond);
 
+// A whole hand-tuned delta2 flight (issue 20's "flights per second per
+// core"), with its trajectory rows and with its event rows alone (what a
+// tuning trial or a Monte Carlo case asks for), and the reading of the
+// mission text that each trial and case does before it flies.
+void BM_Delta2Flight(benchmark::State& state) {
+  static const problems::LoadedMission m = problems::load_mission("configs/delta2.yaml");
+  const core::SimulationOptions options{state.range(0) ? core::TrajectoryRows::every_output_interval
+                                                       : core::TrajectoryRows::events_only};
+  long rhs = 0;
+  for (auto _ : state) {
+    const core::SimulationResult r = core::simulate(m.mission, options);
+    rhs = r.stats.rhs_evaluations;
+    benchmark::DoNotOptimize(r.final_mass);
+  }
+  state.counters["rhs"] = static_cast<double>(rhs);
+  state.counters["flights_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Delta2Flight)->ArgName("rows")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_Delta2ReadMission(benchmark::State& state) {
+  static const std::string text = [] {
+    std::ifstream in("configs/delta2.yaml");
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+  }();
+  for (auto _ : state) {
+    const problems::LoadedMission m = problems::load_mission_from_string(text, "delta2.yaml");
+    benchmark::DoNotOptimize(m.mission.vehicle.stages.data());
+  }
+}
+BENCHMARK(BM_Delta2ReadMission)->Unit(benchmark::kMicrosecond);
+
 // What each benchmark measures, for the Markdown table of docs/bench.md.
 const std::map<std::string, std::string>& descriptions() {
   static const std::map<std::string, std::string> d{
@@ -171,7 +207,10 @@ const std::map<std::string, std::string>& descriptions() {
       {"BM_AscentRhs", "AscentModel rates and ledger quadratures at one delta2 collocation point"},
       {"BM_AscentNodeJacobianHessian", "the same with second-order jets over the point's inputs: its Jacobian and Hessian blocks"},
       {"BM_Delta2NlpEvaluation", "whole delta2 NLP: constraints + Jacobian + Hessian values"},
-      {"BM_Delta3NlpEvaluation", "whole Delta III first-mesh NLP: constraints + Jacobian + Hessian values"}};
+      {"BM_Delta3NlpEvaluation", "whole Delta III first-mesh NLP: constraints + Jacobian + Hessian values"},
+      {"BM_Delta2Flight/rows:0", "one hand-tuned delta2 flight, summary and event rows only (a tuning trial, a Monte Carlo case)"},
+      {"BM_Delta2Flight/rows:1", "the same flight with a trajectory row each output interval (simulate)"},
+      {"BM_Delta2ReadMission", "reading and validating configs/delta2.yaml from memory (each trial and case does)"}};
   return d;
 }
 

@@ -68,8 +68,9 @@ class Integrator {
   // One explicit step of size h; returns the new state and, in adaptive mode,
   // the scaled error norm (0 in fixed-step mode). f0 is the slope at (t, y).
   // In adaptive mode f_out receives the slope at the new point (FSAL).
+  struct Workspace;
   double step(const RightHandSide& f, double t, const StateVector& y, const StateVector& f0,
-              double h, StateVector& y_out, StateVector* f_out, IntegrationStats& stats) const;
+              double h, StateVector& y_out, StateVector* f_out, IntegrationStats& stats, Workspace& ws) const;
 
   IntegratorOptions options_;
   StateVector abs_tol_;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <span>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/energy.hpp"
@@ -60,8 +61,8 @@ struct PhaseSnapshot {
 
 class MissionSimulator {
  public:
-  explicit MissionSimulator(const Mission& m)
-      : mission_(m), vehicle_(m.vehicle), models_(m.models), re_(m.models.constants.earth_radius),
+  MissionSimulator(const Mission& m, const SimulationOptions& options)
+      : mission_(m), options_(options), vehicle_(m.vehicle), models_(m.models), re_(m.models.constants.earth_radius),
         n_stages_(m.vehicle.stages.size()), integrator_(m.simulation.integrator) {
     // Absolute tolerances per state, sized for the default relative
     // tolerance 1e-10 and scaled with it: fixed ones would set a floor that
@@ -100,12 +101,16 @@ class MissionSimulator {
     return vehicle_.stages[s].total_propellant() - y[kStageBase + static_cast<Eigen::Index>(s)];
   }
   Derived evaluate(double t, const StateVector& y, const FlightMode& mode) const;
+  double dynamic_pressure(double radius, double speed) const {
+    return 0.5 * models_.atmosphere.at(radius - re_).density * speed * speed;  // as aero_forces has it
+  }
   std::vector<EventFunction> events(const FlightMode& mode) const;
   TrajectoryRow row(double t, const StateVector& y, const FlightMode& mode) const;
   void log_event(const std::string& name, double t, const StateVector& y);
   void fail(FailureReason reason, double t, const StateVector& y);
 
   const Mission& mission_;
+  SimulationOptions options_;
   const Vehicle& vehicle_;
   const Models& models_;
   double re_;
@@ -458,9 +463,28 @@ SimulationResult MissionSimulator::run() {
     result_.burnout_altitude = state[kRadius] - re_;
     result_.burnout_speed = state[kSpeed];
   };
-  auto note_extremes = [&](const TrajectoryRow& r) {
-    result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, r.dynamic_pressure);
-    result_.max_axial_accel_g = std::max(result_.max_axial_accel_g, r.axial_accel_g);
+  const bool interval_rows = options_.rows == TrajectoryRows::every_output_interval;
+  auto note_extremes = [&](const Derived& d, double mass) {
+    result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, d.dynamic_pressure);
+    result_.max_axial_accel_g =
+        std::max(result_.max_axial_accel_g, (d.thrust * std::cos(d.thrust_angle) - d.drag) / mass / models_.constants.g0);
+  };
+  // Each right-hand side keeps what it derived: the step observer is called
+  // at the point of the step's last right-hand side (its end slope), so its
+  // maxima and counters cost no second evaluation there. Valid within one
+  // segment (one flight mode).
+  struct LastEvaluation {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    StateVector y;
+    Derived d{};
+  } last;
+  auto derived_at = [&](double time, const StateVector& state, const FlightMode& m) -> const Derived& {
+    if (!(time == last.t && state.size() == last.y.size() && state == last.y)) {
+      last.d = evaluate(time, state, m);
+      last.t = time;
+      last.y = state;
+    }
+    return last.d;
   };
 
   log_event("liftoff", t, y);
@@ -470,21 +494,29 @@ SimulationResult MissionSimulator::run() {
   try {
     while (true) {
       const FlightMode segment_mode = mode;
-      RightHandSide rhs = [this, segment_mode](double time, const StateVector& state, StateVector& dy) {
-        derivatives(state, evaluate(time, state, segment_mode), dy, nullptr);
+      last.t = std::numeric_limits<double>::quiet_NaN();  // what was derived belongs to the last segment's mode
+      RightHandSide rhs = [&, segment_mode](double time, const StateVector& state, StateVector& dy) {
+        derivatives(state, derived_at(time, state, segment_mode), dy, nullptr);
       };
       StepObserver observer = [&](double t0, const StateVector& y0, const StateVector& f0, double t1,
                                   const StateVector& y1, const StateVector& f1) {
         while (next_row <= t1 && next_row > t0) {
-          const TrajectoryRow r = row(next_row, hermite_interpolate(t0, y0, f0, t1, y1, f1, next_row), segment_mode);
-          note_extremes(r);
-          result_.trajectory.push_back(r);
+          if (interval_rows) {
+            const TrajectoryRow r = row(next_row, hermite_interpolate(t0, y0, f0, t1, y1, f1, next_row), segment_mode);
+            result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, r.dynamic_pressure);
+            result_.trajectory.push_back(r);
+          } else {
+            // The same cubic as the row's, on the two components q needs.
+            const double h = t1 - t0, s = (next_row - t0) / h;
+            const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
+            const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
+            auto at = [&](int k) { return h00 * y0[k] + h10 * h * f0[k] + h01 * y1[k] + h11 * h * f1[k]; };
+            result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, dynamic_pressure(at(kRadius), at(kSpeed)));
+          }
           next_row += dt_row;
         }
-        const Derived d = evaluate(t1, y1, segment_mode);
-        result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, d.dynamic_pressure);
-        result_.max_axial_accel_g = std::max(
-            result_.max_axial_accel_g, (d.thrust * std::cos(d.thrust_angle) - d.drag) / y1[kMass] / models_.constants.g0);
+        const Derived& d = derived_at(t1, y1, segment_mode);
+        note_extremes(d, y1[kMass]);
         if (d.shock_detached) ++result_.shock_detached_steps;
         if (d.air_breathing) {
           StateVector dy;
@@ -502,9 +534,8 @@ SimulationResult MissionSimulator::run() {
         fail(FailureReason::time_limit, t, y);
         break;
       }
-      const TrajectoryRow at_event = row(t, y, mode);
-      note_extremes(at_event);
-      result_.trajectory.push_back(at_event);
+      note_extremes(derived_at(t, y, mode), y[kMass]);
+      result_.trajectory.push_back(row(t, y, mode));
 
       bool finished = false;
       switch (out.event_id) {
@@ -665,7 +696,9 @@ SimulationResult MissionSimulator::run() {
 
 }  // namespace
 
-SimulationResult simulate(const Mission& mission) { return MissionSimulator(mission).run(); }
+SimulationResult simulate(const Mission& mission, const SimulationOptions& options) {
+  return MissionSimulator(mission, options).run();
+}
 
 TrajectoryRow trajectory_at(const std::vector<TrajectoryRow>& rows, double t) {
   if (rows.empty()) return {};

@@ -89,6 +89,8 @@ struct SimulationResult {
   double payload_margin = 0;            // unused propellant in orbit: payload that could be added, to first order
 
   double burnout_time = 0, burnout_altitude = 0, burnout_speed = 0;
+  // Maxima over the accepted steps' ends and events; the dynamic pressure
+  // also at every output interval inside a step (on the step's cubic).
   double max_dynamic_pressure = 0, max_axial_accel_g = 0;
   long shock_detached_steps = 0;
   EnergyReport energy;
@@ -101,7 +103,21 @@ struct SimulationResult {
   double wall_seconds = 0;
 };
 
-SimulationResult simulate(const Mission& mission);
+// What a flight records besides its summary. A caller that wants only the
+// summary (a tuning trial, a Monte Carlo case) asks for the event rows
+// alone: the interval rows are most of a flight's cost after its
+// right-hand sides, and every summary figure (final mass, ledger, maxima,
+// events) is the same either way.
+enum class TrajectoryRows {
+  every_output_interval,  // a row each simulation.output_interval_s, and at every event
+  events_only,            // liftoff, every event (phase ends, staging, cut-off, failure) and the end
+};
+
+struct SimulationOptions {
+  TrajectoryRows rows = TrajectoryRows::every_output_interval;
+};
+
+SimulationResult simulate(const Mission& mission, const SimulationOptions& options = {});
 
 // Interpolates the trajectory (linear between rows) at time t.
 TrajectoryRow trajectory_at(const std::vector<TrajectoryRow>& rows, double t);

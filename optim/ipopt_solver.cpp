@@ -8,6 +8,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace ascentopt::optim {
 
@@ -196,6 +199,15 @@ std::string status_words(Ipopt::ApplicationReturnStatus s) {
 }
 
 }  // namespace
+
+void keep_solver_memory_in_heap() {
+#if defined(__GLIBC__)
+  // Setting either threshold also switches off glibc's dynamic adjustment
+  // of the mmap threshold, which is what makes the behaviour repeatable.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
 
 void request_solver_stop() { stop_requested.store(true); }
 void clear_solver_stop() { stop_requested.store(false); }

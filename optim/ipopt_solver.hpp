@@ -48,6 +48,16 @@ struct PrimalDualStart {
 
 SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options, const PrimalDualStart* start = nullptr);
 
+// Keeps the factorisations' workspaces in the heap between Ipopt
+// iterations (glibc's malloc: mmap threshold 32 MiB, trim threshold 1 GiB).
+// MUMPS allocates and frees its arrays around every factorisation; above
+// glibc's default (dynamic) mmap threshold each of those is a fresh mapping
+// whose pages fault in again, which cost 10-20 % of a Goddard or SSTO solve
+// (docs/bench.md, "Where the time goes"). Process-wide, so the program
+// calls it once at start-up (app/main.cpp); a library user may too. A no-op
+// where the C library is not glibc.
+void keep_solver_memory_in_heap();
+
 // Set to request that a running solve stops at its next iteration (SIGINT).
 void request_solver_stop();
 void clear_solver_stop();

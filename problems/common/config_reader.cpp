@@ -394,6 +394,11 @@ ConfigReader::ConfigReader(const std::string& file) : file_(file) {
 
 ConfigReader::ConfigReader(FromText, const std::string& text, const std::string& name) : file_(name) { parse(text); }
 
+ConfigReader::ConfigReader(FromDocument, YAML::Node document, std::string text, std::string name)
+    : file_(std::move(name)), text_(std::move(text)), document_(std::move(document)) {
+  if (!document_.IsMap()) fail_now();
+}
+
 void ConfigReader::parse(const std::string& text) {
   text_ = text;
   if (text.size() > kMaxConfigBytes)

@@ -159,6 +159,11 @@ class ConfigReader {
   struct FromText {};
   // The same for text already in memory; `name` stands for the file in messages.
   ConfigReader(FromText, const std::string& text, const std::string& name);
+  struct FromDocument {};
+  // A document parsed (and checked) from other text, whose plain scalars
+  // were then set to the values that `text` carries (MissionTemplate): read
+  // as `text` would be, without its parse. `text` is what text() returns.
+  ConfigReader(FromDocument, YAML::Node document, std::string text, std::string name);
 
   ConfigMap root();
   void add(const std::string& key_path, const YAML::Node& where, const std::string& message);

@@ -9,6 +9,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <memory>
 #include <random>
 
 #include "core/errors.hpp"
@@ -372,18 +373,46 @@ std::vector<StudyCase> study_cases(const StudySpec& spec) {
   return cases;
 }
 
-std::string case_text(const StudySpec& spec, const StudyCase& c) {
-  std::vector<TuneParameter> params;
+namespace {
+// Every place a case writes a value: each key, then the keys it sets too.
+struct CaseEdits {
+  std::vector<TuneParameter> parameters;
   std::vector<double> values;
+};
+CaseEdits case_edits(const StudySpec& spec, const StudyCase& c) {
+  CaseEdits e;
   for (std::size_t i = 0; i < spec.keys.size(); ++i) {
-    params.push_back(spec.keys[i].where);
-    values.push_back(c.values[i]);
+    e.parameters.push_back(spec.keys[i].where);
+    e.values.push_back(c.values[i]);
     for (const TuneParameter& a : spec.keys[i].also) {
-      params.push_back(a);
-      values.push_back(c.values[i]);
+      e.parameters.push_back(a);
+      e.values.push_back(c.values[i]);
     }
   }
-  return apply_parameter_values(spec.mission_text, params, values);
+  return e;
+}
+
+// A case's mission as its text would read: the study's mission is parsed
+// once per worker (thread), and each case sets its values in that document.
+ConfigReader case_reader(const StudySpec& spec, const StudyCase& c) {
+  CaseEdits e = case_edits(spec, c);
+  thread_local std::unique_ptr<MissionTemplate> cached;
+  auto same_keys = [&] {
+    const auto& ps = cached->parameters();
+    if (ps.size() != e.parameters.size()) return false;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps[i].key_path != e.parameters[i].key_path) return false;
+    return true;
+  };
+  if (!cached || cached->text() != spec.mission_text || !same_keys())
+    cached = std::make_unique<MissionTemplate>(spec.mission_text, spec.mission_file, std::move(e.parameters));
+  return cached->reader(e.values, case_name(spec, c.index));
+}
+}  // namespace
+
+std::string case_text(const StudySpec& spec, const StudyCase& c) {
+  const CaseEdits e = case_edits(spec, c);
+  return apply_parameter_values(spec.mission_text, e.parameters, e.values);
 }
 
 const std::vector<std::string>& study_output_columns() {
@@ -442,7 +471,7 @@ void run_launch(const StudySpec& spec, ConfigReader& file, const std::string* wa
   const core::Mission& m = sections.mission.mission;
   switch (spec.command) {
     case StudyCommand::simulate: {
-      const core::SimulationResult s = core::simulate(m);
+      const core::SimulationResult s = core::simulate(m, {core::TrajectoryRows::events_only});
       fill_simulation(o, m, s);
       o.ok = s.reached_orbit && std::isfinite(s.final_mass);
       if (!o.ok) o.reason = failure_text(s);
@@ -530,7 +559,7 @@ CaseOutcome run_study_case(const StudySpec& spec, const StudyCase& c, const std:
   o.index = c.index;
   o.outputs.assign(study_output_columns().size(), kNaN);
   try {
-    ConfigReader file(ConfigReader::FromText{}, case_text(spec, c), case_name(spec, c.index));
+    ConfigReader file = case_reader(spec, c);
     read_guarded(file, [&](ConfigReader& f) {
       if (spec.mission_kind == "launch3d") run_launch3d(f, warm_solution, o);
       else run_launch(spec, f, warm_solution, o);

@@ -11,8 +11,10 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/errors.hpp"
 #include "problems/common/config_reader.hpp"
@@ -178,11 +180,13 @@ struct Context {
   const TuneSettings& settings;
   const OptimizeSettings* optimize;
   double mu = 0, earth_radius = 0, orbit_radius = 0, circular_speed = 0;
+  std::shared_ptr<MissionTemplate> mission;  // the text parsed once; each trial sets its values
 };
 
 Context make_context(const std::string& text, const std::string& name, const TuneSettings& settings,
                      const OptimizeSettings* optimize, const core::Mission& original) {
-  Context c{text, name, settings, optimize};
+  Context c{text, name, settings, optimize, 0, 0, 0, 0, nullptr};
+  c.mission = std::make_shared<MissionTemplate>(text, name, settings.parameters);
   c.mu = original.models.constants.mu();
   c.earth_radius = original.models.constants.earth_radius;
   c.orbit_radius = c.earth_radius + original.target.orbital_altitude;
@@ -248,9 +252,9 @@ namespace {
 TuneEvaluation evaluate(const Context& c, const std::vector<double>& x) {
   TuneEvaluation ev;
   ev.x = x;
-  const std::string trial = apply_tuned_values(c.text, c.settings, x);
   try {
-    const LoadedMission lm = load_mission_from_string(trial, c.name);
+    ConfigReader trial = c.mission->reader(x, c.name);
+    const LoadedMission lm = load_mission(trial);
     if (c.settings.inner_optimal && c.optimize) {
       const OptimizeResult r = optimize_ascent(lm.mission, *c.optimize);
       if (r.solver.success && std::isfinite(r.final_mass)) {
@@ -261,7 +265,7 @@ TuneEvaluation evaluate(const Context& c, const std::vector<double>& x) {
         ev.shortfall = r.resimulation.reached_orbit ? 0.0 : shortfall_of(c, r.resimulation);
       }
     } else {
-      const core::SimulationResult s = core::simulate(lm.mission);
+      const core::SimulationResult s = core::simulate(lm.mission, {core::TrajectoryRows::events_only});
       if (s.reached_orbit && std::isfinite(s.final_mass)) {
         ev.feasible = true;
         ev.stranded = stranded_mass(lm.mission, s);
@@ -499,6 +503,44 @@ std::string apply_parameter_values(const std::string& text, const std::vector<Tu
   std::string out = text;
   for (const auto& [slot, value] : edits) out.replace(slot.pos, slot.length, number_text(value));
   return out;
+}
+
+namespace {
+// Every scalar of the document by its byte offset in the text.
+void index_scalars(const YAML::Node& n, std::map<std::size_t, YAML::Node>& out) {
+  if (n.IsScalar()) {
+    if (n.Mark().pos >= 0) out.emplace(static_cast<std::size_t>(n.Mark().pos), n);
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) index_scalars(kv.second, out);
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) index_scalars(e, out);
+  }
+}
+}  // namespace
+
+MissionTemplate::MissionTemplate(std::string text, std::string name, std::vector<TuneParameter> parameters)
+    : text_(std::move(text)), parameters_(std::move(parameters)) {
+  ConfigReader base(ConfigReader::FromText{}, text_, name);
+  document_ = base.root().node();
+  std::map<std::size_t, YAML::Node> scalars;
+  index_scalars(document_, scalars);
+  for (const TuneParameter& p : parameters_) {
+    std::vector<YAML::Node>& nodes = slot_nodes_.emplace_back();
+    for (const ScalarSlot& slot : p.slots) {
+      const auto it = scalars.find(slot.pos);
+      // A slot comes from a parse of this same text: it is always found.
+      if (it == scalars.end()) throw std::logic_error("MissionTemplate: a parameter's value is not a scalar of its text");
+      nodes.push_back(it->second);
+    }
+  }
+}
+
+ConfigReader MissionTemplate::reader(const std::vector<double>& x, const std::string& name) {
+  for (std::size_t i = 0; i < parameters_.size(); ++i) {
+    const std::vector<double> v = slot_values(parameters_[i], x.at(i));
+    for (std::size_t k = 0; k < slot_nodes_[i].size(); ++k) slot_nodes_[i][k] = number_text(v[k]);
+  }
+  return ConfigReader(ConfigReader::FromDocument{}, document_, apply_parameter_values(text_, parameters_, x), name);
 }
 
 TuneEvaluation evaluate_tune_point(const std::string& text, const std::string& name, const TuneSettings& settings,

@@ -84,6 +84,29 @@ std::string apply_tuned_values(const std::string& text, const TuneSettings& sett
 std::string apply_parameter_values(const std::string& text, const std::vector<TuneParameter>& parameters,
                                    const std::vector<double>& x);
 
+// A mission text parsed and checked once, whose copies differ only in the
+// parameters' plain numeric scalars (tune's trials, a study's cases). A copy
+// is the parsed document with those scalars set to the text
+// apply_parameter_values writes, so the loaders read exactly what they
+// would read from that text, without its YAML parse (on delta2 the parse
+// took 1.4 ms, more than half a trial: docs/bench.md). Not for concurrent
+// use: the copies share one document, each valid until the next is made.
+class MissionTemplate {
+ public:
+  // Throws ConfigError as ConfigReader does when `text` does not parse.
+  MissionTemplate(std::string text, std::string name, std::vector<TuneParameter> parameters);
+  // The copy at x (x[i] for parameters[i]); `name` stands for it in messages.
+  ConfigReader reader(const std::vector<double>& x, const std::string& name);
+  const std::string& text() const { return text_; }
+  const std::vector<TuneParameter>& parameters() const { return parameters_; }
+
+ private:
+  std::string text_;
+  std::vector<TuneParameter> parameters_;
+  YAML::Node document_;
+  std::vector<std::vector<YAML::Node>> slot_nodes_;  // per parameter, per slot
+};
+
 // Where a parameter lives in a mission file's text (doc: its parsed root):
 // a key path naming a plain numeric scalar, or the split of two stages'
 // fueled mass. Without one, `problem` says why (from the key path on), for

@@ -86,6 +86,20 @@ TEST(InversePrandtlMeyer, RoundTripsOverFlightRange) {
   EXPECT_DOUBLE_EQ(inverse_prandtl_meyer(0.0, kGamma), 1.0);
 }
 
+// Air (gamma 1.4) starts from Hall's fit, any other gas from the asymptotes:
+// the same contract for both starts.
+TEST(InversePrandtlMeyer, RoundTripsForOtherGases) {
+  for (const double gamma : {1.1, 1.25, 1.3, 1.4, 1.67}) {
+    for (int i = 0; i <= 200; ++i) {
+      const double mach = 1.01 * std::pow(30.0 / 1.01, i / 200.0);
+      const double nu = prandtl_meyer(mach, gamma);
+      const double back = inverse_prandtl_meyer(nu, gamma);
+      EXPECT_NEAR(back, mach, 1e-10 * mach) << "gamma " << gamma << " M=" << mach;
+      EXPECT_LT(std::fabs(prandtl_meyer(back, gamma) - nu), 1e-13) << "gamma " << gamma << " M=" << mach;
+    }
+  }
+}
+
 // Inverse domain: 0 <= nu < nu_max = (sqrt((g+1)/(g-1)) - 1) pi/2
 // (130.454 deg for gamma 1.4). Exception test.
 TEST(InversePrandtlMeyer, RejectsOutsideRange) {

@@ -149,6 +149,34 @@ TEST(Integration, AdaptiveAndFixedStepAgree) {
   }
 }
 
+// A flight that records only its event rows (tune's trials, a study's
+// cases) has the same summary as the one with every output-interval row,
+// to the last bit: the rows only sample the flight, and the maxima sample
+// the same points either way.
+TEST(Simulate, EventRowsOnlyGiveTheSameSummary) {
+  for (const std::string cfg : {"delta2.yaml", "apollo11.yaml", "rabcc.yaml"}) {
+    const core::Mission m = load(cfg);
+    const core::SimulationResult full = core::simulate(m);
+    const core::SimulationResult summary = core::simulate(m, {core::TrajectoryRows::events_only});
+    EXPECT_EQ(summary.reached_orbit, full.reached_orbit) << cfg;
+    EXPECT_EQ(summary.final_mass, full.final_mass) << cfg;
+    EXPECT_EQ(summary.max_dynamic_pressure, full.max_dynamic_pressure) << cfg;
+    EXPECT_EQ(summary.max_axial_accel_g, full.max_axial_accel_g) << cfg;
+    EXPECT_EQ(summary.burnout_time, full.burnout_time) << cfg;
+    EXPECT_EQ(summary.energy.lost_work, full.energy.lost_work) << cfg;
+    EXPECT_EQ(summary.energy.lambda.P_LOSS, full.energy.lambda.P_LOSS) << cfg;
+    EXPECT_EQ(summary.stats.rhs_evaluations, full.stats.rhs_evaluations) << cfg;
+    ASSERT_EQ(summary.events.size(), full.events.size()) << cfg;
+    for (std::size_t i = 0; i < full.events.size(); ++i) EXPECT_EQ(summary.events[i].time, full.events[i].time) << cfg;
+    // One row at liftoff and one at each stop of the integration: far
+    // fewer than one a second, and the last row is the same.
+    EXPECT_LT(summary.trajectory.size(), full.trajectory.size() / 10) << cfg;
+    ASSERT_FALSE(summary.trajectory.empty());
+    EXPECT_EQ(summary.trajectory.back().time, full.trajectory.back().time) << cfg;
+    EXPECT_EQ(summary.trajectory.back().mass, full.trajectory.back().mass) << cfg;
+  }
+}
+
 TEST(Integration, TheErrorFallsWithTheToleranceDownTo1e12) {
   // The absolute tolerances scale with relative_tolerance (core/simulate.cpp),
   // so tightening it keeps paying down to 1e-12; with fixed ones the final

@@ -191,6 +191,51 @@ TEST(Tune, FailingEvaluationsAreFinitePenaltiesWithAReason) {
 
 // The split moves fueled mass between two stages at a fixed sum: liftoff
 // mass, inert fractions and mass flows are unchanged; burn times scale.
+// MissionTemplate (the text parsed once, each trial's values set in the
+// parsed document) reads exactly what the edited text reads: the same
+// mission (its hand-tuned flight to the last bit), the same text, for plain
+// keys and a split, at several points in a row (each copy overwrites the
+// last); a value the loader refuses is the same ConfigError at its key.
+TEST(Tune, MissionTemplateReadsWhatTheEditedTextReads) {
+  const std::string text = with_tune("configs/apollo11.yaml", R"(tune:
+  parameters:
+    - {key: guidance.launch_angle_deg, lo: 85, hi: 90}
+    - {key: target.burnout_altitude_m, lo: 150000, hi: 200000}
+    - {split: [s_ii, s_ivb], lo: 0.6, hi: 0.9}
+)");
+  const problems::TuneSettings st = problems::read_tune_settings(text, "apollo11");
+  problems::MissionTemplate tmpl(text, "apollo11", st.parameters);
+  for (const std::vector<double>& x : {std::vector<double>{89.5, 180000.0, 0.7}, std::vector<double>{88.0, 160000.0, 0.85},
+                                       std::vector<double>{89.9, 185000.0, 0.62}}) {
+    const std::string edited = problems::apply_tuned_values(text, st, x);
+    problems::ConfigReader reader = tmpl.reader(x, "trial");
+    EXPECT_EQ(reader.text(), edited);
+    const core::Mission from_template = problems::load_mission(reader).mission;
+    const core::Mission from_text = problems::load_mission_from_string(edited, "trial").mission;
+    EXPECT_EQ(from_template.guidance.launch_angle, from_text.guidance.launch_angle);
+    EXPECT_EQ(from_template.target.burnout_altitude, from_text.target.burnout_altitude);
+    EXPECT_EQ(from_template.vehicle.liftoff_mass(), from_text.vehicle.liftoff_mass());
+    const core::SimulationOptions summary{core::TrajectoryRows::events_only};
+    EXPECT_EQ(core::simulate(from_template, summary).final_mass, core::simulate(from_text, summary).final_mass);
+  }
+  // Refused by the loader either way, at the same key.
+  const std::vector<double> bad{89.5, -5.0, 0.7};
+  problems::ConfigReader reader = tmpl.reader(bad, "trial");
+  std::string from_template, from_text;
+  try {
+    (void)problems::load_mission(reader);
+  } catch (const problems::ConfigError& e) {
+    from_template = e.issues().at(0).key_path + ": " + e.issues().at(0).message;
+  }
+  try {
+    (void)problems::load_mission_from_string(problems::apply_tuned_values(text, st, bad), "trial");
+  } catch (const problems::ConfigError& e) {
+    from_text = e.issues().at(0).key_path + ": " + e.issues().at(0).message;
+  }
+  EXPECT_FALSE(from_text.empty());
+  EXPECT_EQ(from_template, from_text);
+}
+
 TEST(Tune, PropellantSplitKeepsLiftoffMassInertFractionsAndMassFlows) {
   const std::string text = with_tune("configs/apollo11.yaml", R"(tune:
   parameters:
