@@ -132,24 +132,13 @@ inline double inverse_prandtl_meyer_value(double nu, double gamma) {
   const double k = c.sqrt_k * c.sqrt_k;
   const double target = std::log(nu / (c.nu_max - nu));
 
-  double x0 = 0.0;
-  if (gamma == 1.4) {
-    // Air: I. M. Hall's rational fit of M(nu) (Aeronautical Journal 79,
-    // 1975, p 417), within 0.055 % up to Mach 40 (measured), so that Newton
-    // below needs two or three steps: from the asymptotes it took more, and
-    // the inverse was a quarter of a hand-tuned flight (docs/bench.md).
-    const double y = std::cbrt((nu / c.nu_max) * (nu / c.nu_max));
-    const double m = (1.0 + y * (1.3604 + y * (0.0962 - 0.5127 * y))) / (1.0 + y * (-0.6722 - 0.3278 * y));
-    if (m > 1.0 && std::isfinite(m)) x0 = std::sqrt((m - 1.0) * (m + 1.0));
-  }
-  if (!(x0 > 0.0)) {
-    // Otherwise whichever asymptote fits better.
-    const double x_small = std::cbrt(3.0 * nu / (1.0 - 1.0 / k));
-    const double x_large = (k - 1.0) / (c.nu_max - nu);
-    x0 = std::fabs(prandtl_meyer_of_x(x_small, c.sqrt_k) - nu) < std::fabs(prandtl_meyer_of_x(x_large, c.sqrt_k) - nu)
-             ? x_small
-             : x_large;
-  }
+  // Start from whichever asymptote fits better.
+  const double x_small = std::cbrt(3.0 * nu / (1.0 - 1.0 / k));
+  const double x_large = (k - 1.0) / (c.nu_max - nu);
+  const double x0 = std::fabs(prandtl_meyer_of_x(x_small, c.sqrt_k) - nu) <
+                            std::fabs(prandtl_meyer_of_x(x_large, c.sqrt_k) - nu)
+                        ? x_small
+                        : x_large;
 
   double u = std::log(x0);
   double lo = -std::numeric_limits<double>::infinity();

@@ -36,11 +36,11 @@ TEST(Tutorial, TheQuotedFigures) {
        {"final mass in orbit: optimal 450.00 kg, hand-tuned 388.60 kg (+61.40 kg)",
         "solver: success after 12 iterations, 3 mesh iterations"}},
       {"compare",
-       {"tune: sbplx (maxeval_reached), 196 evaluations", "86 of 196 trials failed",
-        "final mass in orbit (kg)                        388.60          420.80          450.00",
+       {"tune: sbplx (xtol_reached), 187 evaluations", "76 of 187 trials failed",
+        "final mass in orbit (kg)                        388.60          420.81          450.00",
         "  lambda_P,LOSS                                 0.5142          0.5202          0.3876",
-        "delta-v loss: drag (m/s)                         854.3           896.7            91.5",
-        "delta-v loss: steering (m/s)                     981.9           707.2           284.6"}}};
+        "delta-v loss: drag (m/s)                         854.3           896.8            91.5",
+        "delta-v loss: steering (m/s)                     981.9           707.1           284.5"}}};
   for (const Quoted& step : steps) {
     const CommandResult r = run(std::string(step.command) + " " + kConfig);
     ASSERT_EQ(r.code, 0) << step.command << "\n" << r.output;
