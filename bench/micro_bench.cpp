@@ -26,6 +26,7 @@
 #include "problems/launch3d/launch3d_config.hpp"
 #include "problems/launch3d/launch3d_ocp.hpp"
 #include "problems/ascent/mission_config.hpp"
+#include "problems/tuning/tune.hpp"
 
 namespace {
 using namespace ascentopt;
@@ -197,6 +198,24 @@ void BM_Delta2ReadMission(benchmark::State& state) {
 }
 BENCHMARK(BM_Delta2ReadMission)->Unit(benchmark::kMicrosecond);
 
+// The same through MissionTemplate: the text parsed once, each read sets
+// the tune: section's four values in the parsed document (tune, study).
+void BM_Delta2ReadMissionTemplate(benchmark::State& state) {
+  std::ifstream in("configs/delta2.yaml");
+  std::ostringstream os;
+  os << in.rdbuf();
+  const problems::TuneSettings tune = problems::read_tune_settings(os.str(), "delta2.yaml");
+  problems::MissionTemplate tmpl(os.str(), "delta2.yaml", tune.parameters);
+  std::vector<double> x;
+  for (const auto& p : tune.parameters) x.push_back(p.initial);
+  for (auto _ : state) {
+    problems::ConfigReader reader = tmpl.reader(x, "delta2.yaml");
+    const problems::LoadedMission m = problems::load_mission(reader);
+    benchmark::DoNotOptimize(m.mission.vehicle.stages.data());
+  }
+}
+BENCHMARK(BM_Delta2ReadMissionTemplate)->Unit(benchmark::kMicrosecond);
+
 // What each benchmark measures, for the Markdown table of docs/bench.md.
 const std::map<std::string, std::string>& descriptions() {
   static const std::map<std::string, std::string> d{
@@ -210,7 +229,8 @@ const std::map<std::string, std::string>& descriptions() {
       {"BM_Delta3NlpEvaluation", "whole Delta III first-mesh NLP: constraints + Jacobian + Hessian values"},
       {"BM_Delta2Flight/rows:0", "one hand-tuned delta2 flight, summary and event rows only (a tuning trial, a Monte Carlo case)"},
       {"BM_Delta2Flight/rows:1", "the same flight with a trajectory row each output interval (simulate)"},
-      {"BM_Delta2ReadMission", "reading and validating configs/delta2.yaml from memory (each trial and case does)"}};
+      {"BM_Delta2ReadMissionTemplate", "the same through MissionTemplate: parsed once, the four tuned values set in the document"},
+      {"BM_Delta2ReadMission", "reading and validating configs/delta2.yaml from its text (what each trial and case did before MissionTemplate)"}};
   return d;
 }
 
@@ -231,7 +251,7 @@ class MarkdownReporter final : public benchmark::BenchmarkReporter {
     }
   }
   void Finalize() override {
-    fmt::print("| benchmark | what | CPU time | NLP size |\n|---|---|---:|---|\n{}", rows_);
+    fmt::print("| benchmark | what | CPU time | NLP size, counters |\n|---|---|---:|---|\n{}", rows_);
   }
 
  private:
