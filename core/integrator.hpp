@@ -2,8 +2,10 @@
 // Explicit Runge-Kutta integration with event location: Dormand-Prince 5(4)
 // with error control, or classical RK4 at a fixed step (to compare with the
 // thesis's dt = 0.01 s). Events are zero crossings of scalar functions of the
-// state; an event is located by re-stepping from the start of the step that
-// bracketed it (Illinois iteration), so its time is as accurate as the steps.
+// state. In adaptive mode a crossing is located (Illinois iteration) on the
+// step's own continuous extension and confirmed by real steps from the
+// start of the step that bracket it to event_time_tolerance; in fixed-step
+// mode by re-stepping alone. Either way its time is as accurate as the steps.
 #include <Eigen/Dense>
 #include <functional>
 #include <vector>

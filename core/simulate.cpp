@@ -487,6 +487,13 @@ SimulationResult MissionSimulator::run() {
     return last.d;
   };
 
+  // The last accepted step: where a flight stopped by a model-domain error ends.
+  struct AcceptedStep {
+    double t = 0.0;
+    StateVector y;
+    FlightMode mode;
+  } accepted{t, y, mode};
+
   log_event("liftoff", t, y);
   result_.trajectory.push_back(row(t, y, mode));
   next_row = dt_row;
@@ -501,21 +508,27 @@ SimulationResult MissionSimulator::run() {
       StepObserver observer = [&](double t0, const StateVector& y0, const StateVector& f0, double t1,
                                   const StateVector& y1, const StateVector& f1) {
         while (next_row <= t1 && next_row > t0) {
+          // q on the step's cubic (the row's interpolant), on the two
+          // components it needs: the same samples whether or not rows are kept.
+          const double h = t1 - t0, s = (next_row - t0) / h;
+          const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
+          const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
+          auto at = [&](int k) { return h00 * y0[k] + h10 * h * f0[k] + h01 * y1[k] + h11 * h * f1[k]; };
+          result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, dynamic_pressure(at(kRadius), at(kSpeed)));
           if (interval_rows) {
-            const TrajectoryRow r = row(next_row, hermite_interpolate(t0, y0, f0, t1, y1, f1, next_row), segment_mode);
-            result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, r.dynamic_pressure);
-            result_.trajectory.push_back(r);
-          } else {
-            // The same cubic as the row's, on the two components q needs.
-            const double h = t1 - t0, s = (next_row - t0) / h;
-            const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
-            const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
-            auto at = [&](int k) { return h00 * y0[k] + h10 * h * f0[k] + h01 * y1[k] + h11 * h * f1[k]; };
-            result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, dynamic_pressure(at(kRadius), at(kSpeed)));
+            // A row samples the flight; an interpolated point outside a
+            // model's domain is no reason to end a flight whose steps are fine.
+            try {
+              result_.trajectory.push_back(row(next_row, hermite_interpolate(t0, y0, f0, t1, y1, f1, next_row), segment_mode));
+            } catch (const ModelDomainError&) {
+            }
           }
           next_row += dt_row;
         }
         const Derived& d = derived_at(t1, y1, segment_mode);
+        accepted.t = t1;
+        accepted.y = y1;
+        accepted.mode = segment_mode;
         note_extremes(d, y1[kMass]);
         if (d.shock_detached) ++result_.shock_detached_steps;
         if (d.air_breathing) {
@@ -532,6 +545,7 @@ SimulationResult MissionSimulator::run() {
       y = out.y;
       if (out.event_id < 0) {
         fail(FailureReason::time_limit, t, y);
+        if (result_.trajectory.back().time < t) result_.trajectory.push_back(row(t, y, mode));
         break;
       }
       note_extremes(derived_at(t, y, mode), y[kMass]);
@@ -661,6 +675,14 @@ SimulationResult MissionSimulator::run() {
     os << e.what() << " at t = " << e.time_s() << " s";
     if (!e.state().empty()) os << " (" << e.state() << ")";
     result_.failure_message = os.str();
+    // The flight ends on its last accepted step in every row mode (tune's
+    // shortfall of a failed trial reads the last row).
+    if (accepted.t > result_.trajectory.back().time) {
+      try {
+        result_.trajectory.push_back(row(accepted.t, accepted.y, accepted.mode));
+      } catch (const ModelDomainError&) {
+      }
+    }
   }
 
   for (std::size_t s = 0; s < n_stages_; ++s) {

@@ -107,7 +107,7 @@ struct SimulationResult {
 // summary (a tuning trial, a Monte Carlo case) asks for the event rows
 // alone: the interval rows are most of a flight's cost after its
 // right-hand sides, and every summary figure (final mass, ledger, maxima,
-// events) is the same either way.
+// events, failure) and the last row are the same either way.
 enum class TrajectoryRows {
   every_output_interval,  // a row each simulation.output_interval_s, and at every event
   events_only,            // liftoff, every event (phase ends, staging, cut-off, failure) and the end

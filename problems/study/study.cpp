@@ -396,6 +396,12 @@ CaseEdits case_edits(const StudySpec& spec, const StudyCase& c) {
 // once per worker (thread), and each case sets its values in that document.
 ConfigReader case_reader(const StudySpec& spec, const StudyCase& c) {
   CaseEdits e = case_edits(spec, c);
+  // A tune case locates its tune: parameters by their offsets in the text
+  // it reads; the parsed document's marks are the study mission's, which a
+  // value of another length would shift. It reads its own text.
+  if (spec.command == StudyCommand::tune)
+    return ConfigReader(ConfigReader::FromText{}, apply_parameter_values(spec.mission_text, e.parameters, e.values),
+                        case_name(spec, c.index));
   thread_local std::unique_ptr<MissionTemplate> cached;
   auto same_keys = [&] {
     const auto& ps = cached->parameters();

@@ -175,6 +175,26 @@ TEST(Simulate, EventRowsOnlyGiveTheSameSummary) {
     EXPECT_EQ(summary.trajectory.back().time, full.trajectory.back().time) << cfg;
     EXPECT_EQ(summary.trajectory.back().mass, full.trajectory.back().mass) << cfg;
   }
+  // Failed flights end on the same last row in both modes (tune's penalty
+  // of a failed trial reads it): stopped by the time limit, and launched at
+  // 45 degrees into the ground.
+  core::Mission limited = load("delta2.yaml");
+  limited.simulation.max_time = 200.0;
+  core::Mission dive = load("delta2.yaml");
+  dive.guidance.launch_angle = 45.0 * M_PI / 180.0;
+  for (const core::Mission& m : {limited, dive}) {
+    const core::SimulationResult full = core::simulate(m);
+    const core::SimulationResult summary = core::simulate(m, {core::TrajectoryRows::events_only});
+    ASSERT_FALSE(full.reached_orbit);
+    EXPECT_EQ(summary.failure, full.failure);
+    EXPECT_EQ(summary.failure_message, full.failure_message);
+    EXPECT_EQ(summary.trajectory.back().time, full.trajectory.back().time);
+    EXPECT_EQ(summary.trajectory.back().altitude, full.trajectory.back().altitude);
+    EXPECT_EQ(summary.trajectory.back().speed, full.trajectory.back().speed);
+    EXPECT_EQ(summary.max_dynamic_pressure, full.max_dynamic_pressure);
+  }
+  EXPECT_EQ(core::simulate(limited).failure, core::FailureReason::time_limit);
+  EXPECT_EQ(core::simulate(limited).trajectory.back().time, 200.0);
 }
 
 TEST(Integration, TheErrorFallsWithTheToleranceDownTo1e12) {

@@ -17,6 +17,7 @@
 #include "problems/common/config_reader.hpp"
 #include "problems/common/csv_table.hpp"
 #include "problems/study/study.hpp"
+#include "problems/tuning/tune.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace {
@@ -151,6 +152,26 @@ TEST(Study, ACaseRowIsTheSimulatorsOwnResult) {
   ASSERT_EQ(t.rows.size(), 1u);
   EXPECT_TRUE(t.rows[0].ok);
   EXPECT_NEAR(t.rows[0].outputs[column(cols, "mass_in_orbit_kg")], s.final_mass, 1e-9 * s.final_mass);  // 12 digits
+}
+
+// A tune case reads its own text: its tune: parameters are found by their
+// offsets in that text, which a swept value of another length written
+// before them shifts (target.orbital_altitude_m precedes every tuned key
+// of delta2.yaml). Each case's row is tune's own result on the case's file.
+TEST(Study, ATuneCaseWithValuesOfAnotherLengthIsTunesOwnResult) {
+  const auto spec = problems::read_study(write_study("tune_len",
+                                                     "command: tune\n"
+                                                     "sweep:\n"
+                                                     "  - {key: target.orbital_altitude_m, values: [189000.25, 195000]}\n"));
+  const auto cases = problems::study_cases(spec);
+  ASSERT_EQ(cases.size(), 2u);
+  for (const auto& c : cases) {
+    const auto o = problems::run_study_case(spec, c, nullptr);
+    ASSERT_TRUE(o.ok) << o.reason;
+    problems::ConfigReader file(problems::ConfigReader::FromText{}, problems::case_text(spec, c), "case");
+    const problems::TuneResult r = problems::tune_mission(problems::read_tune_input(file));
+    EXPECT_EQ(o.outputs[column(problems::study_output_columns(), "mass_in_orbit_kg")], r.tuned.final_mass) << c.index;
+  }
 }
 
 TEST(Study, AFailedCaseIsARowWithItsReason) {

@@ -189,8 +189,6 @@ TEST(Tune, FailingEvaluationsAreFinitePenaltiesWithAReason) {
   EXPECT_TRUE(std::isfinite(r.objective));
 }
 
-// The split moves fueled mass between two stages at a fixed sum: liftoff
-// mass, inert fractions and mass flows are unchanged; burn times scale.
 // MissionTemplate (the text parsed once, each trial's values set in the
 // parsed document) reads exactly what the edited text reads: the same
 // mission (its hand-tuned flight to the last bit), the same text, for plain
@@ -236,6 +234,8 @@ TEST(Tune, MissionTemplateReadsWhatTheEditedTextReads) {
   EXPECT_EQ(from_template, from_text);
 }
 
+// The split moves fueled mass between two stages at a fixed sum: liftoff
+// mass, inert fractions and mass flows are unchanged; burn times scale.
 TEST(Tune, PropellantSplitKeepsLiftoffMassInertFractionsAndMassFlows) {
   const std::string text = with_tune("configs/apollo11.yaml", R"(tune:
   parameters:
