@@ -653,6 +653,9 @@ HtmlReport html_report(const std::string& run_dir, const std::string& version) {
   std::string subtitle, title;
   try {
     title = data.value("mission", data.value("name", std::string("ascentopt run")));
+    // A study is named by its own name: (its mission is in the subtitle).
+    if (folder.kind == RunFolderKind::study && data.contains("name") && data["name"].is_string())
+      title = data["name"].get<std::string>();
     switch (folder.kind) {
       case RunFolderKind::flight: flight_page(run_dir, data, page, report, subtitle); break;
       case RunFolderKind::comparison: comparison_page(run_dir, data, page, report, subtitle); break;

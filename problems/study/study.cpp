@@ -142,7 +142,7 @@ StudySpec read_study_file(ConfigReader& reader) {
   } else {
     root.error("", "a study file starts with `kind: study`");
   }
-  if (root.has("name")) (void)root.string("name");
+  if (root.has("name")) spec.name = root.string("name");
   const std::string mission = root.string("mission");
   spec.command = [&] {
     const std::string c = root.choice("command", {"simulate", "optimize", "tune"}, "simulate");
@@ -685,6 +685,7 @@ nlohmann::json study_summary(const StudySpec& spec, const StudyTable& table, std
   using nlohmann::json;
   json j;
   j["study"] = spec.file;
+  if (!spec.name.empty()) j["name"] = spec.name;
   j["mission"] = spec.mission_file;
   j["command"] = to_string(spec.command);
   j["design"] = spec.monte_carlo ? "monte_carlo" : "sweep";

@@ -42,6 +42,7 @@ struct StudyKey {
 
 struct StudySpec {
   std::string file, text;            // the study file and its text
+  std::string name;                  // its `name:` (summary.json, the report's title); may be empty
   std::string mission_file, mission_text, mission_kind;  // kind: launch or launch3d
   StudyCommand command = StudyCommand::simulate;
   bool monte_carlo = false;

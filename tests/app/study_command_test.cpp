@@ -116,7 +116,7 @@ bool wait_for_lines(const std::string& path, std::size_t lines, pid_t pid) {
 }
 
 TEST(StudyCommand, RowsDoNotDependOnTheNumberOfProcesses) {
-  const std::string study = write_study("jobs", "configs/delta2.yaml", monte_carlo(40));
+  const std::string study = write_study("jobs", "configs/delta2.yaml", "name: Delta II dispersions\n" + monte_carlo(40));
   const std::string serial = scratch_path("jobs_serial").string(), two = scratch_path("jobs_two").string();
   const CommandResult a = run("study " + study + " --out " + serial + " --jobs 1 --no-plots");
   ASSERT_EQ(a.code, 0) << a.output;
@@ -131,12 +131,14 @@ TEST(StudyCommand, RowsDoNotDependOnTheNumberOfProcesses) {
   EXPECT_EQ(j["finished"], 40);
   EXPECT_EQ(j["succeeded"].get<int>() + j["failed"].get<int>(), 40);
   EXPECT_GT(j["outputs"]["mass_in_orbit_kg"]["count"].get<int>(), 0);
+  EXPECT_EQ(j["name"], "Delta II dispersions");  // the study file's name:
 
   // The folder's page: the statistics, the cases and the histogram.
   const CommandResult page = run("report " + serial);
   ASSERT_EQ(page.code, 0) << page.output;
   const std::string html = read_text(serial + "/report.html");
   EXPECT_NE(html.find("Statistics over the cases that succeeded"), std::string::npos);
+  EXPECT_NE(html.find("<title>Delta II dispersions</title>"), std::string::npos) << "the study's name: is the page's title";
   EXPECT_NE(html.find("mass_in_orbit_kg"), std::string::npos);
   EXPECT_NE(html.find("data:image/svg+xml;base64,"), std::string::npos) << "no figure on the page";
 }
