@@ -129,16 +129,30 @@ double Integrator::step(const RightHandSide& f, double t, const StateVector& y, 
   return norm;
 }
 
+namespace {
+// The cubic Hermite basis at t, the slopes' weights times the step:
+// y(t) = y0 w.y0 + f0 w.f0 + y1 w.y1 + f1 w.f1. A step of no length is its end.
+struct HermiteWeights {
+  double y0 = 0.0, f0 = 0.0, y1 = 1.0, f1 = 0.0;
+};
+HermiteWeights hermite_weights(double t0, double t1, double t) {
+  const double h = t1 - t0;
+  if (h <= 0.0) return {};
+  const double s = (t - t0) / h;
+  return {(1 + 2 * s) * (1 - s) * (1 - s), s * (1 - s) * (1 - s) * h, s * s * (3 - 2 * s), s * s * (s - 1) * h};
+}
+}  // namespace
+
 StateVector hermite_interpolate(double t0, const StateVector& y0, const StateVector& f0, double t1,
                                 const StateVector& y1, const StateVector& f1, double t) {
-  const double h = t1 - t0;
-  if (h <= 0.0) return y1;
-  const double s = (t - t0) / h;
-  const double h00 = (1 + 2 * s) * (1 - s) * (1 - s);
-  const double h10 = s * (1 - s) * (1 - s);
-  const double h01 = s * s * (3 - 2 * s);
-  const double h11 = s * s * (s - 1);
-  return h00 * y0 + h10 * h * f0 + h01 * y1 + h11 * h * f1;
+  const HermiteWeights w = hermite_weights(t0, t1, t);
+  return w.y0 * y0 + w.f0 * f0 + w.y1 * y1 + w.f1 * f1;
+}
+
+double hermite_interpolate(double t0, const StateVector& y0, const StateVector& f0, double t1,
+                           const StateVector& y1, const StateVector& f1, double t, Eigen::Index i) {
+  const HermiteWeights w = hermite_weights(t0, t1, t);
+  return w.y0 * y0[i] + w.f0 * f0[i] + w.y1 * y1[i] + w.f1 * f1[i];
 }
 
 IntegrationOutcome Integrator::integrate(const RightHandSide& f, double t0, const StateVector& y0,

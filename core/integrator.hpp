@@ -81,5 +81,9 @@ class Integrator {
 // Cubic Hermite interpolation of a step (for output sampling).
 StateVector hermite_interpolate(double t0, const StateVector& y0, const StateVector& f0, double t1,
                                 const StateVector& y1, const StateVector& f1, double t);
+// Component i of the same interpolant, for a caller that needs a few
+// components of a state and not the whole vector.
+double hermite_interpolate(double t0, const StateVector& y0, const StateVector& f0, double t1,
+                           const StateVector& y1, const StateVector& f1, double t, Eigen::Index i);
 
 }  // namespace ascentopt::core

@@ -510,10 +510,7 @@ SimulationResult MissionSimulator::run() {
         while (next_row <= t1 && next_row > t0) {
           // q on the step's cubic (the row's interpolant), on the two
           // components it needs: the same samples whether or not rows are kept.
-          const double h = t1 - t0, s = (next_row - t0) / h;
-          const double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
-          const double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
-          auto at = [&](int k) { return h00 * y0[k] + h10 * h * f0[k] + h01 * y1[k] + h11 * h * f1[k]; };
+          auto at = [&](Eigen::Index k) { return hermite_interpolate(t0, y0, f0, t1, y1, f1, next_row, k); };
           result_.max_dynamic_pressure = std::max(result_.max_dynamic_pressure, dynamic_pressure(at(kRadius), at(kSpeed)));
           if (interval_rows) {
             // A row samples the flight; an interpolated point outside a

@@ -162,7 +162,9 @@ class ConfigReader {
   struct FromDocument {};
   // A document parsed (and checked) from other text, whose plain scalars
   // were then set to the values that `text` carries (MissionTemplate): read
-  // as `text` would be, without its parse. `text` is what text() returns.
+  // as `text` would be, without its parse. `text` is what text() returns;
+  // the nodes' marks stay those of the text parsed, so a reader that finds
+  // values by their offsets in text() (a tune: section) needs FromText.
   ConfigReader(FromDocument, YAML::Node document, std::string text, std::string name);
 
   ConfigMap root();

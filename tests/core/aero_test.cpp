@@ -86,8 +86,8 @@ TEST(InversePrandtlMeyer, RoundTripsOverFlightRange) {
   EXPECT_DOUBLE_EQ(inverse_prandtl_meyer(0.0, kGamma), 1.0);
 }
 
-// Air (gamma 1.4) starts from Hall's fit, any other gas from the asymptotes:
-// the same contract for both starts.
+// The same contract for gases other than air (the test above is gamma
+// 1.4 alone), from a near-monatomic 1.67 to a hot 1.1.
 TEST(InversePrandtlMeyer, RoundTripsForOtherGases) {
   for (const double gamma : {1.1, 1.25, 1.3, 1.4, 1.67}) {
     for (int i = 0; i <= 200; ++i) {
