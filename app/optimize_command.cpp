@@ -83,17 +83,34 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
   for (int k : r.intervals) fmt::print(" {}", k);
   fmt::print("), max violation {:.2e}, wall {:.3f} s (evaluations {:.3f} s), max defect error {:.2e}\n",
              r.solver.max_violation, r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
+  const char* reference = from_tuned ? "tuned seed" : "hand-tuned";
+  const bool payload_objective = r.objective == problems::AscentObjective::payload;
   if (r.solver.success) {
-    fmt::print("final mass in orbit: optimal {:.2f} kg, {} {:.2f} kg ({:+.2f} kg)\n", r.final_mass,
-               from_tuned ? "tuned seed" : "hand-tuned", r.hand_tuned_final_mass, r.final_mass - r.hand_tuned_final_mass);
+    if (payload_objective) {
+      fmt::print("payload capability: optimal {:.2f} kg, {} guidance {:.2f} kg ({:+.2f} kg); configured payload {:.2f} kg, "
+                 "margin {:+.2f} kg\n",
+                 r.payload, reference, r.hand_tuned_payload_capability, r.payload - r.hand_tuned_payload_capability,
+                 loaded.mission.vehicle.payload_mass, r.payload - loaded.mission.vehicle.payload_mass);
+      fmt::print("mass in orbit with that payload: {:.2f} kg\n", r.final_mass);
+    } else {
+      fmt::print("mass in orbit: optimal {:.2f} kg, {} {:.2f} kg ({:+.2f} kg)\n", r.final_mass, reference,
+                 r.hand_tuned_final_mass, r.final_mass - r.hand_tuned_final_mass);
+    }
   } else {
     // A failed or infeasible solve has no optimum: its last iterate is
     // reported as what it is, never as "optimal".
     fmt::print("no optimum: Ipopt stopped with \"{}\"; its last iterate ({:.2f} kg in orbit, max violation {:.2e}) is not "
                "an optimum; {} {:.2f} kg\n",
-               r.solver.status, r.final_mass, r.solver.max_violation, from_tuned ? "tuned seed" : "hand-tuned",
-               r.hand_tuned_final_mass);
+               r.solver.status, r.final_mass, r.solver.max_violation, reference, r.hand_tuned_final_mass);
   }
+  for (const std::string& s : r.kept_stages)
+    fmt::print("kept into orbit: {} (the phase plan drops it after the last burn; kept, its inert mass and unburned "
+               "propellant are in the mass in orbit)\n", s);
+  if (r.dropped_propellant > 0.01) fmt::print("propellant dropped unburned with jettisoned stages: {:.2f} kg\n", r.dropped_propellant);
+  if (r.below_hand_tuned)
+    fmt::print("not an optimum: Ipopt ended below the {} flight of the same file on the same definition ({}); "
+               "try --from-tuned or a finer first mesh\n",
+               reference, payload_objective ? "payload capability" : "mass in orbit");
   double t = 0.0;
   for (std::size_t p = 0; p < r.trajectory.size(); ++p) {
     t += r.trajectory[p].duration;
@@ -109,9 +126,24 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
     std::filesystem::create_directories(out_dir);
     nlohmann::json j = problems::summary_json(loaded.mission, r.resimulation);
     j["final_mass_kg"] = r.final_mass;
-    j["objective"] = r.final_mass;
-    j["optimal"] = r.solver.success;  // false: the last iterate of a failed solve, not an optimum
+    j["mass_in_orbit_kg"] = r.final_mass;
+    j["objective_kind"] = payload_objective ? "payload" : "final_mass";
+    j["objective"] = payload_objective ? r.payload : r.final_mass;
+    // false: the last iterate of a failed solve, or one below the hand-tuned flight: not an optimum
+    j["optimal"] = r.solver.success && !r.below_hand_tuned;
+    j["below_hand_tuned"] = r.below_hand_tuned;
     j["hand_tuned_final_mass_kg"] = r.hand_tuned_final_mass;
+    j["payload_mass_kg"] = r.payload;
+    j["configured_payload_kg"] = loaded.mission.vehicle.payload_mass;
+    if (payload_objective) {
+      j["payload_capability_kg"] = r.payload;
+      j["payload_capability_margin_kg"] = r.payload - loaded.mission.vehicle.payload_mass;
+      j["hand_tuned_payload_capability_kg"] = r.hand_tuned_payload_capability;
+    } else {
+      j["payload_capability_kg"] = nullptr;  // the payload objective's (optimize.objective: payload)
+    }
+    j["kept_stages"] = r.kept_stages;
+    j["dropped_propellant_kg"] = r.dropped_propellant;
     j["lambda_optimal_nlp"] = {{"P", r.lambda.P}, {"P_KE", r.lambda.P_KE}, {"P_PE", r.lambda.P_PE},
                                {"P_LOSS", r.lambda.P_LOSS}, {"UP", r.lambda.UP}, {"D", r.lambda.D}, {"PL", r.lambda.PL}};
     j["solver"] = problems::optimum_solver_json(r, settings);
@@ -123,7 +155,7 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
     fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
     for (const auto& png : problems::plot_mission_report(out_dir)) fmt::print("plot: {}\n", png);
   }
-  return r.solver.success ? 0 : 1;
+  return r.solver.success && !r.below_hand_tuned ? 0 : 1;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "app/file_kinds.hpp"
 #include "app/report_command.hpp"
 #include "core/simulate.hpp"
+#include "problems/ascent/ascent_ocp.hpp"
 #include "problems/ascent/mission_config.hpp"
 #include "problems/tuning/tune.hpp"
 #include "problems/common/outputs.hpp"
@@ -16,7 +17,7 @@ namespace ascentopt::app {
 
 namespace {
 
-void print_summary(const core::Mission& mission, const core::SimulationResult& r) {
+void print_summary(const core::Mission& mission, const core::SimulationResult& r, double capability) {
   fmt::print("mission: {}\n", mission.name);
   for (const auto& e : r.events) {
     fmt::print("  {:>9.2f} s  {:<40} h = {:>10.1f} m  V = {:>8.1f} m/s  m = {:>11.1f} kg\n", e.time, e.name,
@@ -25,6 +26,9 @@ void print_summary(const core::Mission& mission, const core::SimulationResult& r
   if (r.reached_orbit) {
     fmt::print("reached the {:.0f} m circular orbit: final mass {:.1f} kg (payload {:.1f} kg, margin {:+.1f} kg)\n",
                mission.target.orbital_altitude, r.final_mass, mission.vehicle.payload_mass, r.payload_margin);
+    fmt::print("payload capability of this guidance: {:.1f} kg (margin {:+.1f} kg; the margin above is its first-order "
+               "estimate, the unused propellant)\n",
+               capability, capability - mission.vehicle.payload_mass);
     fmt::print("circularisation dV {:.1f} m/s using {:.1f} kg; burnout at {:.1f} s, {:.0f} m, {:.1f} m/s\n",
                r.circularisation_delta_v, r.circularisation_propellant, r.burnout_time, r.burnout_altitude,
                r.burnout_speed);
@@ -62,12 +66,15 @@ int SimulateCommand::run() const {
   const problems::LoadedMission loaded = problems::read_mission_sections(file).mission;
   for (const auto& w : loaded.warnings) fmt::print(stderr, "warning: {}\n", w);
   const core::SimulationResult result = core::simulate(loaded.mission);
-  print_summary(loaded.mission, result);
+  const double capability = result.reached_orbit ? problems::simulated_payload_capability(loaded.mission) : 0.0;
+  print_summary(loaded.mission, result, capability);
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(result));
-    problems::write_file_atomically(out_dir + "/summary.json",
-                                    problems::summary_json(loaded.mission, result).dump(2) + "\n");
+    nlohmann::json summary = problems::summary_json(loaded.mission, result);
+    summary["payload_capability_kg"] = capability;
+    summary["payload_capability_margin_kg"] = result.reached_orbit ? capability - loaded.mission.vehicle.payload_mass : 0.0;
+    problems::write_file_atomically(out_dir + "/summary.json", summary.dump(2) + "\n");
     fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);
     for (const auto& png : problems::plot_mission_report(out_dir)) fmt::print("plot: {}\n", png);
     if (report) write_report(out_dir);

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "optim/jet.hpp"
@@ -92,6 +93,14 @@ struct OcpSpec {
   std::vector<PhaseSpec> phases;
   Eigen::VectorXd initial_lo, initial_hi;                  // z at the very first point
   Eigen::VectorXd terminal_lo, terminal_hi, terminal_scale;  // NT
+  // Linear terms in the very first point's state: terminal row l gains
+  // sum_k terminal_per_initial_state(l, k) z0[k] (NT x NZ), the objective
+  // sum_k objective_per_initial_state[k] z0[k] (NZ), maximised or minimised
+  // with the rest. A free liftoff mass is the payload a vehicle carries:
+  // the mass that must remain in orbit and the objective both follow it.
+  // Empty means zero.
+  Eigen::MatrixXd terminal_per_initial_state;
+  Eigen::VectorXd objective_per_initial_state;
   bool maximize = true;
   double objective_scale = 1.0;
   Transcription transcription = Transcription::hermite_simpson;
@@ -225,12 +234,15 @@ class OcpTranscription : public Nlp {
     prepare_objective(x);
     double smoothing = 0.0;
     for (const SmoothingTerm& t : smoothing_) smoothing += t.weight * (x[t.second] - x[t.first]) * (x[t.second] - x[t.first]);
-    return sign() * end_objective_.v + smoothing;
+    double initial = 0.0;
+    for (const auto& [k, c] : initial_objective_) initial += c * x[var(0, 0, k)];
+    return sign() * (end_objective_.v + initial) + smoothing;
   }
   void objective_gradient(const double* x, double* grad) override {
     prepare_objective(x);
     std::fill(grad, grad + n_, 0.0);
     for (int a = 0; a < NZ; ++a) grad[end_var(a)] = sign() * end_objective_.g[a];
+    for (const auto& [k, c] : initial_objective_) grad[var(0, 0, k)] += sign() * c;
     for (const SmoothingTerm& t : smoothing_) {
       const double d = 2.0 * t.weight * (x[t.second] - x[t.first]);
       grad[t.second] += d;
@@ -340,6 +352,7 @@ class OcpTranscription : public Nlp {
   }
   void end_constraints(const double* x, double* g) const {
     for (int l = 0; l < NT; ++l) g[terminal_row_ + l] = terminal_jets_[l].v;
+    for (const InitialTerm& t : initial_terminal_) g[terminal_row_ + t.row] += t.coefficient * x[var(0, 0, t.state)];
     for (const RateRow& r : rate_rows_) g[r.row] = x[r.second] - x[r.first] + r.duration_coef * x[r.duration];
   }
   template <class Sink>
@@ -364,6 +377,7 @@ class OcpTranscription : public Nlp {
   void end_jacobian(const Sink& emit) const {
     for (int l = 0; l < NT; ++l)
       for (int a = 0; a < NZ; ++a) emit(terminal_row_ + l, end_var(a), terminal_jets_[l].g[a]);
+    for (const InitialTerm& t : initial_terminal_) emit(terminal_row_ + t.row, var(0, 0, t.state), t.coefficient);
     for (const RateRow& r : rate_rows_) {
       emit(r.row, r.second, 1.0);
       emit(r.row, r.first, -1.0);
@@ -401,6 +415,10 @@ class OcpTranscription : public Nlp {
   struct SmoothingTerm {
     int first, second;
     double weight;
+  };
+  struct InitialTerm {
+    int row, state;
+    double coefficient;
   };
   struct RateRow {
     int row, first, second, duration;
@@ -447,6 +465,21 @@ class OcpTranscription : public Nlp {
     }
     terminal_row_ = m_;
     m_ += NT;
+    initial_terminal_.clear();
+    initial_objective_.clear();
+    const Eigen::MatrixXd& tz = spec_.terminal_per_initial_state;
+    if (tz.size() > 0 && (tz.rows() != NT || tz.cols() != NZ))
+      throw std::invalid_argument(name + ": terminal_per_initial_state must be NT x NZ");
+    for (int l = 0; l < tz.rows(); ++l)
+      for (int k = 0; k < tz.cols(); ++k)
+        if (tz(l, k) != 0.0) initial_terminal_.push_back({l, k, tz(l, k)});
+    const Eigen::VectorXd& oz = spec_.objective_per_initial_state;
+    if (oz.size() > 0 && oz.size() != NZ) throw std::invalid_argument(name + ": objective_per_initial_state must have NZ entries");
+    for (int k = 0; k < oz.size(); ++k)
+      if (oz[k] != 0.0) initial_objective_.emplace_back(k, oz[k]);
+    // The first point is also the end point only for a one-phase, one-point
+    // problem, which no transcription builds; the terms' Jacobian entries
+    // would otherwise sum with the terminal jets' on one entry.
     rate_rows_.clear();
     for (std::size_t p = 0; p < np; ++p) {
       const PhaseSpec& ph = spec_.phases[p];
@@ -483,6 +516,8 @@ class OcpTranscription : public Nlp {
   Eigen::VectorXd guess_;
   std::vector<SmoothingTerm> smoothing_;
   std::vector<RateRow> rate_rows_;
+  std::vector<InitialTerm> initial_terminal_;
+  std::vector<std::pair<int, double>> initial_objective_;
   std::vector<std::vector<std::array<PointJet, (NC > 0 ? NC : 1)>>> path_jets_;
   std::array<EndJet, (NT > 0 ? NT : 1)> terminal_jets_{};
   EndJet end_objective_;

@@ -36,6 +36,10 @@ struct Built {
   // The variable-flow states at each NLP phase's start in the hand-tuned
   // flight, for the guess.
   std::vector<std::array<double, Model::kVariableFlowSlots>> slot_at_start;
+  std::vector<std::size_t> kept;  // stages the plan drops after the last burn, kept into orbit
+  std::vector<double> used_fixed;  // per stage, kg burned in fixed-length phases
+  bool circ_burn_fixed = true;     // the circularisation stage burned only in fixed-length phases
+  double stage_mass = 0.0;        // kg, the liftoff mass less the payload
   // The stages' propellant, fixed-flow burns and drops, for the propellant
   // dropped stages carry off unburned (a variable-flow stage: its state at
   // the drop); one entry per vehicle stage.
@@ -100,6 +104,12 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   std::vector<int> free_phase(v.stages.size(), -1);
   std::vector<bool> burned(v.stages.size(), false);
   const double m0 = v.liftoff_mass();
+  b.stage_mass = m0 - v.payload_mass;
+  const bool payload_objective = st.objective == AscentObjective::payload;
+  model.payload_objective = payload_objective;
+  // The payload objective frees the liftoff mass: stages fixed, payload in
+  // [0, max_payload].
+  const double mass_hi = payload_objective ? b.stage_mass + (st.max_payload > 0.0 ? st.max_payload : m0) : m0;
   // Variable-flow stages (an air-breather, whose fuel flow follows the air,
   // and throttleable rockets) book their propellant on a state each, so
   // the phases they burn in need not have a fixed length.
@@ -134,7 +144,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.z_lo = Eigen::VectorXd::Constant(NZ, -kInf);
     p.z_hi = Eigen::VectorXd::Constant(NZ, kInf);
     p.z_lo.head(4) << std::min(0.0, mission.launch.altitude), 0.5, -core::kPi / 2, 1.0;
-    p.z_hi.head(4) << st.max_altitude, 2.0e4, core::kPi / 2, m0;
+    p.z_hi.head(4) << st.max_altitude, 2.0e4, core::kPi / 2, mass_hi;
     p.z_scale = Eigen::VectorXd(NZ);
     const double energy_ref = std::max(1e-3, m0 * 4.0e6 * 1e-9);  // GJ
     p.z_scale.head(kSlot0) << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
@@ -240,7 +250,26 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
         if (slot[s] < 0) used_fixed[s] += fixed * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
     }
     apply_pending(spec);
-    for (std::size_t s : ph.drop_at_end) {
+    // After the last burn the orbit is reached: a stage the plan drops there
+    // is kept with what is left in it (it is in orbit, and in the mass in
+    // orbit), unless its propellant would then have to be booked against the
+    // impulsive circularisation's floor with a length the floor cannot see.
+    std::vector<std::size_t> drops = ph.drop_at_end;
+    if (last) {
+      const std::size_t cs = v.circularisation_stage;
+      const bool circular_terminal = st.terminal == TerminalCondition::circular;
+      const bool circ_burn_fixed = slot[cs] < 0 && free_phase[cs] < 0;
+      std::vector<std::size_t> still_dropped;
+      for (std::size_t s : drops) {
+        const bool inert_only = !v.stages[s].engine || v.stages[s].total_propellant() == 0.0;
+        if (circular_terminal || circ_burn_fixed || s == cs || inert_only)
+          b.kept.push_back(s);
+        else
+          still_dropped.push_back(s);
+      }
+      drops = still_dropped;
+    }
+    for (std::size_t s : drops) {
       const core::Stage& stage = v.stages[s];
       const bool fixed_flow = slot[s] < 0 && stage.engine && stage.engine->kind == core::EngineKind::rocket;
       pending.add(p, stage.name, stage.total_inert() + stage.total_propellant() - used_fixed[s],
@@ -285,7 +314,11 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       b.stages.burn(s, nlp_phase, flow);
       if (p == 0 && b.rise_phase) b.stages.burn(s, nlp_phase - 1, flow);
     }
-    for (std::size_t s : ph.drop_at_end) b.stages.drop(s, nlp_phase);
+    for (std::size_t s : drops) b.stages.drop(s, nlp_phase);
+    if (last) {
+      b.used_fixed = used_fixed;
+      b.circ_burn_fixed = slot[v.circularisation_stage] < 0 && free_phase[v.circularisation_stage] < 0;
+    }
   }
   for (std::size_t s = 0; s < v.stages.size(); ++s)
     if (!b.stages.dropped(s)) b.attached_inert += v.stages[s].total_inert();
@@ -303,11 +336,27 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   }
   // What must remain after the circularisation burn: the payload, the inert
   // mass still attached, and propellant no phase can burn.
-  model.mass_floor = v.payload_mass;
-  for (std::size_t s = 0; s < v.stages.size(); ++s) {
-    if (b.stages.dropped(s)) continue;
-    model.mass_floor += v.stages[s].total_inert();
-    if (s != v.circularisation_stage && !burned[s]) model.mass_floor += v.stages[s].total_propellant();
+  const bool kept_with_propellant = std::any_of(b.kept.begin(), b.kept.end(), [&](std::size_t s) {
+    return s != v.circularisation_stage && v.stages[s].engine && v.stages[s].total_propellant() > 0.0;
+  });
+  // (A circular terminal burns nothing after the last burn: its floor never binds.)
+  const bool floor_on_final_mass =
+      st.terminal == TerminalCondition::impulsive && kept_with_propellant && b.circ_burn_fixed;
+  const bool payload_term = payload_objective && !floor_on_final_mass;
+  if (floor_on_final_mass) {
+    // A kept stage's unburned propellant depends on the last burn's length;
+    // the circularisation stage's own is fixed: the floor is the final mass
+    // less what the circularisation stage has left to burn.
+    const std::size_t cs = v.circularisation_stage;
+    model.floor_per_final_mass = 1.0;
+    model.mass_floor = b.stages.dropped(cs) ? 0.0 : -(v.stages[cs].total_propellant() - b.used_fixed[cs]);
+  } else {
+    model.mass_floor = payload_term ? -b.stage_mass : v.payload_mass;
+    for (std::size_t s = 0; s < v.stages.size(); ++s) {
+      if (b.stages.dropped(s)) continue;
+      model.mass_floor += v.stages[s].total_inert();
+      if (s != v.circularisation_stage && !burned[s]) model.mass_floor += v.stages[s].total_propellant();
+    }
   }
 
   optim::OcpSpec& spec = b.spec;
@@ -317,6 +366,17 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   spec.initial_lo.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
   spec.initial_hi.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
   if (!b.rise_phase) spec.initial_lo[2] = 0.0;  // without a vertical rise the launch angle is free
+  if (payload_objective) {
+    spec.initial_lo[3] = b.stage_mass;
+    spec.initial_hi[3] = mass_hi;
+    // Payload = z0[3] - stage mass: the constant does not move the optimum.
+    spec.objective_per_initial_state = Eigen::VectorXd::Zero(NZ);
+    spec.objective_per_initial_state[3] = 1.0;
+    if (payload_term) {  // the floor carries the payload
+      spec.terminal_per_initial_state = Eigen::MatrixXd::Zero(Model::NT, NZ);
+      spec.terminal_per_initial_state(3, 3) = -1.0;
+    }
+  }
   const bool circular = st.terminal == TerminalCondition::circular;
   spec.terminal_lo = Eigen::Vector4d(0.0, circular ? 0.0 : -kInf, circular ? 0.0 : -kInf, 0.0);
   spec.terminal_hi = Eigen::Vector4d(0.0, circular ? 0.0 : kInf, circular ? 0.0 : kInf, kInf);
@@ -460,7 +520,7 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   for (const char* k : {"max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg", "max_dynamic_pressure_pa",
                         "max_axial_accel_g", "max_q_alpha_pa_deg", "max_thrust_angle_rate_deg_s", "max_wing_rate_deg_s",
                         "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio",
-                        "control_smoothing_kg", "mach_blend", "terminal"})
+                        "control_smoothing_kg", "mach_blend", "terminal", "objective", "max_payload_kg"})
     keys.push_back(k);
   o->only_keys(keys);
   // A per-phase `intervals` list: one count per mission phase and one for
@@ -489,6 +549,9 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   st.mach_blend = o->number("mach_blend", {1e-3, 0.1, false, false, ""}, st.mach_blend);
   st.terminal = o->choice("terminal", {"impulsive", "circular"}, "impulsive") == "circular" ? TerminalCondition::circular
                                                                                           : TerminalCondition::impulsive;
+  st.objective = o->choice("objective", {"final_mass", "payload"}, "final_mass") == "payload" ? AscentObjective::payload
+                                                                                            : AscentObjective::final_mass;
+  st.max_payload = o->number("max_payload_kg", Range::positive("kg"), 0.0);
   reader.throw_if_errors();
   return st;
 }
@@ -562,6 +625,9 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
     warm = &*warm_on_mesh;
   }
   out.attached_inert_mass = b.attached_inert;
+  out.objective = settings.objective;
+  out.payload = mission.vehicle.payload_mass;
+  for (std::size_t s : b.kept) out.kept_stages.push_back(mission.vehicle.stages[s].name);
   out.transcription = optim::transcription_name(settings.transcription);
   std::vector<optim::PhaseTrajectory> previous =
       settings.transcription == optim::Transcription::multiple_shooting
@@ -577,7 +643,8 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   const Eigen::VectorXd zf = previous.back().z.back();
   out.final_mass = b.model.mass_in_orbit(zf.data());
   const core::Vehicle& v = mission.vehicle;
-  const double m0 = v.liftoff_mass();
+  const double m0 = previous.front().z.front()[3];  // the payload objective's liftoff mass follows its payload
+  if (settings.objective == AscentObjective::payload) out.payload = m0 - b.stage_mass;
   double dropped = 0.0;  // the mass jumps between phases
   for (std::size_t p = 1; p < previous.size(); ++p) dropped += previous[p - 1].z.back()[3] - previous[p].z.front()[3];
   const core::ImpulseLedger imp =
@@ -594,13 +661,18 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   budget.propellant_burned = m0 - out.final_mass - dropped;
   budget.propellant_to_kinetic = zf[7] + imp.propellant_to_kinetic;
   budget.propellant_to_potential = zf[8];
-  budget.unused_propellant = out.final_mass - v.payload_mass - b.attached_inert + dropped_propellant;
+  out.dropped_propellant = dropped_propellant;
+  budget.unused_propellant = out.final_mass - out.payload - b.attached_inert + dropped_propellant;
   budget.structural = v.structural_mass();
-  budget.payload = v.payload_mass;
+  budget.payload = out.payload;
   out.lambda = core::lambda_breakdown(budget);
 
-  // Fly the optimal controls with the exact thesis models.
+  // Fly the optimal controls with the exact thesis models, with the
+  // optimum's payload and the stages it keeps.
   core::Mission resim = mission;
+  resim.vehicle.payload_mass = out.payload;
+  auto& last_drops = resim.vehicle.phases.back().drop_at_end;
+  for (std::size_t s : b.kept) std::erase(last_drops, s);
   core::ControlSchedule sc;
   const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
   auto add_sample = [&sc](double t, const double* u) {
@@ -649,8 +721,57 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
     }
   }
   out.resim_mass_difference = out.resimulation.final_mass - out.final_mass;
+  // The guarantee: the hand-tuned flight of the same file, on the same
+  // definition, is a feasible point (the guess); an optimum below it by more
+  // than the NLP's own model error (its re-simulation's mass difference, at
+  // least 0.01 %) is a local point or a wrong transcription, not an optimum.
+  if (out.solver.success) {
+    const double model_error = out.resimulation.reached_orbit ? std::abs(out.resim_mass_difference) : 0.0;
+    if (settings.objective == AscentObjective::payload) {
+      out.hand_tuned_payload_capability = simulated_payload_capability(mission);
+      const double tol = std::max(model_error, 1e-4 * std::max(1.0, out.hand_tuned_payload_capability));
+      out.below_hand_tuned = out.payload < out.hand_tuned_payload_capability - tol;
+    } else if (hand.reached_orbit) {
+      const double tol = std::max(model_error, 1e-4 * hand.final_mass);
+      out.below_hand_tuned = out.final_mass < hand.final_mass - tol;
+    }
+  }
   out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+double simulated_payload_capability(const core::Mission& mission) {
+  const core::SimulationOptions summary_only{core::TrajectoryRows::events_only};
+  auto reaches = [&](double payload) {
+    core::Mission m = mission;
+    m.vehicle.payload_mass = payload;
+    try {
+      return core::simulate(m, summary_only).reached_orbit;
+    } catch (const core::ModelDomainError&) {
+      return false;
+    }
+  };
+  double lo = mission.vehicle.payload_mass, hi = lo;
+  if (reaches(lo)) {
+    // Step up until a payload fails: the unused propellant is the first-order
+    // margin, so a few steps of it bracket the limit.
+    const core::SimulationResult r = core::simulate(mission, summary_only);
+    double step = std::max(1.0, r.payload_margin);
+    hi = lo + step;
+    for (int k = 0; k < 40 && reaches(hi); ++k) {
+      lo = hi;
+      step *= 2.0;
+      hi = lo + step;
+    }
+  } else {
+    lo = 0.0;
+    if (!reaches(lo)) return 0.0;
+  }
+  while (hi - lo > 0.01) {
+    const double mid = 0.5 * (lo + hi);
+    (reaches(mid) ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 nlohmann::json solution_json(const OptimizeResult& r) {

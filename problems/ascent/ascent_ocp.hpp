@@ -26,6 +26,12 @@ namespace ascentopt::problems {
 
 enum class TerminalCondition { impulsive, circular };
 
+// What the ascent maximises (`optimize.objective`): the mass in orbit of the
+// configured vehicle (everything that reaches the target orbit: payload,
+// attached stages, their unburned propellant), or the payload it can carry
+// there (the liftoff mass follows the payload; the stages are fixed).
+enum class AscentObjective { final_mass, payload };
+
 // The mission's optimize section: the shared transcription, mesh and Ipopt
 // settings (optim::OcpSolveSettings: 20 intervals per phase, three solves,
 // every interval of a phase doubled up to 320) and the ascent's own bounds.
@@ -58,6 +64,8 @@ struct OptimizeSettings : optim::OcpSolveSettings {
   // from a vertical climb at a few tens of m/s, as real ascents do.
   double vertical_rise = 10.0;         // s
   TerminalCondition terminal = TerminalCondition::impulsive;
+  AscentObjective objective = AscentObjective::final_mass;
+  double max_payload = 0.0;  // kg, the payload objective's upper bound; 0: the configured liftoff mass
 };
 
 // One NLP phase: which engines burn (per-group flows), aerodynamic body
@@ -116,8 +124,15 @@ struct AscentModel {
   double earth_radius = 6378137.0, mu = 3.98e14;
   double orbit_radius = 0.0;
   double circularisation_exhaust_speed = 3000.0;
-  double mass_floor = 0.0;  // what must remain after the circularisation burn
+  // What must remain after the circularisation burn: mass_floor +
+  // floor_per_final_mass * z[3] (with a stage kept into orbit whose unburned
+  // propellant the circularisation cannot use: the final mass less what the
+  // circularisation stage has left, -mass_floor), plus the payload when it
+  // is a variable (OcpSpec::terminal_per_initial_state).
+  double mass_floor = 0.0;
+  double floor_per_final_mass = 0.0;
   TerminalCondition terminal_condition = TerminalCondition::impulsive;
+  bool payload_objective = false;  // the objective is the payload (OcpSpec::objective_per_initial_state), not the mass in orbit
 
   // The engines of a phase at (h, V) = x[0], x[1] under the throttle u[2].
   template <class T>
@@ -197,7 +212,7 @@ struct AscentModel {
     psi[0] = z[0] + earth_radius - orbit_radius;
     psi[1] = z[1] - circular_speed(z[0]);
     psi[2] = z[2];
-    psi[3] = mass_in_orbit(z) - mass_floor;
+    psi[3] = mass_in_orbit(z) - mass_floor - floor_per_final_mass * z[3];
   }
   // Once the orbit can be reached without the circularisation burn the final
   // mass saturates and the optimum is a flat manifold; this tie-breaker
@@ -208,7 +223,8 @@ struct AscentModel {
   double range_tiebreak = 1e-3;      // kg per rad
   template <class T>
   T objective(const T* z) const {
-    return mass_in_orbit(z) - propellant_tiebreak * z[5] - range_tiebreak * z[4];
+    const T tiebreaks = propellant_tiebreak * z[5] + range_tiebreak * z[4];
+    return payload_objective ? T(0.0) - tiebreaks : mass_in_orbit(z) - tiebreaks;
   }
 };
 
@@ -218,8 +234,20 @@ struct OptimizeResult {
   std::vector<int> iterations_per_mesh;  // Ipopt iterations of each solve
   std::vector<int> intervals;            // final mesh, per phase
   int points = 0;                        // collocation points or shooting nodes of the final mesh
-  double final_mass = 0.0;               // in orbit, from the NLP
-  double hand_tuned_final_mass = 0.0;
+  double final_mass = 0.0;               // mass in orbit, from the NLP (payload, attached stages, their propellant)
+  double hand_tuned_final_mass = 0.0;    // the file's own flight, the same definition (0: it does not reach the orbit)
+  AscentObjective objective = AscentObjective::final_mass;
+  double payload = 0.0;                  // kg the optimum carries: the configured payload, or the payload objective's optimum
+  double hand_tuned_payload_capability = 0.0;  // the payload objective: the hand-tuned guidance's (problems::simulated_payload_capability)
+  // Stages the phase plan drops after the last burn that the optimum keeps
+  // into orbit instead (their unburned propellant and inert mass are in
+  // final_mass; the re-simulation keeps them too).
+  std::vector<std::string> kept_stages;
+  double dropped_propellant = 0.0;       // kg thrown away unburned with dropped stages
+  // The optimum is below the hand-tuned flight of the same file on the same
+  // definition (mass in orbit, or payload) by more than the NLP's model
+  // error: not an optimum (optimize exits 1).
+  bool below_hand_tuned = false;
   std::vector<optim::PhaseTrajectory> trajectory;
   std::vector<std::string> phase_names;
   core::SimulationResult resimulation;   // the optimal controls flown with the exact models
@@ -276,5 +304,11 @@ WarmStart warm_start_from_json(const nlohmann::json& solution, const std::string
 // solves with mesh refinement and re-simulates the optimum.
 OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings,
                                const WarmStart* warm = nullptr);
+
+// The largest payload the mission's own guidance (the file's launch angle,
+// cut-off and targets, unchanged) carries to the orbit, the liftoff mass
+// following the payload: bisection to 0.01 kg between a payload that
+// reaches the orbit and one that does not (0 when even no payload fails).
+double simulated_payload_capability(const core::Mission& mission);
 
 }  // namespace ascentopt::problems

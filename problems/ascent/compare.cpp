@@ -22,8 +22,9 @@ ComparisonColumn simulated_column(const std::string& name, const core::Mission& 
   c.flight = r;
   c.reached_orbit = r.reached_orbit;
   c.stranded = r.reached_orbit ? stranded_mass(m, r) : 0.0;
-  c.final_mass = r.reached_orbit ? r.final_mass - c.stranded : 0.0;
+  c.final_mass = r.reached_orbit ? r.final_mass : 0.0;
   c.payload_margin = r.payload_margin;
+  c.payload_capability = r.reached_orbit ? simulated_payload_capability(m) : -1.0;
   c.lambda = r.energy.lambda;
   c.time_to_orbit = flight_time(r);
   return c;
@@ -53,8 +54,22 @@ Comparison compare_mission(const TuneInput& input, const OptimizeSettings& optim
   o = simulated_column("optimal", out.tune.tuned_mission, r.resimulation);
   o.reached_orbit = r.solver.success;
   o.final_mass = r.solver.success ? r.final_mass : 0.0;
-  o.stranded = 0.0;  // the NLP drops every stage its phase plan drops
+  o.stranded = 0.0;  // the NLP keeps what the plan drops after the last burn (OptimizeResult::kept_stages)
   o.lambda = r.lambda;
+  o.payload_capability = -1.0;
+  if (r.solver.success) {
+    // The optimal column's capability: the payload objective, started from
+    // the final-mass optimum (a feasible point of it at the configured payload).
+    OptimizeSettings ps = optimize;
+    ps.objective = AscentObjective::payload;
+    try {
+      WarmStart w = warm_start_from_json(solution_json(r), "the final-mass optimum");
+      w.point.reset();  // another problem's multipliers
+      out.payload_optimum = optimize_ascent(out.tune.tuned_mission, ps, &w);
+      if (out.payload_optimum.solver.success) o.payload_capability = out.payload_optimum.payload;
+    } catch (const std::exception&) {
+    }
+  }
   double t = 0.0;
   for (const auto& p : r.trajectory) t += p.duration;
   o.time_to_orbit = t;
@@ -72,9 +87,18 @@ std::string comparison_table(const Comparison& c) {
   out += fmt::format("{:<38}", "reached orbit");
   for (const ComparisonColumn* col : cols) out += fmt::format("{:>16}", col->reached_orbit ? "yes" : "no");
   out += "\n";
-  row("final mass in orbit (kg)", [](const ComparisonColumn& x) { return x.final_mass; }, "{:.2f}");
+  row("mass in orbit (kg)", [](const ComparisonColumn& x) { return x.final_mass; }, "{:.2f}");
   row("  gain over hand-tuned (kg)", [&](const ComparisonColumn& x) { return x.final_mass - c.hand_tuned.final_mass; }, "{:+.2f}");
-  row("payload margin (kg)", [](const ComparisonColumn& x) { return x.payload_margin; }, "{:.2f}");
+  const double payload = c.hand_tuned.mission.vehicle.payload_mass;
+  const auto capability_row = [&](const std::string& label, auto value) {
+    out += fmt::format("{:<38}", label);
+    for (const ComparisonColumn* col : cols)
+      out += fmt::format("{:>16}", col->payload_capability >= 0.0 ? fmt::format("{:.2f}", value(*col)) : "-");
+    out += "\n";
+  };
+  capability_row("payload capability (kg)", [](const ComparisonColumn& x) { return x.payload_capability; });
+  capability_row("  margin over the payload (kg)", [&](const ComparisonColumn& x) { return x.payload_capability - payload; });
+  row("unused propellant in orbit (kg)", [](const ComparisonColumn& x) { return x.payload_margin; }, "{:.2f}");
   row("lambda_P", [](const ComparisonColumn& x) { return x.lambda.P; }, "{:.4f}");
   row("  lambda_P,KE", [](const ComparisonColumn& x) { return x.lambda.P_KE; }, "{:.4f}");
   row("  lambda_P,PE", [](const ComparisonColumn& x) { return x.lambda.P_PE; }, "{:.4f}");
@@ -101,6 +125,11 @@ nlohmann::json comparison_json(const Comparison& c) {
     nlohmann::json s = summary_json(col->mission, col->flight);
     s["reached_orbit"] = col->reached_orbit;
     s["final_mass_kg"] = col->final_mass;
+    s["mass_in_orbit_kg"] = col->final_mass;
+    s["payload_capability_kg"] = col->payload_capability >= 0.0 ? nlohmann::json(col->payload_capability) : nlohmann::json(nullptr);
+    s["payload_capability_margin_kg"] = col->payload_capability >= 0.0
+                                            ? nlohmann::json(col->payload_capability - col->mission.vehicle.payload_mass)
+                                            : nlohmann::json(nullptr);
     s["simulated_final_mass_kg"] = col->flight.final_mass;
     s["stranded_mass_kg"] = col->stranded;
     s["time_to_orbit_s"] = col->time_to_orbit;

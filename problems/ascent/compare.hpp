@@ -17,9 +17,13 @@ struct ComparisonColumn {
   core::Mission mission;            // the vehicle and guidance it flew
   core::SimulationResult flight;    // the flown trajectory (the optimum: its controls re-flown open loop)
   bool reached_orbit = false;
-  double final_mass = 0;            // kg delivered to orbit (tuned.hpp delivered_mass; the optimum: the NLP's)
-  double stranded = 0;              // kg (see stranded_mass)
-  double payload_margin = 0;        // kg unused propellant in orbit
+  double final_mass = 0;            // kg mass in orbit: payload, attached stages, their propellant (the optimum: the NLP's)
+  double stranded = 0;              // kg of it the phase plan drops (stranded_mass), for information
+  double payload_margin = 0;        // kg unused propellant in orbit (the first-order margin)
+  // The largest payload into the orbit: the column's guidance flown with
+  // heavier payloads (simulated_payload_capability), or the optimum of the
+  // payload objective; < 0 when unknown (no optimum).
+  double payload_capability = -1;
   core::LambdaBreakdown lambda;     // the optimum: from the NLP's ledger states
   double time_to_orbit = 0;         // s
 };
@@ -28,6 +32,7 @@ struct Comparison {
   ComparisonColumn hand_tuned, tuned, optimal;
   TuneResult tune;
   OptimizeResult optimum;
+  OptimizeResult payload_optimum;      // optimize.objective: payload on the tuned mission, warm from the optimum
   OptimizeSettings optimize_settings;  // what the optimum was solved with
   std::string optimum_error;  // why there is no optimum (a model the NLP does not cover), else empty
 };

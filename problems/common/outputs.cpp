@@ -24,6 +24,10 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
                                                          {"message", r.failure_message},
                                                          {"advice", core::failure_advice(r.failure)}};
   j["final_mass_kg"] = r.final_mass;
+  // Everything that reaches the orbit: payload, attached stages and their
+  // unburned propellant (the one definition simulate, tune, optimize and
+  // compare share).
+  j["mass_in_orbit_kg"] = r.reached_orbit ? r.final_mass : 0.0;
   j["payload_mass_kg"] = v.payload_mass;
   j["payload_margin_kg"] = r.payload_margin;
   j["deliverable_payload_kg"] = r.reached_orbit ? v.payload_mass + r.payload_margin : 0.0;

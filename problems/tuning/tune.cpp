@@ -245,7 +245,6 @@ double stranded_mass(const core::Mission& m, const core::SimulationResult& r) {
   return stranded;
 }
 
-double delivered_mass(const core::Mission& m, const core::SimulationResult& r) { return r.final_mass - stranded_mass(m, r); }
 
 namespace {
 
@@ -269,7 +268,7 @@ TuneEvaluation evaluate(const Context& c, const std::vector<double>& x) {
       if (s.reached_orbit && std::isfinite(s.final_mass)) {
         ev.feasible = true;
         ev.stranded = stranded_mass(lm.mission, s);
-        ev.final_mass = s.final_mass - ev.stranded;
+        ev.final_mass = s.final_mass;
       } else {
         ev.reason = core::to_string(s.failure) + (s.failure_message.empty() ? "" : ": " + s.failure_message);
         ev.shortfall = shortfall_of(c, s);

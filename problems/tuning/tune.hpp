@@ -9,7 +9,8 @@
 // A trial point is the file's text with the tuned scalars replaced (nothing
 // else changes, comments included), loaded by load_mission_from_string and
 // flown by core::simulate. A run that fails is never a NaN: it scores
-//   objective = delivered mass in orbit (final mass less stranded stages, below) on success,
+//   objective = mass in orbit (everything that reaches it: payload, attached
+//               stages and their unburned propellant, as optimize counts it) on success,
 //   objective = -(1 kg + shortfall),  shortfall = (e_circ - e_end)+ / V_circ  [m/s -> kg, 1 kg per m/s]
 // with e = V^2/2 - mu/r the specific orbital energy at the end of the flight
 // and e_circ that of the target circular orbit, so every failure lies below
@@ -127,8 +128,8 @@ struct TuneEvaluation {
   std::vector<double> x;
   double objective = 0;            // kg; the documented penalty on failures
   bool feasible = false;
-  double final_mass = 0;           // kg delivered to orbit (0 when failed): simulation final mass - stranded
-  double stranded = 0;             // kg, see stranded_mass
+  double final_mass = 0;           // kg mass in orbit (0 when failed): the simulation's final mass
+  double stranded = 0;             // kg of it the phase plan would have dropped (stranded_mass), for information
   double shortfall = 0;            // m/s (see the header comment); 0 when feasible
   std::string reason;              // failure reason or loader message; empty when feasible
   double seconds = 0;              // since the start of the search
@@ -150,11 +151,10 @@ struct TuneResult {
 // Mass that reached the orbit still attached although the phase plan drops
 // it (a stage cut off at the burnout altitude before its phase ended): its
 // inert mass and the propellant left in it (rocket stages: mass flow times
-// the time burned; an air-breather stage counts its inert mass only). The
-// Ipopt ascent drops such a stage with its residuals, so the tuned objective
-// subtracts it too: delivered = final mass - stranded mass.
+// the time burned; an air-breather stage counts its inert mass only). It is
+// part of the mass in orbit (the optimum keeps the stages the plan drops
+// after its last burn too); reported, not subtracted.
 double stranded_mass(const core::Mission& mission, const core::SimulationResult& result);
-double delivered_mass(const core::Mission& mission, const core::SimulationResult& result);
 
 // Evaluates one point (no search): for tests and the history.
 TuneEvaluation evaluate_tune_point(const std::string& text, const std::string& name, const TuneSettings& settings,

@@ -78,6 +78,41 @@ TEST(CollocationDerivatives, UnequalMeshControlSmoothingAndRateBounds) {
   }
 }
 
+TEST(CollocationDerivatives, LinearTermsInTheFirstPointsState) {
+  // A free liftoff mass enters the terminal floor and the payload objective
+  // linearly (OcpSpec::terminal_per_initial_state, objective_per_initial_state):
+  // their Jacobian and gradient entries sit in the first point's columns.
+  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+    problems::GoddardModel model;
+    optim::OcpSpec spec = problems::goddard_spec(4, tr);
+    spec.terminal_per_initial_state = Eigen::MatrixXd::Zero(1, 3);
+    spec.terminal_per_initial_state(0, 2) = -0.7;
+    spec.terminal_per_initial_state(0, 0) = 0.3;
+    spec.objective_per_initial_state = Eigen::Vector3d(0.0, 0.25, -1.5);
+    optim::Collocation<problems::GoddardModel> nlp(model, spec);
+    nlp.set_guess({0.2}, problems::goddard_guess);
+    check_derivatives(nlp, 11);
+
+    // The values: each term moves its row and the objective by exactly its
+    // coefficient times the first point's state (maximised: the sign flips).
+    optim::Collocation<problems::GoddardModel> plain(model, problems::goddard_spec(4, tr));
+    plain.set_guess({0.2}, problems::goddard_guess);
+    const Eigen::VectorXd x = nlp.initial_guess();
+    Eigen::VectorXd g(nlp.num_constraints()), g0(plain.num_constraints());
+    nlp.constraints(x.data(), g.data());
+    plain.constraints(x.data(), g0.data());
+    const int t = nlp.num_constraints() - 1;  // Goddard has no rate rows: its terminal row is the last
+    const double h0 = x[nlp.var(0, 0, 0)], m0 = x[nlp.var(0, 0, 2)], v0 = x[nlp.var(0, 0, 1)];
+    EXPECT_NEAR(g[t] - g0[t], 0.3 * h0 - 0.7 * m0, 1e-12);
+    const double sign = spec.maximize ? -1.0 : 1.0;
+    EXPECT_NEAR(nlp.objective(x.data()) - plain.objective(x.data()), sign * (0.25 * v0 - 1.5 * m0), 1e-12);
+  }
+  problems::GoddardModel model;
+  optim::OcpSpec bad = problems::goddard_spec(4, optim::Transcription::hermite_simpson);
+  bad.terminal_per_initial_state = Eigen::MatrixXd::Zero(2, 3);
+  EXPECT_THROW((optim::Collocation<problems::GoddardModel>(model, bad)), std::invalid_argument);
+}
+
 TEST(CollocationMesh, RejectsAMeshThatDoesNotSpanThePhase) {
   problems::GoddardModel model;
   for (const std::vector<double>& mesh : {std::vector<double>{0.0, 0.5, 1.0}, std::vector<double>{0.0, 0.5, 0.4, 0.9, 1.0},

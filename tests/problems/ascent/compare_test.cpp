@@ -45,14 +45,19 @@ TEST(Compare, DeltaIIEndToEndThroughTheCli) {
   std::filesystem::remove_all(out);
   const auto r = run("compare " + cfg + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* row : {"hand-tuned", "NLopt-tuned", "Ipopt-optimal", "final mass in orbit", "lambda_P,LOSS",
+  for (const char* row : {"hand-tuned", "NLopt-tuned", "Ipopt-optimal", "mass in orbit", "lambda_P,LOSS",
                           "lost work: drag", "delta-v loss: gravity", "time to orbit", "max dynamic pressure",
-                          "max axial acceleration", "payload margin"})
+                          "max axial acceleration", "payload capability", "margin over the payload",
+                          "unused propellant in orbit"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row;
   const nlohmann::json j = nlohmann::json::parse(read_text((out / "comparison.json").string()));
   for (const char* k : {"hand_tuned", "tuned", "optimal"}) {
     ASSERT_TRUE(j.contains(k)) << k;
     EXPECT_TRUE(j[k]["final_mass_kg"].is_number()) << k;
+    EXPECT_EQ(j[k]["mass_in_orbit_kg"], j[k]["final_mass_kg"]) << k;
+    ASSERT_TRUE(j[k]["payload_capability_kg"].is_number()) << k;
+    EXPECT_NEAR(j[k]["payload_capability_margin_kg"].get<double>(),
+                j[k]["payload_capability_kg"].get<double>() - 2032.1, 1e-9) << k;
     EXPECT_TRUE(j[k]["lambda"]["P"].is_number()) << k;
     EXPECT_TRUE(j[k]["reached_orbit"].get<bool>()) << k;
     EXPECT_TRUE(std::filesystem::exists(out / (std::string(k) + ".csv"))) << k;
@@ -61,11 +66,18 @@ TEST(Compare, DeltaIIEndToEndThroughTheCli) {
                optimal = j["optimal"]["final_mass_kg"];
   EXPECT_GE(tuned, hand);
   EXPECT_GE(optimal, tuned - kNlpMassTolerance);
+  // The payload objective's optimum carries at least what either guidance
+  // carries (the largest payload their flights still take to the orbit).
+  const double optimal_capability = j["optimal"]["payload_capability_kg"];
+  EXPECT_GE(optimal_capability, j["hand_tuned"]["payload_capability_kg"].get<double>() - kNlpMassTolerance);
+  EXPECT_GE(optimal_capability, j["tuned"]["payload_capability_kg"].get<double>() - kNlpMassTolerance);
   // The hand-tuned column is the file as written: simulate gives the same final mass.
   const auto sim_out = ascentopt::testing::scratch_path("delta2_sim");
   ASSERT_EQ(run("simulate " + source_path("configs/delta2.yaml") + " --out " + sim_out.string()).code, 0);
   const nlohmann::json s = nlohmann::json::parse(read_text((sim_out / "summary.json").string()));
   EXPECT_DOUBLE_EQ(s["final_mass_kg"].get<double>(), hand);
+  EXPECT_DOUBLE_EQ(s["mass_in_orbit_kg"].get<double>(), hand);
+  EXPECT_DOUBLE_EQ(s["payload_capability_kg"].get<double>(), j["hand_tuned"]["payload_capability_kg"].get<double>());
   EXPECT_TRUE(std::filesystem::exists(out / "tuned.yaml"));
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     for (const char* png : {"compare_altitude.png", "compare_speed.png", "compare_energy.png"})
@@ -112,7 +124,7 @@ TEST(Compare, OptimizeFromTunedSeedsIpoptWithTheTunedFlight) {
   const auto r = run("optimize " + cfg + " --from-tuned");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("tune: sbplx"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("final mass in orbit: optimal"), std::string::npos);
+  EXPECT_NE(r.output.find("mass in orbit: optimal"), std::string::npos);
   EXPECT_NE(r.output.find("tuned seed"), std::string::npos) << r.output;
 }
 

@@ -69,9 +69,10 @@ void expect_tuned_beats_hand_tuned(const std::string& config, int evaluations) {
   const problems::LoadedMission tuned = problems::load_mission_from_string(r.tuned_text, config);
   const core::SimulationResult s = core::simulate(tuned.mission);
   ASSERT_TRUE(s.reached_orbit);
-  EXPECT_DOUBLE_EQ(problems::delivered_mass(tuned.mission, s), r.best.final_mass);
-  const core::Mission hand = problems::load_mission_from_string(text, config).mission;
-  EXPECT_DOUBLE_EQ(problems::delivered_mass(hand, r.hand_tuned), r.initial.final_mass);
+  // One definition of the mass in orbit (issue 16): the simulation's final
+  // mass, stages the plan would drop included.
+  EXPECT_DOUBLE_EQ(s.final_mass, r.best.final_mass);
+  EXPECT_DOUBLE_EQ(r.hand_tuned.final_mass, r.initial.final_mass);
 }
 
 TEST(Tune, DeltaIITunedBeatsHandTuned) { expect_tuned_beats_hand_tuned("configs/delta2.yaml", 100); }
