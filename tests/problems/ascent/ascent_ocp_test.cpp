@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "tests/support/nlp_derivative_check.hpp"
 #include "problems/ascent/mission_config.hpp"
@@ -107,6 +108,22 @@ TEST(AscentNlp, AirBreathingPhasesHaveExactDerivativesToo) {
   st.max_wing_angle = 20.0 * core::kDegToRad;
   st.terminal = problems::TerminalCondition::circular;
   check_ascent_derivatives("rabcc.yaml", st);
+}
+
+TEST(AscentNlp, PayloadObjectiveAndKeptStageFloorsHaveExactDerivatives) {
+  // The payload a variable (the free first mass in the objective and, with
+  // the circular terminal, in the floor row), and the impulsive terminal
+  // with the AJ10-118K kept into orbit: the floor is the final mass less the
+  // Star-48B's propellant (AscentModel::floor_per_final_mass).
+  for (const auto terminal : {problems::TerminalCondition::circular, problems::TerminalCondition::impulsive}) {
+    problems::OptimizeSettings st;
+    st.intervals_per_phase = 3;
+    st.terminal = terminal;
+    st.objective = problems::AscentObjective::payload;
+    check_ascent_derivatives("delta2.yaml", st);
+    const auto built = problems::build_ascent_nlp(problems::load_mission(source_path("configs/delta2.yaml")).mission, st);
+    EXPECT_EQ(built->model.floor_per_final_mass, terminal == problems::TerminalCondition::impulsive ? 1.0 : 0.0);
+  }
 }
 
 struct Optimised {
@@ -385,6 +402,89 @@ TEST(AscentNlp, AMissionTheOptimiserCannotTakeIsAnInputErrorNamingItsKey) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("vehicle.stages[2]"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("cannot take this mission"), std::string::npos) << r.output;
+}
+
+// Delta II perturbed as an analyst perturbs a mission: payload, every Isp
+// (thrust kept: the mass flows follow), the orbit (burnout and the altitude
+// target following it).
+core::Mission perturbed_delta2(double payload_factor, double isp_factor, double orbit_m) {
+  core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  m.vehicle.payload_mass *= payload_factor;
+  for (core::Stage& s : m.vehicle.stages) {
+    s.engine->rocket.exhaust_speed *= isp_factor;
+    s.engine->rocket.mass_flow /= isp_factor;
+  }
+  m.target.orbital_altitude = m.target.burnout_altitude = orbit_m;
+  m.guidance.thrust_vector->target_altitude = orbit_m + 6000.0;
+  return m;
+}
+
+TEST(OptimalAscent, PayloadCapabilityIsWhereTheMassInOrbitRunsOutOfPropellant) {
+  // Two formulations, one answer. The payload objective's capability P on
+  // Delta II (circular terminal: the AJ10-118K burns into the orbit and is
+  // kept, the Star-48B rides along) burns the AJ10 dry; the mass-in-orbit
+  // objective with the payload set to P then has nothing left to save
+  // (mass in orbit = P + Star-48B + AJ10 case), and with 100 kg less it
+  // saves propellant, a share of those 100 kg. Tolerances: the two NLPs'
+  // masses agree to 0.5 kg (their meshes differ; each is 1e-6 of the
+  // vehicle within its own mesh).
+  const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  st.objective = problems::AscentObjective::payload;
+  const problems::OptimizeResult cap = problems::optimize_ascent(m, st);
+  ASSERT_TRUE(cap.solver.success) << cap.solver.status;
+  const double stack = 2141.0 + 949.0;  // Star-48B loaded, AJ10-118K empty
+  std::printf("Delta II capability %.2f kg (hand-tuned guidance %.2f kg), mass in orbit %.2f kg, %d iterations, %.2f s\n",
+              cap.payload, cap.hand_tuned_payload_capability, cap.final_mass, cap.solver.iterations, cap.total_seconds);
+  EXPECT_NEAR(cap.final_mass, cap.payload + stack, 0.5);
+  EXPECT_FALSE(cap.below_hand_tuned);
+  EXPECT_GT(cap.payload, cap.hand_tuned_payload_capability);
+  ASSERT_TRUE(cap.resimulation.reached_orbit) << cap.resimulation.failure_message;
+  EXPECT_NEAR(cap.resimulation.final_mass, cap.final_mass, 2.0);
+
+  problems::OptimizeSettings fm = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  core::Mission at_capability = m;
+  at_capability.vehicle.payload_mass = cap.payload;
+  const problems::OptimizeResult full = problems::optimize_ascent(at_capability, fm);
+  ASSERT_TRUE(full.solver.success) << full.solver.status;
+  EXPECT_NEAR(full.final_mass, cap.payload + stack, 0.5);
+  core::Mission lighter = m;
+  lighter.vehicle.payload_mass = cap.payload - 100.0;
+  const problems::OptimizeResult spare = problems::optimize_ascent(lighter, fm);
+  ASSERT_TRUE(spare.solver.success) << spare.solver.status;
+  const double saved = spare.final_mass - (cap.payload - 100.0 + stack);
+  EXPECT_GT(saved, 10.0);
+  EXPECT_LT(saved, 100.0);
+}
+
+TEST(OptimalAscent, PerturbedDeltaIIMissionsAreNeverBelowTheirHandTunedFlights) {
+  // The guarantee on missions the shipped file is not: wherever the
+  // hand-tuned flight reaches the orbit, the optimum is at least as good on
+  // the same definition (OptimizeResult::below_hand_tuned; its tolerance is
+  // the NLP's own re-simulation error). One coarse mesh each: the guarantee
+  // must hold on every mesh, the hand-tuned flight being the first guess.
+  // (Isp -5 % at 150 km, and payload +20 % with Isp -5 %, were tried too:
+  // their hand-tuned flights fail and the NLP, whose circular terminal
+  // leaves the Star-48B unused, reports them infeasible; 20 s spent on
+  // nothing the guarantee covers.)
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  st.mesh_iterations = 1;
+  int flown = 0, reached = 0;
+  for (const auto& [payload, isp, orbit] : {std::tuple{0.8, 1.0028, 164900.0}, std::tuple{1.2, 1.0, 189000.0},
+                                            std::tuple{1.0, 1.05, 250000.0}, std::tuple{0.8, 1.05, 400000.0}}) {
+    const core::Mission m = perturbed_delta2(payload, isp, orbit);
+    const problems::OptimizeResult r = problems::optimize_ascent(m, st);
+    ++flown;
+    std::printf("payload x%.2f Isp x%.4f orbit %.0f m: %s, optimal %.2f kg, hand-tuned %.2f kg\n", payload, isp, orbit,
+                r.solver.status.c_str(), r.final_mass, r.hand_tuned_final_mass);
+    if (r.hand_tuned_final_mass <= 0.0) continue;
+    ++reached;
+    EXPECT_TRUE(r.solver.success) << r.solver.status;
+    EXPECT_FALSE(r.below_hand_tuned) << r.final_mass << " < " << r.hand_tuned_final_mass;
+    EXPECT_GE(r.final_mass, r.hand_tuned_final_mass - std::max(std::abs(r.resim_mass_difference), 1e-4 * r.hand_tuned_final_mass));
+  }
+  std::printf("%d perturbed missions, %d with a hand-tuned flight to the orbit\n", flown, reached);
+  EXPECT_EQ(reached, 4);
 }
 
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
