@@ -103,6 +103,11 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
                "an optimum; {} {:.2f} kg\n",
                r.solver.status, r.final_mass, r.solver.max_violation, reference, r.hand_tuned_final_mass);
   }
+  for (const auto& d : r.design)
+    fmt::print("design: {} propellant {:.2f} kg (configured {:.2f} kg), inert {:.2f} kg (configured {:.2f} kg)\n", d.name,
+               d.propellant, d.configured_propellant, d.inert, d.configured_inert);
+  if (!r.design.empty())
+    fmt::print("design: liftoff mass {:.2f} kg (configured {:.2f} kg)\n", r.liftoff_mass, loaded.mission.vehicle.liftoff_mass());
   for (const std::string& s : r.kept_stages)
     fmt::print("kept into orbit: {} (the phase plan drops it after the last burn; kept, its inert mass and unburned "
                "propellant are in the mass in orbit)\n", s);
@@ -143,6 +148,12 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
       j["payload_capability_kg"] = nullptr;  // the payload objective's (optimize.objective: payload)
     }
     j["kept_stages"] = r.kept_stages;
+    nlohmann::json design = nlohmann::json::array();
+    for (const auto& d : r.design)
+      design.push_back({{"stage", d.name}, {"propellant_kg", d.propellant}, {"inert_kg", d.inert},
+                        {"configured_propellant_kg", d.configured_propellant}, {"configured_inert_kg", d.configured_inert}});
+    j["design"] = std::move(design);
+    j["liftoff_mass_kg"] = r.liftoff_mass;
     j["dropped_propellant_kg"] = r.dropped_propellant;
     j["lambda_optimal_nlp"] = {{"P", r.lambda.P}, {"P_KE", r.lambda.P_KE}, {"P_PE", r.lambda.P_PE},
                                {"P_LOSS", r.lambda.P_LOSS}, {"UP", r.lambda.UP}, {"D", r.lambda.D}, {"PL", r.lambda.PL}};

@@ -139,6 +139,7 @@ struct MeshSolveResult {
   double max_defect_error = 0.0;          // largest scaled interval error on the last mesh
   double wall_seconds = 0.0, eval_seconds = 0.0;  // all solves
   std::vector<PhaseTrajectory> trajectory;  // the last solution (empty when no point came back)
+  Eigen::VectorXd parameters;             // its static parameters (OcpSpec::parameter_lo)
 
   int total_iterations() const {
     int n = 0;
@@ -193,6 +194,9 @@ MeshSolveResult solve_on_meshes(OcpSpec& spec, const OcpSolveSettings& st, const
     const Eigen::VectorXd& x = out.solver.x;
     if (x.size() != nlp.num_variables()) break;  // no point came back
     out.trajectory = nlp.trajectory(x);
+    // The next mesh starts from these parameters too (its NLP is built from spec).
+    out.parameters = nlp.parameter_values(x);
+    if (out.parameters.size() > 0) spec.parameter_guess = out.parameters;
     durations.clear();
     for (const auto& p : out.trajectory) durations.push_back(p.duration);
     out.intervals.clear();

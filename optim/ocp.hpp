@@ -75,6 +75,9 @@ struct PhaseSpec {
   // dropped with what a state says is left in it, or a state reset); empty
   // means zero.
   Eigen::MatrixXd jump_per_previous_state;
+  // ... plus this times the static parameters (NZ x NP; a stage whose
+  // propellant load is a design variable drops what it weighs); empty means zero.
+  Eigen::MatrixXd jump_per_parameter;
   // Weight per control (objective units per control unit squared) of a
   // penalty w * integral over normalised time of (du/dtau)^2, added to the
   // minimised objective; empty or zero means none. A control whose effect is
@@ -89,8 +92,29 @@ struct PhaseSpec {
   Eigen::VectorXd u_rate_max;
 };
 
+// A constraint row linear in phase durations, first-point states and static
+// parameters: lo <= sum of coefficient * variable <= hi.
+struct LinearTerm {
+  enum class Of { duration, initial_state, parameter };
+  Of of;
+  int index;  // the phase, the state component or the parameter
+  double coefficient;
+};
+struct LinearRow {
+  std::vector<LinearTerm> terms;
+  double lo = 0.0, hi = 0.0, scale = 1.0;
+};
+
 struct OcpSpec {
   std::vector<PhaseSpec> phases;
+  // Static parameters (a vehicle's design: stage propellant loads), after
+  // every phase's variables, with their bounds, scaling and guess (NP
+  // entries each; empty: none). They enter linearly only: in the phase
+  // jumps, the terminal rows, the objective and the linear rows.
+  Eigen::VectorXd parameter_lo, parameter_hi, parameter_scale, parameter_guess;
+  Eigen::MatrixXd terminal_per_parameter;  // NT x NP; empty means zero
+  Eigen::VectorXd objective_per_parameter; // NP; empty means zero
+  std::vector<LinearRow> linear_rows;
   Eigen::VectorXd initial_lo, initial_hi;                  // z at the very first point
   Eigen::VectorXd terminal_lo, terminal_hi, terminal_scale;  // NT
   // Linear terms in the very first point's state: terminal row l gains
@@ -159,6 +183,7 @@ class OcpTranscription : public Nlp {
       guess_[duration_var(p)] = durations[p];
       for (int j = 0; j < points_[p]; ++j) guess(static_cast<int>(p), tau(p, j), &guess_[var(p, j, 0)], &guess_[var(p, j, NZ)]);
     }
+    for (int j = 0; j < np_; ++j) guess_[parameter_var(j)] = spec_.parameter_guess.size() == np_ ? spec_.parameter_guess[j] : 0.0;
   }
   void set_start(const Eigen::VectorXd& x) { guess_ = x; }
 
@@ -179,6 +204,10 @@ class OcpTranscription : public Nlp {
   }
   int var(std::size_t p, int j, int comp) const { return phase_offset_[p] + 1 + j * S + comp; }
   int duration_var(std::size_t p) const { return phase_offset_[p]; }
+  int parameters() const { return np_; }
+  int parameter_var(int j) const { return parameter_offset_ + j; }
+  // The static parameters of a solution x.
+  Eigen::VectorXd parameter_values(const Eigen::VectorXd& x) const { return x.segment(parameter_offset_, np_); }
   const OcpSpec& spec() const { return spec_; }
   const Model& model() const { return model_; }
 
@@ -199,6 +228,10 @@ class OcpTranscription : public Nlp {
           xu[var(p, j, NZ + i)] = ph.u_hi[i];
         }
       }
+    }
+    for (int j = 0; j < np_; ++j) {
+      xl[parameter_var(j)] = spec_.parameter_lo[j];
+      xu[parameter_var(j)] = spec_.parameter_hi[j];
     }
     for (int i = 0; i < NZ; ++i) {
       xl[var(0, 0, i)] = std::max(xl[var(0, 0, i)], spec_.initial_lo[i]);
@@ -226,6 +259,10 @@ class OcpTranscription : public Nlp {
       gl[r.row] = r.upper ? -1e20 : 0.0;
       gu[r.row] = r.upper ? 0.0 : 1e20;
     }
+    for (std::size_t r = 0; r < spec_.linear_rows.size(); ++r) {
+      gl[linear_row_ + static_cast<int>(r)] = spec_.linear_rows[r].lo;
+      gu[linear_row_ + static_cast<int>(r)] = spec_.linear_rows[r].hi;
+    }
   }
 
   Eigen::VectorXd initial_guess() const override { return guess_; }
@@ -236,6 +273,7 @@ class OcpTranscription : public Nlp {
     for (const SmoothingTerm& t : smoothing_) smoothing += t.weight * (x[t.second] - x[t.first]) * (x[t.second] - x[t.first]);
     double initial = 0.0;
     for (const auto& [k, c] : initial_objective_) initial += c * x[var(0, 0, k)];
+    for (const auto& [j, c] : parameter_objective_) initial += c * x[parameter_var(j)];
     return sign() * (end_objective_.v + initial) + smoothing;
   }
   void objective_gradient(const double* x, double* grad) override {
@@ -243,6 +281,7 @@ class OcpTranscription : public Nlp {
     std::fill(grad, grad + n_, 0.0);
     for (int a = 0; a < NZ; ++a) grad[end_var(a)] = sign() * end_objective_.g[a];
     for (const auto& [k, c] : initial_objective_) grad[var(0, 0, k)] += sign() * c;
+    for (const auto& [j, c] : parameter_objective_) grad[parameter_var(j)] += sign() * c;
     for (const SmoothingTerm& t : smoothing_) {
       const double d = 2.0 * t.weight * (x[t.second] - x[t.first]);
       grad[t.second] += d;
@@ -260,6 +299,7 @@ class OcpTranscription : public Nlp {
         for (int i = 0; i < NU; ++i) s[var(p, j, NZ + i)] = ph.u_scale[i];
       }
     }
+    for (int j = 0; j < np_; ++j) s[parameter_var(j)] = spec_.parameter_scale.size() == np_ ? spec_.parameter_scale[j] : 1.0;
     return s;
   }
   Eigen::VectorXd constraint_scaling() const override {
@@ -276,6 +316,7 @@ class OcpTranscription : public Nlp {
     }
     for (int l = 0; l < NT; ++l) s[terminal_row_ + l] = spec_.terminal_scale[l];
     for (const RateRow& r : rate_rows_) s[r.row] = r.scale;
+    for (std::size_t r = 0; r < spec_.linear_rows.size(); ++r) s[linear_row_ + static_cast<int>(r)] = spec_.linear_rows[r].scale;
     return s;
   }
   double objective_scaling() const override { return spec_.objective_scale; }
@@ -309,6 +350,18 @@ class OcpTranscription : public Nlp {
   virtual void prepare_objective(const double* x) = 0;
 
   double sign() const { return spec_.maximize ? -1.0 : 1.0; }
+  double jump_parameter_coefficient(const PhaseSpec& ph, int i, int j) const {
+    const Eigen::MatrixXd& e = ph.jump_per_parameter;
+    return e.rows() > i && e.cols() > j ? e(i, j) : 0.0;
+  }
+  int linear_var(const LinearTerm& t) const {
+    switch (t.of) {
+      case LinearTerm::Of::duration: return duration_var(static_cast<std::size_t>(t.index));
+      case LinearTerm::Of::initial_state: return var(0, 0, t.index);
+      case LinearTerm::Of::parameter: return parameter_var(t.index);
+    }
+    return 0;
+  }
   double jump_rate(std::size_t p, int i) const {
     const Eigen::VectorXd& r = spec_.phases[p].jump_per_previous_duration;
     return r.size() == NZ ? r[i] : 0.0;
@@ -347,13 +400,20 @@ class OcpTranscription : public Nlp {
     for (int i = 0; i < NZ; ++i) {
       double v = x[var(p, 0, i)] - x[var(p - 1, prev_end, i)] - jump_rate(p, i) * x[duration_var(p - 1)];
       for (int k = 0; k < NZ; ++k) v -= jump_state_coefficient(ph, i, k) * x[var(p - 1, prev_end, k)];
+      for (int j = 0; j < np_; ++j) v -= jump_parameter_coefficient(ph, i, j) * x[parameter_var(j)];
       g[link_row_[p] + i] = v;
     }
   }
   void end_constraints(const double* x, double* g) const {
     for (int l = 0; l < NT; ++l) g[terminal_row_ + l] = terminal_jets_[l].v;
     for (const InitialTerm& t : initial_terminal_) g[terminal_row_ + t.row] += t.coefficient * x[var(0, 0, t.state)];
+    for (const InitialTerm& t : parameter_terminal_) g[terminal_row_ + t.row] += t.coefficient * x[parameter_var(t.state)];
     for (const RateRow& r : rate_rows_) g[r.row] = x[r.second] - x[r.first] + r.duration_coef * x[r.duration];
+    for (std::size_t r = 0; r < spec_.linear_rows.size(); ++r) {
+      double v = 0.0;
+      for (const LinearTerm& t : spec_.linear_rows[r].terms) v += t.coefficient * x[linear_var(t)];
+      g[linear_row_ + static_cast<int>(r)] = v;
+    }
   }
   template <class Sink>
   void phase_jacobian(std::size_t p, const Sink& emit) const {
@@ -371,6 +431,8 @@ class OcpTranscription : public Nlp {
       for (int k = 0; k < NZ; ++k)
         if (jump_state_coefficient(ph, i, k) != 0.0)
           emit(link_row_[p] + i, var(p - 1, prev_end, k), -jump_state_coefficient(ph, i, k));
+      for (int j = 0; j < np_; ++j)
+        if (jump_parameter_coefficient(ph, i, j) != 0.0) emit(link_row_[p] + i, parameter_var(j), -jump_parameter_coefficient(ph, i, j));
     }
   }
   template <class Sink>
@@ -378,6 +440,9 @@ class OcpTranscription : public Nlp {
     for (int l = 0; l < NT; ++l)
       for (int a = 0; a < NZ; ++a) emit(terminal_row_ + l, end_var(a), terminal_jets_[l].g[a]);
     for (const InitialTerm& t : initial_terminal_) emit(terminal_row_ + t.row, var(0, 0, t.state), t.coefficient);
+    for (const InitialTerm& t : parameter_terminal_) emit(terminal_row_ + t.row, parameter_var(t.state), t.coefficient);
+    for (std::size_t r = 0; r < spec_.linear_rows.size(); ++r)
+      for (const LinearTerm& t : spec_.linear_rows[r].terms) emit(linear_row_ + static_cast<int>(r), linear_var(t), t.coefficient);
     for (const RateRow& r : rate_rows_) {
       emit(r.row, r.second, 1.0);
       emit(r.row, r.first, -1.0);
@@ -463,8 +528,27 @@ class OcpTranscription : public Nlp {
         m_ += NZ;
       }
     }
+    np_ = static_cast<int>(spec_.parameter_lo.size());
+    if (spec_.parameter_hi.size() != np_) throw std::invalid_argument(name + ": parameter_lo and parameter_hi differ in size");
+    parameter_offset_ = n_;
+    n_ += np_;
     terminal_row_ = m_;
     m_ += NT;
+    parameter_terminal_.clear();
+    parameter_objective_.clear();
+    const Eigen::MatrixXd& tp = spec_.terminal_per_parameter;
+    if (tp.size() > 0 && (tp.rows() != NT || tp.cols() != np_))
+      throw std::invalid_argument(name + ": terminal_per_parameter must be NT x NP");
+    for (int l = 0; l < tp.rows(); ++l)
+      for (int j = 0; j < tp.cols(); ++j)
+        if (tp(l, j) != 0.0) parameter_terminal_.push_back({l, j, tp(l, j)});
+    const Eigen::VectorXd& op = spec_.objective_per_parameter;
+    if (op.size() > 0 && op.size() != np_) throw std::invalid_argument(name + ": objective_per_parameter must have NP entries");
+    for (int j = 0; j < op.size(); ++j)
+      if (op[j] != 0.0) parameter_objective_.emplace_back(j, op[j]);
+    for (const PhaseSpec& ph : spec_.phases)
+      if (ph.jump_per_parameter.size() > 0 && (ph.jump_per_parameter.rows() != NZ || ph.jump_per_parameter.cols() != np_))
+        throw std::invalid_argument(name + ": jump_per_parameter must be NZ x NP");
     initial_terminal_.clear();
     initial_objective_.clear();
     const Eigen::MatrixXd& tz = spec_.terminal_per_initial_state;
@@ -495,6 +579,15 @@ class OcpTranscription : public Nlp {
         }
       }
     }
+    linear_row_ = m_;
+    for (const LinearRow& r : spec_.linear_rows) {
+      for (const LinearTerm& t : r.terms) {
+        const int limit = t.of == LinearTerm::Of::duration ? static_cast<int>(np)
+                          : t.of == LinearTerm::Of::initial_state ? NZ : np_;
+        if (t.index < 0 || t.index >= limit) throw std::invalid_argument(name + ": a linear row refers to no variable");
+      }
+      ++m_;
+    }
     path_jets_.resize(np);
     smoothing_.clear();
     for (std::size_t p = 0; p < np; ++p) {
@@ -510,13 +603,15 @@ class OcpTranscription : public Nlp {
     guess_ = Eigen::VectorXd::Zero(n_);
   }
 
-  int terminal_row_ = 0;
+  int terminal_row_ = 0, linear_row_ = 0, parameter_offset_ = 0, np_ = 0;
   std::vector<int> phase_offset_, points_, defect_row_, path_row_, link_row_;
   std::vector<std::vector<double>> node_tau_;  // per phase, the interval breakpoints
   Eigen::VectorXd guess_;
   std::vector<SmoothingTerm> smoothing_;
   std::vector<RateRow> rate_rows_;
   std::vector<InitialTerm> initial_terminal_;
+  std::vector<InitialTerm> parameter_terminal_;  // state: the parameter's index
+  std::vector<std::pair<int, double>> parameter_objective_;
   std::vector<std::pair<int, double>> initial_objective_;
   std::vector<std::vector<std::array<PointJet, (NC > 0 ? NC : 1)>>> path_jets_;
   std::array<EndJet, (NT > 0 ? NT : 1)> terminal_jets_{};

@@ -28,6 +28,23 @@ using Model = AscentModel;
 using Nlp = optim::Collocation<Model>;
 constexpr int NZ = Model::NX + Model::NQ;
 
+// A mass or duration that the design variables move: c + a . p, p the
+// stages' propellant loads (optimize.design); a is empty-sized zero when
+// there is no design.
+struct Affine {
+  double c = 0.0;
+  Eigen::VectorXd a;
+  Affine() = default;
+  Affine(double value, int np) : c(value), a(Eigen::VectorXd::Zero(np)) {}
+  bool constant() const { return a.size() == 0 || a.isZero(0.0); }
+  double at(const Eigen::VectorXd& p) const { return p.size() ? c + a.dot(p) : c; }
+  Affine& operator+=(const Affine& o) { c += o.c; a += o.a; return *this; }
+  Affine& operator-=(const Affine& o) { c -= o.c; a -= o.a; return *this; }
+  friend Affine operator+(Affine x, const Affine& y) { return x += y; }
+  friend Affine operator-(Affine x, const Affine& y) { return x -= y; }
+  friend Affine operator*(double k, Affine x) { x.c *= k; x.a *= k; return x; }
+};
+
 struct Built {
   Model model;
   optim::OcpSpec spec;
@@ -37,7 +54,12 @@ struct Built {
   // flight, for the guess.
   std::vector<std::array<double, Model::kVariableFlowSlots>> slot_at_start;
   std::vector<std::size_t> kept;  // stages the plan drops after the last burn, kept into orbit
-  std::vector<double> used_fixed;  // per stage, kg burned in fixed-length phases
+  std::vector<Affine> used_fixed;  // per stage, kg burned in fixed-length phases
+  // optimize.design: per parameter its stage and inert kg per propellant kg
+  // (0: the inert mass stays as configured).
+  std::vector<std::size_t> design_stage;
+  std::vector<double> inert_ratio;
+  Eigen::VectorXd solved_parameters;  // the last solve's design variables
   bool circ_burn_fixed = true;     // the circularisation stage burned only in fixed-length phases
   double stage_mass = 0.0;        // kg, the liftoff mass less the payload
   // The stages' propellant, fixed-flow burns and drops, for the propellant
@@ -49,6 +71,7 @@ struct Built {
 
 constexpr int kSlots = Model::kVariableFlowSlots;
 constexpr int kSlot0 = Model::kFirstSlotState;
+
 
 // Phase windows of the hand-tuned run, from its "<phase> start/end" events.
 void hand_tuned_windows(const core::Mission& m, const core::SimulationResult& sim, Built& b) {
@@ -100,16 +123,64 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   model.propellant_tiebreak = 1e-4 / circ.engine->rocket.heating_value() * 1e9;
 
   const std::size_t np = v.phases.size();
-  std::vector<double> used_fixed(v.stages.size(), 0.0);
   std::vector<int> free_phase(v.stages.size(), -1);
   std::vector<bool> burned(v.stages.size(), false);
+  // The design variables: per listed stage its propellant load.
+  const int npar = static_cast<int>(st.design.stages.size());
+  std::vector<int> design_index(v.stages.size(), -1);
+  Eigen::VectorXd p_nominal(npar), p_lo(npar), p_hi(npar);
+  for (int j = 0; j < npar; ++j) {
+    const DesignStage& ds = st.design.stages[static_cast<std::size_t>(j)];
+    std::size_t s = 0;
+    while (s < v.stages.size() && v.stages[s].name != ds.name) ++s;
+    if (s == v.stages.size())
+      throw UnsupportedMission(fmt::format("optimize.design.stages[{}].stage", j), "optimize: no stage named '" + ds.name + "'");
+    const core::Stage& stage = v.stages[s];
+    if (!stage.engine || stage.engine->kind != core::EngineKind::rocket || stage.engine->rocket.throttleable() ||
+        !(stage.total_propellant() > 0.0))
+      throw UnsupportedMission(fmt::format("optimize.design.stages[{}].stage", j),
+                               "optimize.design: stage '" + ds.name + "' must be a fixed-thrust rocket stage with propellant "
+                               "(a variable-flow stage's load bounds a state)");
+    design_index[s] = j;
+    b.design_stage.push_back(s);
+    b.inert_ratio.push_back(st.design.inert_fraction ? stage.total_inert() / stage.total_propellant() : 0.0);
+    p_nominal[j] = stage.total_propellant();
+    p_lo[j] = ds.min_propellant;
+    p_hi[j] = ds.max_propellant;
+  }
+  auto constant = [npar](double value) { return Affine(value, npar); };
+  auto propellant = [&](std::size_t s) {
+    Affine x = constant(design_index[s] >= 0 ? 0.0 : v.stages[s].total_propellant());
+    if (design_index[s] >= 0) x.a[design_index[s]] = 1.0;
+    return x;
+  };
+  auto inert = [&](std::size_t s) {
+    const int j = design_index[s];
+    Affine x = constant(j >= 0 && st.design.inert_fraction ? 0.0 : v.stages[s].total_inert());
+    if (j >= 0 && st.design.inert_fraction) x.a[j] = b.inert_ratio[static_cast<std::size_t>(j)];
+    return x;
+  };
+  std::vector<Affine> used_fixed(v.stages.size(), constant(0.0));
+  Affine liftoff = constant(v.payload_mass);
+  for (std::size_t s = 0; s < v.stages.size(); ++s) liftoff += propellant(s) + inert(s);
+  double liftoff_hi = liftoff.c;
+  for (int j = 0; j < npar; ++j) liftoff_hi += std::max(liftoff.a[j] * p_lo[j], liftoff.a[j] * p_hi[j]);
+  // Linear rows on durations: (NLP phase, duration coefficient, the affine
+  // bound, upper-only); built once the NLP phase indices are known.
+  struct DurationRow {
+    std::size_t nlp_phase;
+    Affine value;
+    bool upper_only;
+  };
+  std::vector<DurationRow> duration_rows;
   const double m0 = v.liftoff_mass();
   b.stage_mass = m0 - v.payload_mass;
   const bool payload_objective = st.objective == AscentObjective::payload;
   model.payload_objective = payload_objective;
   // The payload objective frees the liftoff mass: stages fixed, payload in
   // [0, max_payload].
-  const double mass_hi = payload_objective ? b.stage_mass + (st.max_payload > 0.0 ? st.max_payload : m0) : m0;
+  const double mass_hi =
+      payload_objective ? b.stage_mass + (st.max_payload > 0.0 ? st.max_payload : m0) : std::max(m0, liftoff_hi);
   // Variable-flow stages (an air-breather, whose fuel flow follows the air,
   // and throttleable rockets) book their propellant on a state each, so
   // the phases they burn in need not have a fixed length.
@@ -173,10 +244,16 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   };
 
   PendingDrop pending("optimize");    // mass jump into the next phase
+  Eigen::VectorXd pending_per_parameter = Eigen::VectorXd::Zero(npar);  // its design-variable part
   std::vector<int> pending_slot_drops;  // variable-flow stages dropped: their burned propellant stays
   auto apply_pending = [&](optim::PhaseSpec& spec) {
     spec.jump[3] = -pending.mass();
     spec.jump_per_previous_duration[3] = pending.per_second();
+    if (npar > 0) {
+      spec.jump_per_parameter = Eigen::MatrixXd::Zero(NZ, npar);
+      spec.jump_per_parameter.row(3) = -pending_per_parameter.transpose();
+      pending_per_parameter.setZero();
+    }
     for (int k : pending_slot_drops) {  // its state restarts from zero
       spec.jump_per_previous_state(3, kSlot0 + k) = 1.0;
       spec.jump_per_previous_state(kSlot0 + k, kSlot0 + k) = -1.0;
@@ -189,6 +266,11 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     AscentPhase ap;
     ap.name = ph.name;
     double depletion = kInf;            // the fixed-thrust rockets' propellant at their rated flow
+    // Each fixed-thrust rocket's depletion time, affine in the design; the
+    // one that runs dry first at the configured loads ends a depletion-ended
+    // phase, the others bound it.
+    std::vector<Affine> depletions;
+    Affine binding = constant(kInf);
     double throttled_endurance = kInf;  // the throttleable rockets' at their lowest throttle
     double min_throttle = 0.0;          // one throttle for the phase: within every throttled engine's range
     bool fixed_thrust = false, throttled = false;
@@ -215,8 +297,13 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       }
       refuse_burn_after_free_phase("optimize", p, stage.name, free_phase[s]);
       fixed_thrust = true;
-      depletion = std::min(depletion, (stage.total_propellant() - used_fixed[s]) / mdot);
+      const Affine left = (1.0 / mdot) * (propellant(s) - used_fixed[s]);
+      depletions.push_back(left);
+      if (left.at(p_nominal) < binding.at(p_nominal)) binding = left;
     }
+    // Depletion times that the design does not move bound the duration directly.
+    for (const Affine& d : depletions)
+      if (d.constant()) depletion = std::min(depletion, d.c);
     // Solid boosters and timed legs keep the hand-tuned length; the last burn
     // (the upper stage) may shut down early; other legs ended by a state
     // condition (altitude, Mach, angle, speed), and depletion-ended legs of
@@ -227,7 +314,11 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     const bool air_breathing = !ap.airbreathers.empty();
     const bool free_length = last || air_breathing || (state_ended && !ph.end.duration) ||
                              (throttled && !fixed_thrust && !ph.end.duration);
-    double fixed = ph.end.duration ? std::min(*ph.end.duration, depletion) : depletion;
+    // A fixed length: the set duration when it comes first, else the first
+    // depletion (affine in the design).
+    const bool timed = ph.end.duration && *ph.end.duration < binding.at(p_nominal);
+    const Affine fixed_length = timed ? constant(*ph.end.duration) : binding;
+    double fixed = fixed_length.c;
     optim::PhaseSpec spec = base_phase(p);
     // A phase's min_altitude is the thesis's "dropped below the transition
     // altitude" failure, a falling crossing the re-simulation checks; it is
@@ -245,10 +336,21 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     } else {
       if (!(fixed < kInf))
         throw UnsupportedMission(fmt::format("vehicle.phases[{}].end", p), "optimize: phase '" + ph.name + "' has no fixed length");
-      spec.duration_lo = spec.duration_hi = fixed;
+      if (fixed_length.constant()) {
+        spec.duration_lo = spec.duration_hi = fixed;
+      } else {  // the design moves it: a linear row, bounds only for sense
+        spec.duration_lo = 0.0;
+        spec.duration_hi = mission.simulation.max_time;
+      }
       for (std::size_t s : ph.burning)
-        if (slot[s] < 0) used_fixed[s] += fixed * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
+        if (slot[s] < 0) used_fixed[s] += (v.stages[s].count * v.stages[s].engine->rocket.mass_flow) * fixed_length;
     }
+    // The NLP phase's length against the design: its own (fixed) length, and
+    // every depletion the design moves as an upper bound.
+    std::vector<DurationRow> rows_here;
+    if (!free_length && !fixed_length.constant()) rows_here.push_back({0, fixed_length, false});
+    for (const Affine& d : depletions)
+      if (!d.constant()) rows_here.push_back({0, d, true});
     apply_pending(spec);
     // After the last burn the orbit is reached: a stage the plan drops there
     // is kept with what is left in it (it is in orbit, and in the mass in
@@ -272,8 +374,10 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     for (std::size_t s : drops) {
       const core::Stage& stage = v.stages[s];
       const bool fixed_flow = slot[s] < 0 && stage.engine && stage.engine->kind == core::EngineKind::rocket;
-      pending.add(p, stage.name, stage.total_inert() + stage.total_propellant() - used_fixed[s],
-                  fixed_flow ? free_phase[s] : -1, fixed_flow ? stage.count * stage.engine->rocket.mass_flow : 0.0);
+      const Affine left = inert(s) + propellant(s) - used_fixed[s];
+      pending.add(p, stage.name, left.c, fixed_flow ? free_phase[s] : -1,
+                  fixed_flow ? stage.count * stage.engine->rocket.mass_flow : 0.0);
+      if (npar > 0) pending_per_parameter += left.a;
       if (slot[s] >= 0) pending_slot_drops.push_back(slot[s]);
     }
     spec.duration_guess = std::clamp(spec.duration_hi < kInf ? spec.duration_hi : 100.0, spec.duration_lo, spec.duration_hi);
@@ -308,6 +412,11 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     b.spec.phases.push_back(spec);
     model.phases.push_back(ap);
     const std::size_t nlp_phase = model.phases.size() - 1;
+    for (DurationRow r : rows_here) {
+      r.nlp_phase = nlp_phase;
+      if (p == 0 && b.rise_phase) r.value.c -= st.vertical_rise;  // the rise is the phase's first part
+      duration_rows.push_back(std::move(r));
+    }
     for (std::size_t s : ph.burning) {
       if (slot[s] >= 0) continue;
       const double flow = v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
@@ -316,12 +425,14 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     }
     for (std::size_t s : drops) b.stages.drop(s, nlp_phase);
     if (last) {
-      b.used_fixed = used_fixed;
+      b.used_fixed = used_fixed;  // (affine)
       b.circ_burn_fixed = slot[v.circularisation_stage] < 0 && free_phase[v.circularisation_stage] < 0;
     }
   }
+  Affine attached_inert = constant(0.0);
   for (std::size_t s = 0; s < v.stages.size(); ++s)
-    if (!b.stages.dropped(s)) b.attached_inert += v.stages[s].total_inert();
+    if (!b.stages.dropped(s)) attached_inert += inert(s);
+  b.attached_inert = attached_inert.c;
   // Coast to the orbit after the last burn.
   {
     optim::PhaseSpec spec = base_phase(np);
@@ -343,21 +454,23 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   const bool floor_on_final_mass =
       st.terminal == TerminalCondition::impulsive && kept_with_propellant && b.circ_burn_fixed;
   const bool payload_term = payload_objective && !floor_on_final_mass;
+  Affine floor = constant(0.0);  // psi[3] = mass in orbit - floor_per_final_mass z[3] - floor
   if (floor_on_final_mass) {
     // A kept stage's unburned propellant depends on the last burn's length;
     // the circularisation stage's own is fixed: the floor is the final mass
     // less what the circularisation stage has left to burn.
     const std::size_t cs = v.circularisation_stage;
     model.floor_per_final_mass = 1.0;
-    model.mass_floor = b.stages.dropped(cs) ? 0.0 : -(v.stages[cs].total_propellant() - b.used_fixed[cs]);
+    if (!b.stages.dropped(cs)) floor = constant(0.0) - (propellant(cs) - b.used_fixed[cs]);
   } else {
-    model.mass_floor = payload_term ? -b.stage_mass : v.payload_mass;
+    floor = constant(payload_term ? -b.stage_mass : v.payload_mass);
     for (std::size_t s = 0; s < v.stages.size(); ++s) {
       if (b.stages.dropped(s)) continue;
-      model.mass_floor += v.stages[s].total_inert();
-      if (s != v.circularisation_stage && !burned[s]) model.mass_floor += v.stages[s].total_propellant();
+      floor += inert(s);
+      if (s != v.circularisation_stage && !burned[s]) floor += propellant(s);
     }
   }
+  model.mass_floor = floor.c;
 
   optim::OcpSpec& spec = b.spec;
   spec.transcription = st.transcription;
@@ -365,6 +478,42 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   spec.initial_hi = Eigen::VectorXd::Zero(NZ);
   spec.initial_lo.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
   spec.initial_hi.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
+  if (npar > 0) {
+    if (payload_objective)
+      throw UnsupportedMission("optimize.design", "optimize.design with objective: payload is not supported");
+    spec.parameter_lo = p_lo;
+    spec.parameter_hi = p_hi;
+    spec.parameter_guess = p_nominal;
+    spec.parameter_scale = Eigen::VectorXd::Constant(npar, 1.0 / m0);
+    if (!floor.constant()) {
+      spec.terminal_per_parameter = Eigen::MatrixXd::Zero(Model::NT, npar);
+      spec.terminal_per_parameter.row(3) = -floor.a.transpose();
+    }
+    // The liftoff mass is the stages' and the payload's: fixed, the loads
+    // trade against each other; free, it follows them.
+    if (!st.design.liftoff_fixed) {
+      spec.initial_lo[3] = 1.0;
+      spec.initial_hi[3] = mass_hi;
+    }
+    optim::LinearRow liftoff_row;
+    liftoff_row.terms.push_back({optim::LinearTerm::Of::initial_state, 3, 1.0});
+    for (int j = 0; j < npar; ++j)
+      if (liftoff.a[j] != 0.0) liftoff_row.terms.push_back({optim::LinearTerm::Of::parameter, j, -liftoff.a[j]});
+    liftoff_row.lo = liftoff_row.hi = liftoff.c;
+    liftoff_row.scale = 1.0 / m0;
+    spec.linear_rows.push_back(liftoff_row);
+    // Phase lengths: T - a . p = c (fixed) or <= c (a depletion bound).
+    for (const DurationRow& r : duration_rows) {
+      optim::LinearRow row;
+      row.terms.push_back({optim::LinearTerm::Of::duration, static_cast<int>(r.nlp_phase), 1.0});
+      for (int j = 0; j < npar; ++j)
+        if (r.value.a[j] != 0.0) row.terms.push_back({optim::LinearTerm::Of::parameter, j, -r.value.a[j]});
+      row.lo = r.upper_only ? -kInf : r.value.c;
+      row.hi = r.value.c;
+      row.scale = 1e-2;
+      spec.linear_rows.push_back(row);
+    }
+  }
   if (!b.rise_phase) spec.initial_lo[2] = 0.0;  // without a vertical rise the launch angle is free
   if (payload_objective) {
     spec.initial_lo[3] = b.stage_mass;
@@ -487,6 +636,7 @@ std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSett
   out.intervals = std::move(r.intervals);
   out.points = r.points;
   out.max_defect_error = r.max_defect_error;
+  b.solved_parameters = r.parameters;
   return std::move(r.trajectory);
 }
 
@@ -520,7 +670,7 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   for (const char* k : {"max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg", "max_dynamic_pressure_pa",
                         "max_axial_accel_g", "max_q_alpha_pa_deg", "max_thrust_angle_rate_deg_s", "max_wing_rate_deg_s",
                         "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio",
-                        "control_smoothing_kg", "mach_blend", "terminal", "objective", "max_payload_kg"})
+                        "control_smoothing_kg", "mach_blend", "terminal", "objective", "max_payload_kg", "design"})
     keys.push_back(k);
   o->only_keys(keys);
   // A per-phase `intervals` list: one count per mission phase and one for
@@ -552,6 +702,57 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   st.objective = o->choice("objective", {"final_mass", "payload"}, "final_mass") == "payload" ? AscentObjective::payload
                                                                                             : AscentObjective::final_mass;
   st.max_payload = o->number("max_payload_kg", Range::positive("kg"), 0.0);
+  if (auto d = o->map("design", false)) {
+    d->only_keys({"stages", "inert", "liftoff_mass"});
+    st.design.inert_fraction = d->choice("inert", {"fraction", "fixed"}, "fraction") == "fraction";
+    st.design.liftoff_fixed = d->choice("liftoff_mass", {"fixed", "free"}, "fixed") == "fixed";
+    // The stage names and loads as the vehicle section gives them.
+    std::vector<std::string> names;
+    std::vector<double> loads;
+    const YAML::Node stages = vehicle.IsMap() ? vehicle["stages"] : YAML::Node();
+    if (stages.IsSequence()) {
+      for (const YAML::Node& sn : stages) {
+        names.push_back(sn.IsMap() && sn["name"].IsScalar() ? sn["name"].Scalar() : "");
+        double load = 0.0;
+        try {
+          const double count = sn.IsMap() && sn["count"].IsScalar() ? sn["count"].as<double>() : 1.0;
+          if (sn.IsMap() && sn["fueled_mass_kg"].IsScalar() && sn["empty_mass_kg"].IsScalar())
+            load = count * (sn["fueled_mass_kg"].as<double>() - sn["empty_mass_kg"].as<double>());
+        } catch (const YAML::Exception&) {
+        }
+        loads.push_back(load);
+      }
+    }
+    std::vector<ConfigMap> entries = d->list_of_maps("stages", true);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      ConfigMap& e = entries[i];
+      e.only_keys({"stage", "min_propellant_kg", "max_propellant_kg"});
+      DesignStage ds;
+      ds.name = e.string("stage");
+      const auto it = std::find(names.begin(), names.end(), ds.name);
+      if (!e.valid("stage")) continue;
+      if (it == names.end()) {
+        e.error("stage", "no stage named " + quoted_value(ds.name) + " in vehicle.stages" + did_you_mean_suffix(ds.name, names));
+        continue;
+      }
+      for (const DesignStage& other : st.design.stages)
+        if (other.name == ds.name) e.error("stage", "stage " + quoted_value(ds.name) + " is listed twice");
+      const double load = loads[static_cast<std::size_t>(it - names.begin())];
+      ds.min_propellant = e.number("min_propellant_kg", Range::positive_up_to(sanity::kMaxMass, "kg"), 0.5 * load);
+      ds.max_propellant = e.number("max_propellant_kg", Range::positive_up_to(sanity::kMaxMass, "kg"), 1.5 * load);
+      if (!(ds.min_propellant > 0.0)) e.error("min_propellant_kg", "must be > 0 kg");
+      if (e.valid("max_propellant_kg") && !(ds.max_propellant > ds.min_propellant))
+        e.error("max_propellant_kg", "must be above min_propellant_kg");
+      else if (load > 0.0 && (load < ds.min_propellant || load > ds.max_propellant))
+        e.error("stage", fmt::format("the configured load, {} kg, lies outside [min_propellant_kg, max_propellant_kg] "
+                                     "= [{}, {}]: the configured vehicle is the first guess", load, ds.min_propellant,
+                                     ds.max_propellant));
+      st.design.stages.push_back(ds);
+    }
+    if (st.objective == AscentObjective::payload)
+      d->error("", "optimize.design with objective: payload is not supported (the payload objective keeps the stages "
+                   "as configured)");
+  }
   reader.throw_if_errors();
   return st;
 }
@@ -642,9 +843,29 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   // The optimum, and its lambda breakdown from the ledger states.
   const Eigen::VectorXd zf = previous.back().z.back();
   out.final_mass = b.model.mass_in_orbit(zf.data());
-  const core::Vehicle& v = mission.vehicle;
+  // The vehicle the optimum flies: the configured one, or the design's loads.
+  core::Vehicle v = mission.vehicle;
+  for (std::size_t j = 0; j < b.design_stage.size(); ++j) {
+    core::Stage& stage = v.stages[b.design_stage[j]];
+    const double load = j < static_cast<std::size_t>(b.solved_parameters.size()) ? b.solved_parameters[static_cast<Eigen::Index>(j)]
+                                                                                  : stage.total_propellant();
+    OptimizeResult::DesignedStage d{stage.name, load, stage.total_inert(), stage.total_propellant(), stage.total_inert()};
+    stage.propellant_mass = load / stage.count;
+    if (settings.design.inert_fraction) {
+      stage.inert_mass = b.inert_ratio[j] * load / stage.count;
+      d.inert = stage.total_inert();
+    }
+    b.stages.set_propellant(b.design_stage[j], load);
+    out.design.push_back(d);
+  }
   const double m0 = previous.front().z.front()[3];  // the payload objective's liftoff mass follows its payload
+  out.liftoff_mass = m0;
   if (settings.objective == AscentObjective::payload) out.payload = m0 - b.stage_mass;
+  if (!b.design_stage.empty()) {
+    out.attached_inert_mass = 0.0;
+    for (std::size_t s = 0; s < v.stages.size(); ++s)
+      if (!b.stages.dropped(s)) out.attached_inert_mass += v.stages[s].total_inert();
+  }
   double dropped = 0.0;  // the mass jumps between phases
   for (std::size_t p = 1; p < previous.size(); ++p) dropped += previous[p - 1].z.back()[3] - previous[p].z.front()[3];
   const core::ImpulseLedger imp =
@@ -662,7 +883,7 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   budget.propellant_to_kinetic = zf[7] + imp.propellant_to_kinetic;
   budget.propellant_to_potential = zf[8];
   out.dropped_propellant = dropped_propellant;
-  budget.unused_propellant = out.final_mass - out.payload - b.attached_inert + dropped_propellant;
+  budget.unused_propellant = out.final_mass - out.payload - out.attached_inert_mass + dropped_propellant;
   budget.structural = v.structural_mass();
   budget.payload = out.payload;
   out.lambda = core::lambda_breakdown(budget);
@@ -670,6 +891,7 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   // Fly the optimal controls with the exact thesis models, with the
   // optimum's payload and the stages it keeps.
   core::Mission resim = mission;
+  resim.vehicle = v;
   resim.vehicle.payload_mass = out.payload;
   auto& last_drops = resim.vehicle.phases.back().drop_at_end;
   for (std::size_t s : b.kept) std::erase(last_drops, s);

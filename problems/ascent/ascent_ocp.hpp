@@ -32,6 +32,20 @@ enum class TerminalCondition { impulsive, circular };
 // there (the liftoff mass follows the payload; the stages are fixed).
 enum class AscentObjective { final_mass, payload };
 
+// `optimize.design:` the staging as NLP variables: each named stage's
+// propellant load (all its units together) within bounds, its inert mass
+// fixed or a fixed fraction of its loaded mass, the liftoff mass fixed
+// (the loads trade against each other) or free.
+struct DesignStage {
+  std::string name;
+  double min_propellant = 0.0, max_propellant = 0.0;  // kg
+};
+struct DesignSettings {
+  std::vector<DesignStage> stages;  // empty: the vehicle as configured
+  bool inert_fraction = true;       // false: the inert masses stay as configured
+  bool liftoff_fixed = true;
+};
+
 // The mission's optimize section: the shared transcription, mesh and Ipopt
 // settings (optim::OcpSolveSettings: 20 intervals per phase, three solves,
 // every interval of a phase doubled up to 320) and the ascent's own bounds.
@@ -66,6 +80,7 @@ struct OptimizeSettings : optim::OcpSolveSettings {
   TerminalCondition terminal = TerminalCondition::impulsive;
   AscentObjective objective = AscentObjective::final_mass;
   double max_payload = 0.0;  // kg, the payload objective's upper bound; 0: the configured liftoff mass
+  DesignSettings design;
 };
 
 // One NLP phase: which engines burn (per-group flows), aerodynamic body
@@ -244,6 +259,15 @@ struct OptimizeResult {
   // final_mass; the re-simulation keeps them too).
   std::vector<std::string> kept_stages;
   double dropped_propellant = 0.0;       // kg thrown away unburned with dropped stages
+  // optimize.design: the optimum's stages (the configured vehicle otherwise),
+  // and the vehicle it re-flew.
+  struct DesignedStage {
+    std::string name;
+    double propellant = 0.0, inert = 0.0;  // kg, all units
+    double configured_propellant = 0.0, configured_inert = 0.0;
+  };
+  std::vector<DesignedStage> design;
+  double liftoff_mass = 0.0;             // kg, the optimum's
   // The optimum is below the hand-tuned flight of the same file on the same
   // definition (mass in orbit, or payload) by more than the NLP's model
   // error: not an optimum (optimize exits 1).

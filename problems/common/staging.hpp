@@ -55,6 +55,8 @@ class StageLedger {
   std::size_t add_stage(double propellant, int slot = -1);
   void burn(std::size_t stage, std::size_t nlp_phase, double flow);
   void drop(std::size_t stage, std::size_t after_nlp_phase);
+  // A design optimum's load (optimize.design) in place of the configured one.
+  void set_propellant(std::size_t stage, double propellant) { stages_.at(stage).propellant = propellant; }
   bool dropped(std::size_t stage) const { return stages_.at(stage).dropped; }
   std::size_t size() const { return stages_.size(); }
 

@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <utility>
 #include <random>
 
 #include "tests/support/nlp_derivative_check.hpp"
@@ -111,6 +114,195 @@ TEST(CollocationDerivatives, LinearTermsInTheFirstPointsState) {
   optim::OcpSpec bad = problems::goddard_spec(4, optim::Transcription::hermite_simpson);
   bad.terminal_per_initial_state = Eigen::MatrixXd::Zero(2, 3);
   EXPECT_THROW((optim::Collocation<problems::GoddardModel>(model, bad)), std::invalid_argument);
+}
+
+TEST(CollocationDerivatives, StaticParametersInJumpsTerminalObjectiveAndLinearRows) {
+  // A design variable (a stage's propellant load) enters the phase jump,
+  // the terminal floor, the objective and linear rows (the liftoff mass,
+  // a depletion-ended phase's length), all linearly: two Goddard phases
+  // joined by a jump in the mass, two parameters.
+  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+    problems::GoddardModel model;
+    optim::OcpSpec spec = problems::goddard_spec(3, tr);
+    spec.phases.push_back(spec.phases[0]);
+    spec.phases[1].jump = Eigen::Vector3d(0.0, 0.0, -0.01);
+    spec.phases[1].jump_per_parameter = Eigen::MatrixXd::Zero(3, 2);
+    spec.phases[1].jump_per_parameter(2, 0) = -0.5;
+    spec.phases[1].jump_per_parameter(1, 1) = 0.2;
+    spec.parameter_lo = Eigen::Vector2d(0.0, -1.0);
+    spec.parameter_hi = Eigen::Vector2d(1.0, 1.0);
+    spec.parameter_scale = Eigen::Vector2d(2.0, 1.0);
+    spec.parameter_guess = Eigen::Vector2d(0.3, -0.2);
+    spec.terminal_per_parameter = Eigen::MatrixXd::Zero(1, 2);
+    spec.terminal_per_parameter(0, 1) = 0.9;
+    spec.objective_per_parameter = Eigen::Vector2d(-0.4, 0.0);
+    optim::LinearRow mass;
+    mass.terms = {{optim::LinearTerm::Of::initial_state, 2, 1.0}, {optim::LinearTerm::Of::parameter, 0, -0.1}};
+    mass.lo = mass.hi = 0.97;
+    optim::LinearRow length;
+    length.terms = {{optim::LinearTerm::Of::duration, 1, 1.0}, {optim::LinearTerm::Of::parameter, 1, -0.05}};
+    length.lo = -1e20;
+    length.hi = 0.3;
+    spec.linear_rows = {mass, length};
+    optim::Collocation<problems::GoddardModel> nlp(model, spec);
+    nlp.set_guess({0.1, 0.1}, problems::goddard_guess);
+    ASSERT_EQ(nlp.parameters(), 2);
+    EXPECT_EQ(nlp.initial_guess()[nlp.parameter_var(0)], 0.3);
+    check_derivatives(nlp, 13);
+
+    // The rows' values at the guess, by hand.
+    Eigen::VectorXd x = nlp.initial_guess();
+    x[nlp.parameter_var(0)] = 0.6;
+    x[nlp.parameter_var(1)] = 0.5;
+    Eigen::VectorXd g(nlp.num_constraints());
+    nlp.constraints(x.data(), g.data());
+    const int m = nlp.num_constraints();
+    EXPECT_NEAR(g[m - 2], x[nlp.var(0, 0, 2)] - 0.06, 1e-15);
+    EXPECT_NEAR(g[m - 1], x[nlp.duration_var(1)] - 0.025, 1e-15);
+    const int end0 = nlp.points(0) - 1;
+    Eigen::VectorXd xl, xu, gl, gu;
+    nlp.bounds(xl, xu, gl, gu);
+    EXPECT_EQ(gl[m - 2], 0.97);
+    EXPECT_EQ(gu[m - 1], 0.3);
+    EXPECT_EQ(xu[nlp.parameter_var(1)], 1.0);
+    // The mass linkage row: z_start - z_end - J p = jump.
+    int link = -1;
+    for (int r = 0; r < m; ++r)
+      if (gl[r] == -0.01 && gu[r] == -0.01) link = r;
+    ASSERT_GE(link, 0);
+    EXPECT_NEAR(g[link], x[nlp.var(1, 0, 2)] - x[nlp.var(0, end0, 2)] + 0.5 * 0.6, 1e-15);
+  }
+}
+
+// Two rocket stages in field-free space (no gravity, no drag): speed and
+// mass, the stage's rated flow and exhaust speed per phase, the speed at
+// burnout maximised. The propellant loads are the static parameters.
+struct FieldFreeTwoStage {
+  static constexpr int NX = 2, NQ = 0, NU = 1, NC = 0, NT = 1;
+  std::array<double, 2> exhaust_speed{}, mass_flow{};
+  template <class T>
+  void rates(int phase, const T* x, const T*, T* dx, T*) const {
+    const auto p = static_cast<std::size_t>(phase);
+    dx[0] = mass_flow[p] * exhaust_speed[p] / x[1];
+    dx[1] = T(-mass_flow[p]);
+  }
+  template <class T>
+  void path(int, const T*, const T*, T*) const {}
+  template <class T>
+  void terminal(const T* z, T* psi) const {
+    psi[0] = z[1];
+  }
+  template <class T>
+  T objective(const T* z) const {
+    return z[0];
+  }
+};
+
+struct StagingOptimum {
+  double p1, p2, delta_v;
+};
+
+// liftoff mass m0, payload P, structural ratios eps (inert over inert plus
+// propellant), exhaust speeds c; the loads trade at fixed m0.
+StagingOptimum solve_field_free_staging(double m0, double payload, std::array<double, 2> eps, std::array<double, 2> c) {
+  FieldFreeTwoStage model;
+  model.exhaust_speed = c;
+  model.mass_flow = {500.0, 100.0};
+  const double r1 = eps[0] / (1 - eps[0]), r2 = eps[1] / (1 - eps[1]);
+  optim::OcpSpec spec;
+  spec.transcription = optim::Transcription::hermite_simpson;
+  for (int k = 0; k < 2; ++k) {
+    optim::PhaseSpec ph;
+    ph.intervals = 40;
+    ph.duration_lo = 0.0;
+    ph.duration_hi = 1e4;
+    ph.duration_scale = 1e-2;
+    ph.z_lo = Eigen::Vector2d(-1e20, 1.0);
+    ph.z_hi = Eigen::Vector2d(1e20, m0);
+    ph.z_scale = Eigen::Vector2d(1e-3, 1.0 / m0);
+    ph.u_lo = ph.u_hi = Eigen::VectorXd::Zero(1);
+    ph.u_scale = Eigen::VectorXd::Ones(1);
+    spec.phases.push_back(ph);
+  }
+  // Into stage 2: the mass at stage 1's burnout (m0 - mdot1 T1) less its
+  // inert mass r1 p1 and what it did not burn, p1 - mdot1 T1.
+  spec.phases[1].jump = Eigen::Vector2d::Zero();
+  spec.phases[1].jump_per_previous_duration = Eigen::Vector2d(0.0, model.mass_flow[0]);
+  spec.phases[1].jump_per_parameter = Eigen::MatrixXd::Zero(2, 2);
+  spec.phases[1].jump_per_parameter(1, 0) = -(1.0 + r1);
+  spec.initial_lo = spec.initial_hi = Eigen::Vector2d(0.0, m0);
+  spec.terminal_lo = Eigen::VectorXd::Constant(1, payload);
+  spec.terminal_hi = Eigen::VectorXd::Constant(1, 1e20);
+  spec.terminal_scale = Eigen::VectorXd::Constant(1, 1.0 / m0);
+  spec.objective_scale = 1e-3;
+  spec.parameter_lo = Eigen::Vector2d(1e3, 1e3);
+  spec.parameter_hi = Eigen::Vector2d(m0, m0);
+  spec.parameter_scale = Eigen::Vector2d(1.0 / m0, 1.0 / m0);
+  const double p1 = 0.7 * (m0 - payload) / (1 + r1), p2 = ((m0 - payload) - (1 + r1) * p1) / (1 + r2);
+  spec.parameter_guess = Eigen::Vector2d(p1, p2);
+  using Of = optim::LinearTerm::Of;
+  for (int k = 0; k < 2; ++k) {  // each stage burns its load: T_k = p_k / mdot_k
+    optim::LinearRow burn;
+    burn.terms = {{Of::duration, k, 1.0}, {Of::parameter, k, -1.0 / model.mass_flow[static_cast<std::size_t>(k)]}};
+    burn.scale = 1e-2;
+    spec.linear_rows.push_back(burn);
+  }
+  optim::LinearRow liftoff;  // m0 = payload + both stages, loaded
+  liftoff.terms = {{Of::initial_state, 1, 1.0}, {Of::parameter, 0, -(1 + r1)}, {Of::parameter, 1, -(1 + r2)}};
+  liftoff.lo = liftoff.hi = payload;
+  liftoff.scale = 1.0 / m0;
+  spec.linear_rows.push_back(liftoff);
+  optim::Collocation<FieldFreeTwoStage> nlp(model, spec);
+  const double t1 = p1 / model.mass_flow[0], t2 = p2 / model.mass_flow[1];
+  nlp.set_guess({t1, t2}, [&](int phase, double tau, double* z, double* u) {
+    const double start = phase == 0 ? m0 : m0 - (1 + r1) * p1;
+    z[0] = 1000.0 * (phase + tau);
+    z[1] = start - tau * (phase == 0 ? p1 : p2);
+    u[0] = 0.0;
+  });
+  const optim::SolveResult r = optim::solve_with_ipopt(nlp, optim::IpoptOptions{});
+  EXPECT_TRUE(r.success) << r.status;
+  const Eigen::VectorXd p = nlp.parameter_values(r.x);
+  return {p[0], p[1], -r.objective};
+}
+
+// The classical closed form: delta-v = sum c_k ln R_k, R_k the stage's mass
+// ratio; at the optimum R_k = (c_k eta - 1) / (c_k eps_k eta) for one
+// Lagrange multiplier eta (equal c and eps: equal mass ratios).
+TEST(StaticParameters, OptimalStagingMatchesTheLagrangeMultiplierSolution) {
+  const double m0 = 1e5, payload = 2000.0;
+  for (const auto& [eps, c] : {std::pair{std::array{0.1, 0.1}, std::array{3000.0, 3000.0}},
+                               std::pair{std::array{0.08, 0.12}, std::array{2800.0, 4400.0}}}) {
+    const StagingOptimum o = solve_field_free_staging(m0, payload, eps, c);
+    const double r1 = eps[0] / (1 - eps[0]);
+    const double stage2_start = m0 - (1 + r1) * o.p1;
+    const double R1 = m0 / (m0 - o.p1), R2 = stage2_start / (stage2_start - o.p2);
+    // The transcription integrates dv = c dm / m; its speed is the rocket
+    // equation's to the collocation error (1e-9 of it on 40 intervals).
+    EXPECT_NEAR(o.delta_v, c[0] * std::log(R1) + c[1] * std::log(R2), 1e-6 * o.delta_v);
+    const double eta = 1.0 / (c[0] * (1.0 - eps[0] * R1));
+    const double R2_lagrange = (c[1] * eta - 1.0) / (c[1] * eps[1] * eta);
+    std::printf("eps %.2f/%.2f c %.0f/%.0f: R1 %.9f R2 %.9f (Lagrange %.9f), dv %.6f m/s\n", eps[0], eps[1], c[0], c[1], R1,
+                R2, R2_lagrange, o.delta_v);
+    EXPECT_NEAR(R2, R2_lagrange, 1e-6 * R2_lagrange);
+    if (eps[0] == eps[1] && c[0] == c[1]) {
+      EXPECT_NEAR(R1, R2, 1e-6 * R1);
+    }
+    // And against a direct search of the closed form over the split: the
+    // loads to 1e-6 of the vehicle.
+    auto delta_v = [&](double p1) {
+      const double r2 = eps[1] / (1 - eps[1]);
+      const double p2 = ((m0 - payload) - (1 + r1) * p1) / (1 + r2);
+      const double s2 = m0 - (1 + r1) * p1;
+      return c[0] * std::log(m0 / (m0 - p1)) + c[1] * std::log(s2 / (s2 - p2));
+    };
+    double lo = 1e3, hi = (m0 - payload) / (1 + r1) - 1e3;
+    for (int k = 0; k < 200; ++k) {
+      const double a = lo + (hi - lo) * 0.381966, b = hi - (hi - lo) * 0.381966;
+      (delta_v(a) < delta_v(b) ? lo : hi) = delta_v(a) < delta_v(b) ? a : b;
+    }
+    EXPECT_NEAR(o.p1, 0.5 * (lo + hi), 1e-6 * m0);
+  }
 }
 
 TEST(CollocationMesh, RejectsAMeshThatDoesNotSpanThePhase) {

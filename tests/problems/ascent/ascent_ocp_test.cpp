@@ -126,6 +126,26 @@ TEST(AscentNlp, PayloadObjectiveAndKeptStageFloorsHaveExactDerivatives) {
   }
 }
 
+// Delta II's RS-27A / AJ10-118K split as design variables (optimize.design):
+// the loads within the bounds of tune's share [0.85, 0.97], inert fractions
+// and liftoff mass fixed.
+problems::DesignSettings delta2_split_design() {
+  problems::DesignSettings d;
+  d.stages = {{"stage1", 86986.0, 99266.0}, {"stage2", 2820.0, 14099.0}};
+  return d;
+}
+
+TEST(AscentNlp, DesignVariablesHaveExactDerivatives) {
+  // The loads in the RS-27A's depletion-ended phase length (a linear row),
+  // its drop's mass jump, the AJ10's depletion bound on its free burn, the
+  // liftoff row and the floor (the kept AJ10's case grows with its load).
+  problems::OptimizeSettings st;
+  st.intervals_per_phase = 3;
+  st.terminal = problems::TerminalCondition::circular;
+  st.design = delta2_split_design();
+  check_ascent_derivatives("delta2.yaml", st);
+}
+
 struct Optimised {
   core::Mission mission;
   problems::OptimizeResult result;
@@ -485,6 +505,45 @@ TEST(OptimalAscent, PerturbedDeltaIIMissionsAreNeverBelowTheirHandTunedFlights) 
   }
   std::printf("%d perturbed missions, %d with a hand-tuned flight to the orbit\n", flown, reached);
   EXPECT_EQ(reached, 4);
+}
+
+TEST(OptimalAscent, DeltaIIStagingInOneSolveIsTheOptimumOfItsOwnSplit) {
+  // The split solved in one NLP (the loads as variables) against the NLP of
+  // the fixed vehicle at the split it found: the same mass in orbit (0.5 kg:
+  // two solves from different guesses on their own meshes), and more than
+  // the configured split's optimum, which the design could have kept.
+  const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const problems::OptimizeResult fixed = problems::optimize_ascent(m, st);
+  st.design = delta2_split_design();
+  const problems::OptimizeResult designed = problems::optimize_ascent(m, st);
+  ASSERT_TRUE(fixed.solver.success && designed.solver.success) << designed.solver.status;
+  ASSERT_EQ(designed.design.size(), 2u);
+  core::Mission at_split = m;
+  double loaded = 0.0;
+  for (const auto& d : designed.design) {
+    for (core::Stage& stage : at_split.vehicle.stages) {
+      if (stage.name != d.name) continue;
+      stage.propellant_mass = d.propellant / stage.count;
+      stage.inert_mass = d.inert / stage.count;
+      // Inert fractions kept: inert / (inert + propellant) as configured.
+      EXPECT_NEAR(d.inert / (d.inert + d.propellant), d.configured_inert / (d.configured_inert + d.configured_propellant), 1e-12);
+    }
+    loaded += d.propellant + d.inert;
+  }
+  EXPECT_NEAR(loaded, 101900.0 + 6953.0, 1e-6);  // the liftoff mass is fixed
+  EXPECT_NEAR(designed.liftoff_mass, m.vehicle.liftoff_mass(), 1e-6);
+  st.design = {};
+  const problems::OptimizeResult check = problems::optimize_ascent(at_split, st);
+  ASSERT_TRUE(check.solver.success) << check.solver.status;
+  std::printf("Delta II split: configured %.2f kg, designed %.2f kg (stage1 %.1f kg, stage2 %.1f kg), at that split %.2f kg; "
+              "%.2f s\n",
+              fixed.final_mass, designed.final_mass, designed.design[0].propellant, designed.design[1].propellant,
+              check.final_mass, designed.total_seconds);
+  EXPECT_NEAR(designed.final_mass, check.final_mass, 0.5);
+  EXPECT_GT(designed.final_mass, fixed.final_mass + 10.0);
+  ASSERT_TRUE(designed.resimulation.reached_orbit) << designed.resimulation.failure_message;
+  EXPECT_LT(std::abs(designed.resim_mass_difference), 2.0);
 }
 
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
