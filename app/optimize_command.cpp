@@ -85,8 +85,15 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
              r.solver.max_violation, r.solver.wall_seconds, r.solver.eval_seconds, r.max_defect_error);
   const char* reference = from_tuned ? "tuned seed" : "hand-tuned";
   const bool payload_objective = r.objective == problems::AscentObjective::payload;
+  const bool liftoff_objective = r.objective == problems::AscentObjective::liftoff_mass;
   if (r.solver.success) {
-    if (payload_objective) {
+    if (liftoff_objective) {
+      fmt::print("lightest vehicle: liftoff mass {:.2f} kg, the stages' loaded masses {:.6f} times the configured "
+                 "({:.2f} kg liftoff, {:+.2f} kg)\n",
+                 r.liftoff_mass, r.liftoff_scale, loaded.mission.vehicle.liftoff_mass(),
+                 r.liftoff_mass - loaded.mission.vehicle.liftoff_mass());
+      fmt::print("mass in orbit: {:.2f} kg (payload {:.2f} kg)\n", r.final_mass, r.payload);
+    } else if (payload_objective) {
       fmt::print("payload capability: optimal {:.2f} kg, {} guidance {:.2f} kg ({:+.2f} kg); configured payload {:.2f} kg, "
                  "margin {:+.2f} kg\n",
                  r.payload, reference, r.hand_tuned_payload_capability, r.payload - r.hand_tuned_payload_capability,
@@ -106,7 +113,7 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
   for (const auto& d : r.design)
     fmt::print("design: {} propellant {:.2f} kg (configured {:.2f} kg), inert {:.2f} kg (configured {:.2f} kg)\n", d.name,
                d.propellant, d.configured_propellant, d.inert, d.configured_inert);
-  if (!r.design.empty())
+  if (!r.design.empty() && !liftoff_objective)
     fmt::print("design: liftoff mass {:.2f} kg (configured {:.2f} kg)\n", r.liftoff_mass, loaded.mission.vehicle.liftoff_mass());
   for (const std::string& s : r.kept_stages)
     fmt::print("kept into orbit: {} (the phase plan drops it after the last burn; kept, its inert mass and unburned "
@@ -115,7 +122,7 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
   if (r.below_hand_tuned)
     fmt::print("not an optimum: Ipopt ended below the {} flight of the same file on the same definition ({}); "
                "try --from-tuned or a finer first mesh\n",
-               reference, payload_objective ? "payload capability" : "mass in orbit");
+               reference, liftoff_objective ? "liftoff mass" : payload_objective ? "payload capability" : "mass in orbit");
   double t = 0.0;
   for (std::size_t p = 0; p < r.trajectory.size(); ++p) {
     t += r.trajectory[p].duration;
@@ -132,8 +139,8 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
     nlohmann::json j = problems::summary_json(loaded.mission, r.resimulation);
     j["final_mass_kg"] = r.final_mass;
     j["mass_in_orbit_kg"] = r.final_mass;
-    j["objective_kind"] = payload_objective ? "payload" : "final_mass";
-    j["objective"] = payload_objective ? r.payload : r.final_mass;
+    j["objective_kind"] = liftoff_objective ? "liftoff_mass" : payload_objective ? "payload" : "final_mass";
+    j["objective"] = liftoff_objective ? r.liftoff_mass : payload_objective ? r.payload : r.final_mass;
     // false: the last iterate of a failed solve, or one below the hand-tuned flight: not an optimum
     j["optimal"] = r.solver.success && !r.below_hand_tuned;
     j["below_hand_tuned"] = r.below_hand_tuned;

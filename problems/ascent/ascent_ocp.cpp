@@ -24,6 +24,8 @@ namespace ascentopt::problems {
 namespace {
 
 constexpr double kInf = 1e20;  // Ipopt's "no bound"
+// The liftoff-mass objective's scale of every stage's loaded mass.
+constexpr double kMinLiftoffScale = 0.2, kMaxLiftoffScale = 5.0;
 using Model = AscentModel;
 using Nlp = optim::Collocation<Model>;
 constexpr int NZ = Model::NX + Model::NQ;
@@ -55,10 +57,11 @@ struct Built {
   std::vector<std::array<double, Model::kVariableFlowSlots>> slot_at_start;
   std::vector<std::size_t> kept;  // stages the plan drops after the last burn, kept into orbit
   std::vector<Affine> used_fixed;  // per stage, kg burned in fixed-length phases
-  // optimize.design: per parameter its stage and inert kg per propellant kg
-  // (0: the inert mass stays as configured).
-  std::vector<std::size_t> design_stage;
-  std::vector<double> inert_ratio;
+  // optimize.design (or the liftoff-mass objective's one scale of every
+  // stage): per stage its parameter (-1: none) and the kg of propellant and
+  // of inert mass per unit of it (inert 0: stays as configured).
+  std::vector<int> design_index;
+  std::vector<double> propellant_per_unit, inert_per_unit;
   Eigen::VectorXd solved_parameters;  // the last solve's design variables
   bool circ_burn_fixed = true;     // the circularisation stage burned only in fixed-length phases
   double stage_mass = 0.0;        // kg, the liftoff mass less the payload
@@ -125,11 +128,33 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   const std::size_t np = v.phases.size();
   std::vector<int> free_phase(v.stages.size(), -1);
   std::vector<bool> burned(v.stages.size(), false);
-  // The design variables: per listed stage its propellant load.
-  const int npar = static_cast<int>(st.design.stages.size());
-  std::vector<int> design_index(v.stages.size(), -1);
+  // The design variables: per listed stage its propellant load; for the
+  // liftoff-mass objective one scale of every rocket stage's loaded mass.
+  const bool liftoff_objective = st.objective == AscentObjective::liftoff_mass;
+  const int npar = liftoff_objective ? 1 : static_cast<int>(st.design.stages.size());
+  std::vector<int>& design_index = b.design_index;
+  design_index.assign(v.stages.size(), -1);
+  b.propellant_per_unit.assign(v.stages.size(), 0.0);
+  b.inert_per_unit.assign(v.stages.size(), 0.0);
   Eigen::VectorXd p_nominal(npar), p_lo(npar), p_hi(npar);
-  for (int j = 0; j < npar; ++j) {
+  if (liftoff_objective) {
+    if (!st.design.stages.empty())
+      throw UnsupportedMission("optimize.design", "optimize: objective liftoff_mass scales every stage; design: is for a split");
+    p_nominal[0] = 1.0;
+    p_lo[0] = kMinLiftoffScale;
+    p_hi[0] = kMaxLiftoffScale;
+    for (std::size_t s = 0; s < v.stages.size(); ++s) {
+      const core::Stage& stage = v.stages[s];
+      if (!(stage.total_propellant() > 0.0)) continue;  // interstages and fairings keep their mass
+      if (!stage.engine || stage.engine->kind != core::EngineKind::rocket || stage.engine->rocket.throttleable())
+        throw UnsupportedMission(fmt::format("vehicle.stages[{}]", s), "optimize: objective liftoff_mass scales fixed-thrust "
+                                 "rocket stages; '" + stage.name + "' is not one (a variable-flow stage's load bounds a state)");
+      design_index[s] = 0;
+      b.propellant_per_unit[s] = stage.total_propellant();
+      b.inert_per_unit[s] = stage.total_inert();
+    }
+  }
+  for (int j = 0; j < (liftoff_objective ? 0 : npar); ++j) {
     const DesignStage& ds = st.design.stages[static_cast<std::size_t>(j)];
     std::size_t s = 0;
     while (s < v.stages.size() && v.stages[s].name != ds.name) ++s;
@@ -142,8 +167,8 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
                                "optimize.design: stage '" + ds.name + "' must be a fixed-thrust rocket stage with propellant "
                                "(a variable-flow stage's load bounds a state)");
     design_index[s] = j;
-    b.design_stage.push_back(s);
-    b.inert_ratio.push_back(st.design.inert_fraction ? stage.total_inert() / stage.total_propellant() : 0.0);
+    b.propellant_per_unit[s] = 1.0;
+    b.inert_per_unit[s] = st.design.inert_fraction ? stage.total_inert() / stage.total_propellant() : 0.0;
     p_nominal[j] = stage.total_propellant();
     p_lo[j] = ds.min_propellant;
     p_hi[j] = ds.max_propellant;
@@ -151,13 +176,14 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   auto constant = [npar](double value) { return Affine(value, npar); };
   auto propellant = [&](std::size_t s) {
     Affine x = constant(design_index[s] >= 0 ? 0.0 : v.stages[s].total_propellant());
-    if (design_index[s] >= 0) x.a[design_index[s]] = 1.0;
+    if (design_index[s] >= 0) x.a[design_index[s]] = b.propellant_per_unit[s];
     return x;
   };
   auto inert = [&](std::size_t s) {
     const int j = design_index[s];
-    Affine x = constant(j >= 0 && st.design.inert_fraction ? 0.0 : v.stages[s].total_inert());
-    if (j >= 0 && st.design.inert_fraction) x.a[j] = b.inert_ratio[static_cast<std::size_t>(j)];
+    const bool scaled = j >= 0 && b.inert_per_unit[s] > 0.0;
+    Affine x = constant(scaled ? 0.0 : v.stages[s].total_inert());
+    if (scaled) x.a[j] = b.inert_per_unit[s];
     return x;
   };
   std::vector<Affine> used_fixed(v.stages.size(), constant(0.0));
@@ -176,7 +202,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   const double m0 = v.liftoff_mass();
   b.stage_mass = m0 - v.payload_mass;
   const bool payload_objective = st.objective == AscentObjective::payload;
-  model.payload_objective = payload_objective;
+  model.first_point_objective = st.objective != AscentObjective::final_mass;
   // The payload objective frees the liftoff mass: stages fixed, payload in
   // [0, max_payload].
   const double mass_hi =
@@ -491,7 +517,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     }
     // The liftoff mass is the stages' and the payload's: fixed, the loads
     // trade against each other; free, it follows them.
-    if (!st.design.liftoff_fixed) {
+    if (!st.design.liftoff_fixed || liftoff_objective) {
       spec.initial_lo[3] = 1.0;
       spec.initial_hi[3] = mass_hi;
     }
@@ -502,6 +528,11 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     liftoff_row.lo = liftoff_row.hi = liftoff.c;
     liftoff_row.scale = 1.0 / m0;
     spec.linear_rows.push_back(liftoff_row);
+    if (liftoff_objective) {  // the lightest vehicle: maximise -m0
+      spec.objective_per_initial_state = Eigen::VectorXd::Zero(NZ);
+      spec.objective_per_initial_state[3] = -1.0;
+      spec.objective_scale = 1.0 / m0;
+    }
     // Phase lengths: T - a . p = c (fixed) or <= c (a depletion bound).
     for (const DurationRow& r : duration_rows) {
       optim::LinearRow row;
@@ -699,8 +730,12 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   st.mach_blend = o->number("mach_blend", {1e-3, 0.1, false, false, ""}, st.mach_blend);
   st.terminal = o->choice("terminal", {"impulsive", "circular"}, "impulsive") == "circular" ? TerminalCondition::circular
                                                                                           : TerminalCondition::impulsive;
-  st.objective = o->choice("objective", {"final_mass", "payload"}, "final_mass") == "payload" ? AscentObjective::payload
-                                                                                            : AscentObjective::final_mass;
+  {
+    const std::string objective = o->choice("objective", {"final_mass", "payload", "liftoff_mass"}, "final_mass");
+    st.objective = objective == "payload"        ? AscentObjective::payload
+                   : objective == "liftoff_mass" ? AscentObjective::liftoff_mass
+                                                 : AscentObjective::final_mass;
+  }
   st.max_payload = o->number("max_payload_kg", Range::positive("kg"), 0.0);
   if (auto d = o->map("design", false)) {
     d->only_keys({"stages", "inert", "liftoff_mass"});
@@ -749,9 +784,9 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
                                      ds.max_propellant));
       st.design.stages.push_back(ds);
     }
-    if (st.objective == AscentObjective::payload)
-      d->error("", "optimize.design with objective: payload is not supported (the payload objective keeps the stages "
-                   "as configured)");
+    if (st.objective != AscentObjective::final_mass)
+      d->error("", "optimize.design goes with objective: final_mass (payload keeps the stages as configured; "
+                   "liftoff_mass scales them all)");
   }
   reader.throw_if_errors();
   return st;
@@ -845,23 +880,29 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   out.final_mass = b.model.mass_in_orbit(zf.data());
   // The vehicle the optimum flies: the configured one, or the design's loads.
   core::Vehicle v = mission.vehicle;
-  for (std::size_t j = 0; j < b.design_stage.size(); ++j) {
-    core::Stage& stage = v.stages[b.design_stage[j]];
-    const double load = j < static_cast<std::size_t>(b.solved_parameters.size()) ? b.solved_parameters[static_cast<Eigen::Index>(j)]
-                                                                                  : stage.total_propellant();
+  bool designed = false;
+  for (std::size_t s = 0; s < v.stages.size(); ++s) {
+    const int j = b.design_index[s];
+    if (j < 0 || j >= b.solved_parameters.size()) continue;
+    designed = true;
+    core::Stage& stage = v.stages[s];
+    const double p = b.solved_parameters[j];
+    const double load = b.propellant_per_unit[s] * p;
     OptimizeResult::DesignedStage d{stage.name, load, stage.total_inert(), stage.total_propellant(), stage.total_inert()};
     stage.propellant_mass = load / stage.count;
-    if (settings.design.inert_fraction) {
-      stage.inert_mass = b.inert_ratio[j] * load / stage.count;
+    if (b.inert_per_unit[s] > 0.0) {
+      stage.inert_mass = b.inert_per_unit[s] * p / stage.count;
       d.inert = stage.total_inert();
     }
-    b.stages.set_propellant(b.design_stage[j], load);
+    b.stages.set_propellant(s, load);
     out.design.push_back(d);
   }
+  if (settings.objective == AscentObjective::liftoff_mass && b.solved_parameters.size() == 1)
+    out.liftoff_scale = b.solved_parameters[0];
   const double m0 = previous.front().z.front()[3];  // the payload objective's liftoff mass follows its payload
   out.liftoff_mass = m0;
   if (settings.objective == AscentObjective::payload) out.payload = m0 - b.stage_mass;
-  if (!b.design_stage.empty()) {
+  if (designed) {
     out.attached_inert_mass = 0.0;
     for (std::size_t s = 0; s < v.stages.size(); ++s)
       if (!b.stages.dropped(s)) out.attached_inert_mass += v.stages[s].total_inert();
@@ -949,7 +990,11 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   // least 0.01 %) is a local point or a wrong transcription, not an optimum.
   if (out.solver.success) {
     const double model_error = out.resimulation.reached_orbit ? std::abs(out.resim_mass_difference) : 0.0;
-    if (settings.objective == AscentObjective::payload) {
+    if (settings.objective == AscentObjective::liftoff_mass) {
+      // The configured vehicle is a feasible point when its flight reaches the orbit.
+      const double tol = std::max(model_error, 1e-4 * m0);
+      out.below_hand_tuned = hand.reached_orbit && out.liftoff_mass > mission.vehicle.liftoff_mass() + tol;
+    } else if (settings.objective == AscentObjective::payload) {
       out.hand_tuned_payload_capability = simulated_payload_capability(mission);
       const double tol = std::max(model_error, 1e-4 * std::max(1.0, out.hand_tuned_payload_capability));
       out.below_hand_tuned = out.payload < out.hand_tuned_payload_capability - tol;

@@ -30,7 +30,9 @@ enum class TerminalCondition { impulsive, circular };
 // configured vehicle (everything that reaches the target orbit: payload,
 // attached stages, their unburned propellant), or the payload it can carry
 // there (the liftoff mass follows the payload; the stages are fixed).
-enum class AscentObjective { final_mass, payload };
+// Or the lightest vehicle for the configured payload (liftoff_mass): every
+// rocket stage's loaded mass scaled by one factor, inert fractions fixed.
+enum class AscentObjective { final_mass, payload, liftoff_mass };
 
 // `optimize.design:` the staging as NLP variables: each named stage's
 // propellant load (all its units together) within bounds, its inert mass
@@ -147,7 +149,9 @@ struct AscentModel {
   double mass_floor = 0.0;
   double floor_per_final_mass = 0.0;
   TerminalCondition terminal_condition = TerminalCondition::impulsive;
-  bool payload_objective = false;  // the objective is the payload (OcpSpec::objective_per_initial_state), not the mass in orbit
+  // The objective is on the first point (the payload or the liftoff mass,
+  // OcpSpec::objective_per_initial_state), not the mass in orbit.
+  bool first_point_objective = false;
 
   // The engines of a phase at (h, V) = x[0], x[1] under the throttle u[2].
   template <class T>
@@ -239,7 +243,7 @@ struct AscentModel {
   template <class T>
   T objective(const T* z) const {
     const T tiebreaks = propellant_tiebreak * z[5] + range_tiebreak * z[4];
-    return payload_objective ? T(0.0) - tiebreaks : mass_in_orbit(z) - tiebreaks;
+    return first_point_objective ? T(0.0) - tiebreaks : mass_in_orbit(z) - tiebreaks;
   }
 };
 
@@ -268,6 +272,7 @@ struct OptimizeResult {
   };
   std::vector<DesignedStage> design;
   double liftoff_mass = 0.0;             // kg, the optimum's
+  double liftoff_scale = 1.0;            // objective liftoff_mass: the stages' loaded masses over the configured
   // The optimum is below the hand-tuned flight of the same file on the same
   // definition (mass in orbit, or payload) by more than the NLP's model
   // error: not an optimum (optimize exits 1).

@@ -546,6 +546,48 @@ TEST(OptimalAscent, DeltaIIStagingInOneSolveIsTheOptimumOfItsOwnSplit) {
   EXPECT_LT(std::abs(designed.resim_mass_difference), 2.0);
 }
 
+TEST(OptimalAscent, TheLightestDeltaIIRunsItsUpperStageDry) {
+  // objective: liftoff_mass scales every rocket stage by one factor k
+  // (inert fractions kept). At the lightest vehicle nothing is left to
+  // save: the mass in orbit is the payload, the (scaled, untouched)
+  // Star-48B and the AJ10-118K's case, and the mass-in-orbit objective on
+  // the vehicle scaled by k agrees; 3 % heavier, it has propellant to
+  // spare. One coarse mesh (10 intervals) for all three solves: they are
+  // compared with each other, 0.5 kg being their solve-to-solve spread.
+  const core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  st.mesh_iterations = 1;
+  st.intervals_per_phase = 10;
+  problems::OptimizeSettings lightest = st;
+  lightest.objective = problems::AscentObjective::liftoff_mass;
+  const problems::OptimizeResult r = problems::optimize_ascent(m, lightest);
+  ASSERT_TRUE(r.solver.success) << r.solver.status;
+  const double k = r.liftoff_scale;
+  std::printf("lightest Delta II: scale %.6f, liftoff %.2f kg, mass in orbit %.2f kg, %.2f s\n", k, r.liftoff_mass,
+              r.final_mass, r.total_seconds);
+  EXPECT_LT(k, 1.0);
+  EXPECT_FALSE(r.below_hand_tuned);
+  auto scaled = [&](double factor) {
+    core::Mission x = m;
+    for (core::Stage& stage : x.vehicle.stages) {
+      if (!(stage.propellant_mass > 0.0)) continue;
+      stage.propellant_mass *= factor;
+      stage.inert_mass *= factor;
+    }
+    return x;
+  };
+  EXPECT_NEAR(r.liftoff_mass, scaled(k).vehicle.liftoff_mass(), 1e-6);
+  const double dry = 2032.1 + k * 2141.0 + k * 949.0;
+  EXPECT_NEAR(r.final_mass, dry, 0.5);
+  ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
+  const problems::OptimizeResult at_k = problems::optimize_ascent(scaled(k), st);
+  ASSERT_TRUE(at_k.solver.success) << at_k.solver.status;
+  EXPECT_NEAR(at_k.final_mass, dry, 0.5);
+  const problems::OptimizeResult heavier = problems::optimize_ascent(scaled(1.03 * k), st);
+  ASSERT_TRUE(heavier.solver.success) << heavier.solver.status;
+  EXPECT_GT(heavier.final_mass - (2032.1 + 1.03 * k * (2141.0 + 949.0)), 10.0);
+}
+
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
   // Two transcriptions of the same problem, the non-degenerate Delta II:
   // final masses within 0.1 % (each carries its own discretisation error,
