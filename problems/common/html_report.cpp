@@ -311,7 +311,29 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
                     kg(number(s, "hand_tuned_final_mass_kg")) +
                         fmt::format(" ({} {:+.2f} kg)", optimum ? "optimum" : "tuned",
                                     number(s, "final_mass_kg") - number(s, "hand_tuned_final_mass_kg"))});
-  rows.push_back({"payload (configured)", kg(number(s, "payload_mass_kg"))});
+  if (s.contains("below_hand_tuned") && s["below_hand_tuned"].is_boolean() && s["below_hand_tuned"].get<bool>())
+    rows.push_back({"optimum", "none: Ipopt ended below the hand-tuned flight of the same file"});
+  if (s.contains("kept_stages") && s["kept_stages"].is_array() && !s["kept_stages"].empty()) {
+    std::string names;
+    for (const json& n : s["kept_stages"])
+      if (n.is_string()) names += (names.empty() ? "" : ", ") + n.get<std::string>();
+    rows.push_back({"kept into orbit (the plan drops them after the last burn)", names});
+  }
+  if (s.contains("payload_capability_kg") && s["payload_capability_kg"].is_number())
+    rows.push_back({"payload capability (margin over the payload)",
+                    kg(number(s, "payload_capability_kg")) +
+                        (s.contains("payload_capability_margin_kg") && s["payload_capability_margin_kg"].is_number()
+                             ? fmt::format(" ({:+.2f} kg)", number(s, "payload_capability_margin_kg"))
+                             : std::string())});
+  if (s.contains("design") && s["design"].is_array())
+    for (const json& d : s["design"])
+      if (d.is_object() && d.contains("stage") && d["stage"].is_string())
+        rows.push_back({"design: " + d["stage"].get<std::string>() + " propellant / inert",
+                        kg(number(d, "propellant_kg")) + " / " + kg(number(d, "inert_kg")) + " (configured " +
+                            kg(number(d, "configured_propellant_kg")) + " / " + kg(number(d, "configured_inert_kg")) + ")"});
+  rows.push_back({"payload (configured)", kg(number(s, s.contains("configured_payload_kg") ? "configured_payload_kg" : "payload_mass_kg"))});
+  if (s.contains("configured_payload_kg") && number(s, "configured_payload_kg") != number(s, "payload_mass_kg"))
+    rows.push_back({"payload (the optimum's)", kg(number(s, "payload_mass_kg"))});
   rows.push_back({"payload margin (propellant left in orbit)", kg(number(s, "payload_margin_kg"))});
   rows.push_back({"deliverable payload (payload + margin)", kg(number(s, "deliverable_payload_kg"))});
   rows.push_back({"liftoff mass", kg(number(s, "liftoff_mass_kg"))});
@@ -495,8 +517,12 @@ void comparison_page(const std::string& run_dir, const json& c, Page& page, Html
       row("orbit reached", [](const json& j) { return j.value("reached_orbit", false) ? std::string("yes") : std::string("no"); }),
       row("mass in orbit", [](const json& j) { return kg(number(j, "final_mass_kg")); }),
       row("mass at the end of the flight", [](const json& j) { return kg(number(j, "simulated_final_mass_kg")); }),
-      row("stranded mass (stages attached at burnout)", [](const json& j) { return kg(number(j, "stranded_mass_kg")); }),
-      row("payload margin", [](const json& j) { return kg(number(j, "payload_margin_kg")); }),
+      row("of which stages the plan drops (attached at burnout)", [](const json& j) { return kg(number(j, "stranded_mass_kg")); }),
+      row("payload capability", [](const json& j) {
+        return j.contains("payload_capability_kg") && j["payload_capability_kg"].is_number() ? kg(number(j, "payload_capability_kg"))
+                                                                                              : std::string("—");
+      }),
+      row("unused propellant in orbit", [](const json& j) { return kg(number(j, "payload_margin_kg")); }),
       row("time to orbit", [](const json& j) { return num(number(j, "time_to_orbit_s"), "{:.2f}") + " s"; }),
       row("maximum dynamic pressure", [](const json& j) { return num(number(j, "max_dynamic_pressure_pa") / 1000, "{:.2f}") + " kPa"; }),
       row("maximum axial acceleration", [](const json& j) { return num(number(j, "max_axial_accel_g"), "{:.2f}") + " g"; })};
