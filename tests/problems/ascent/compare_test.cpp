@@ -126,6 +126,15 @@ TEST(Compare, OptimizeFromTunedSeedsIpoptWithTheTunedFlight) {
   EXPECT_NE(r.output.find("tune: sbplx"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("mass in orbit: optimal"), std::string::npos);
   EXPECT_NE(r.output.find("tuned seed"), std::string::npos) << r.output;
+  // One definition (issue 16): the seed's figure is the tuned flight's as
+  // tune reports it ("tuned X kg" then "tuned seed X kg").
+  auto figure_after = [&](const std::string& label) {
+    const std::size_t at = r.output.find(label);
+    return at == std::string::npos ? -1.0 : std::stod(r.output.substr(at + label.size()));
+  };
+  const double tuned = figure_after(", tuned "), seed = figure_after("tuned seed ");
+  EXPECT_GT(tuned, 0.0) << r.output;
+  EXPECT_EQ(tuned, seed) << r.output;
 }
 
 TEST(Compare, WithoutAnOptimumTheOptimalColumnIsMarkedAndJsonSaysWhy) {
