@@ -110,6 +110,9 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
                "an optimum; {} {:.2f} kg\n",
                r.solver.status, r.final_mass, r.solver.max_violation, reference, r.hand_tuned_final_mass);
   }
+  if (r.finite_burn_fallback)
+    fmt::print("terminal: with the circularisation stage unfired the circular terminal gave no orbit at or above the "
+               "hand-tuned flight; solved again with its finite burn (terminal: finite_burn)\n");
   for (const auto& d : r.design)
     fmt::print("design: {} propellant {:.2f} kg (configured {:.2f} kg), inert {:.2f} kg (configured {:.2f} kg)\n", d.name,
                d.propellant, d.configured_propellant, d.inert, d.configured_inert);
@@ -155,6 +158,7 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
       j["payload_capability_kg"] = nullptr;  // the payload objective's (optimize.objective: payload)
     }
     j["kept_stages"] = r.kept_stages;
+    j["finite_burn_fallback"] = r.finite_burn_fallback;
     nlohmann::json design = nlohmann::json::array();
     for (const auto& d : r.design)
       design.push_back({{"stage", d.name}, {"propellant_kg", d.propellant}, {"inert_kg", d.inert},

@@ -45,6 +45,9 @@ struct Affine {
   friend Affine operator+(Affine x, const Affine& y) { return x += y; }
   friend Affine operator-(Affine x, const Affine& y) { return x -= y; }
   friend Affine operator*(double k, Affine x) { x.c *= k; x.a *= k; return x; }
+  // (x * k and x / k round the constant part as the plain arithmetic did.)
+  friend Affine operator*(Affine x, double k) { x.c *= k; x.a *= k; return x; }
+  friend Affine operator/(Affine x, double k) { x.c /= k; x.a /= k; return x; }
 };
 
 struct Built {
@@ -64,6 +67,7 @@ struct Built {
   std::vector<double> propellant_per_unit, inert_per_unit;
   Eigen::VectorXd solved_parameters;  // the last solve's design variables
   bool circ_burn_fixed = true;     // the circularisation stage burned only in fixed-length phases
+  bool finite_circularisation = false;  // terminal finite_burn: a coast and the circularisation stage's burn close the ascent
   double stage_mass = 0.0;        // kg, the liftoff mass less the payload
   // The stages' propellant, fixed-flow burns and drops, for the propellant
   // dropped stages carry off unburned (a variable-flow stage: its state at
@@ -95,6 +99,16 @@ void hand_tuned_windows(const core::Mission& m, const core::SimulationResult& si
     t = b.hand_end.back();
   }
   const double orbit_time = sim.events.empty() ? t : sim.events.back().time;
+  if (b.finite_circularisation) {
+    // The hand-tuned flight circularises with an impulse at the orbital
+    // altitude: the guess coasts there and starts a short burn.
+    b.hand_start.push_back(t);
+    b.hand_end.push_back(std::max(orbit_time, t + 1.0));
+    t = b.hand_end.back();
+    b.hand_start.push_back(t);
+    b.hand_end.push_back(t + 5.0);
+    t = b.hand_end.back();
+  }
   b.hand_start.push_back(t);
   b.hand_end.push_back(std::max(orbit_time, t + 1.0));
   if (b.rise_phase) {
@@ -126,6 +140,15 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   model.propellant_tiebreak = 1e-4 / circ.engine->rocket.heating_value() * 1e9;
 
   const std::size_t np = v.phases.size();
+  // The circularisation stage's propellant that no burn of the NLP may use:
+  // the re-flight of the optimal controls ends a few hundred metres and
+  // tenths of m/s off the orbit and closes it with a residual impulse.
+  // By default only where the objective burns it dry (payload, liftoff mass):
+  // a mass-in-orbit optimum keeps what it does not need anyway.
+  const double circularisation_reserve =
+      st.circularisation_reserve >= 0.0                  ? st.circularisation_reserve
+      : st.objective == AscentObjective::final_mass ? 0.0
+                                                    : 1e-3 * circ.total_propellant();
   std::vector<int> free_phase(v.stages.size(), -1);
   std::vector<bool> burned(v.stages.size(), false);
   // The design variables: per listed stage its propellant load; for the
@@ -296,6 +319,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     // one that runs dry first at the configured loads ends a depletion-ended
     // phase, the others bound it.
     std::vector<Affine> depletions;
+    std::vector<std::size_t> depletion_stage;
     Affine binding = constant(kInf);
     double throttled_endurance = kInf;  // the throttleable rockets' at their lowest throttle
     double min_throttle = 0.0;          // one throttle for the phase: within every throttled engine's range
@@ -323,13 +347,11 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       }
       refuse_burn_after_free_phase("optimize", p, stage.name, free_phase[s]);
       fixed_thrust = true;
-      const Affine left = (1.0 / mdot) * (propellant(s) - used_fixed[s]);
+      const Affine left = (propellant(s) - used_fixed[s]) / mdot;
       depletions.push_back(left);
+      depletion_stage.push_back(s);
       if (left.at(p_nominal) < binding.at(p_nominal)) binding = left;
     }
-    // Depletion times that the design does not move bound the duration directly.
-    for (const Affine& d : depletions)
-      if (d.constant()) depletion = std::min(depletion, d.c);
     // Solid boosters and timed legs keep the hand-tuned length; the last burn
     // (the upper stage) may shut down early; other legs ended by a state
     // condition (altitude, Mach, angle, speed), and depletion-ended legs of
@@ -340,6 +362,15 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     const bool air_breathing = !ap.airbreathers.empty();
     const bool free_length = last || air_breathing || (state_ended && !ph.end.duration) ||
                              (throttled && !fixed_thrust && !ph.end.duration);
+    // A free burn of the circularisation stage keeps its reserve.
+    if (free_length)
+      for (std::size_t k = 0; k < depletions.size(); ++k)
+        if (depletion_stage[k] == v.circularisation_stage)
+          depletions[k].c -= circularisation_reserve / (v.stages[depletion_stage[k]].count *
+                                                        v.stages[depletion_stage[k]].engine->rocket.mass_flow);
+    // Depletion times that the design does not move bound the duration directly.
+    for (const Affine& d : depletions)
+      if (d.constant()) depletion = std::min(depletion, d.c);
     // A fixed length: the set duration when it comes first, else the first
     // depletion (affine in the design).
     const bool timed = ph.end.duration && *ph.end.duration < binding.at(p_nominal);
@@ -369,7 +400,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
         spec.duration_hi = mission.simulation.max_time;
       }
       for (std::size_t s : ph.burning)
-        if (slot[s] < 0) used_fixed[s] += (v.stages[s].count * v.stages[s].engine->rocket.mass_flow) * fixed_length;
+        if (slot[s] < 0) used_fixed[s] += fixed_length * v.stages[s].count * v.stages[s].engine->rocket.mass_flow;
     }
     // The NLP phase's length against the design: its own (fixed) length, and
     // every depletion the design moves as an upper bound.
@@ -385,7 +416,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     std::vector<std::size_t> drops = ph.drop_at_end;
     if (last) {
       const std::size_t cs = v.circularisation_stage;
-      const bool circular_terminal = st.terminal == TerminalCondition::circular;
+      const bool circular_terminal = st.terminal != TerminalCondition::impulsive;
       const bool circ_burn_fixed = slot[cs] < 0 && free_phase[cs] < 0;
       std::vector<std::size_t> still_dropped;
       for (std::size_t s : drops) {
@@ -455,6 +486,44 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       b.circ_burn_fixed = slot[v.circularisation_stage] < 0 && free_phase[v.circularisation_stage] < 0;
     }
   }
+  if (st.terminal == TerminalCondition::finite_burn) {
+    // The circularisation stage flies its own burn: a coast from the last
+    // burn (to the apoapsis, if the optimum wants one), then the stage at
+    // its rated thrust, the length and the steering free; the orbit is
+    // reached at its end (the closing coast may be empty).
+    const std::size_t cs = v.circularisation_stage;
+    const core::Stage& stage = v.stages[cs];
+    const std::string key = "vehicle.circularisation_stage";
+    if (burned[cs] || b.stages.dropped(cs))
+      throw UnsupportedMission(key, "optimize: terminal finite_burn flies the circularisation stage '" + stage.name +
+                                        "' after the last phase; it must not burn in a phase nor be dropped");
+    if (!stage.engine || stage.engine->kind != core::EngineKind::rocket || stage.engine->rocket.throttleable())
+      throw UnsupportedMission(key, "optimize: terminal finite_burn needs a fixed-thrust rocket as the circularisation stage");
+    b.finite_circularisation = true;
+    optim::PhaseSpec coast_to = base_phase(np);
+    coast_to.duration_lo = 0.0;
+    coast_to.duration_hi = st.max_coast;
+    coast_to.u_lo[0] = coast_to.u_hi[0] = 0.0;
+    apply_pending(coast_to);
+    AscentPhase coast_phase;
+    coast_phase.name = "coast to the circularisation burn";
+    b.spec.phases.push_back(coast_to);
+    model.phases.push_back(coast_phase);
+    const core::RocketEngine& rocket = stage.engine->rocket;
+    const double mdot = stage.count * rocket.mass_flow;
+    optim::PhaseSpec burn = base_phase(np);
+    AscentPhase burn_phase;
+    burn_phase.name = "circularisation burn (" + stage.name + ")";
+    burn_phase.rockets.push_back({mdot, rocket.exhaust_speed, rocket.accelerator_efficiency, -1, rocket.accelerator_energy});
+    const Affine left = (1.0 / mdot) * (propellant(cs) - used_fixed[cs] - constant(circularisation_reserve));
+    burn.duration_lo = 0.0;
+    burn.duration_hi = left.constant() ? left.c : mission.simulation.max_time;
+    if (!left.constant()) duration_rows.push_back({b.spec.phases.size(), left, true});
+    b.spec.phases.push_back(burn);
+    model.phases.push_back(burn_phase);
+    b.stages.burn(cs, b.spec.phases.size() - 1, mdot);
+    burned[cs] = true;
+  }
   Affine attached_inert = constant(0.0);
   for (std::size_t s = 0; s < v.stages.size(); ++s)
     if (!b.stages.dropped(s)) attached_inert += inert(s);
@@ -487,12 +556,13 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     // less what the circularisation stage has left to burn.
     const std::size_t cs = v.circularisation_stage;
     model.floor_per_final_mass = 1.0;
-    if (!b.stages.dropped(cs)) floor = constant(0.0) - (propellant(cs) - b.used_fixed[cs]);
+    if (!b.stages.dropped(cs)) floor = constant(0.0) - (propellant(cs) - b.used_fixed[cs] - constant(circularisation_reserve));
   } else {
     floor = constant(payload_term ? -b.stage_mass : v.payload_mass);
     for (std::size_t s = 0; s < v.stages.size(); ++s) {
       if (b.stages.dropped(s)) continue;
       floor += inert(s);
+      if (s == v.circularisation_stage) floor += constant(circularisation_reserve);
       if (s != v.circularisation_stage && !burned[s]) floor += propellant(s);
     }
   }
@@ -557,7 +627,7 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
       spec.terminal_per_initial_state(3, 3) = -1.0;
     }
   }
-  const bool circular = st.terminal == TerminalCondition::circular;
+  const bool circular = st.terminal != TerminalCondition::impulsive;
   spec.terminal_lo = Eigen::Vector4d(0.0, circular ? 0.0 : -kInf, circular ? 0.0 : -kInf, 0.0);
   spec.terminal_hi = Eigen::Vector4d(0.0, circular ? 0.0 : kInf, circular ? 0.0 : kInf, kInf);
   spec.terminal_scale = Eigen::Vector4d(1e-5, 1e-3, 1.0, 1.0 / m0);
@@ -701,7 +771,7 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   for (const char* k : {"max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg", "max_dynamic_pressure_pa",
                         "max_axial_accel_g", "max_q_alpha_pa_deg", "max_thrust_angle_rate_deg_s", "max_wing_rate_deg_s",
                         "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio",
-                        "control_smoothing_kg", "mach_blend", "terminal", "objective", "max_payload_kg", "design"})
+                        "control_smoothing_kg", "mach_blend", "terminal", "objective", "max_payload_kg", "design", "circularisation_reserve_kg"})
     keys.push_back(k);
   o->only_keys(keys);
   // A per-phase `intervals` list: one count per mission phase and one for
@@ -728,8 +798,12 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   st.max_inlet_temperature_ratio = o->number("max_inlet_temperature_ratio", Range::positive_up_to(1.0), st.max_inlet_temperature_ratio);
   st.control_smoothing = o->number("control_smoothing_kg", Range::non_negative("kg"), st.control_smoothing);
   st.mach_blend = o->number("mach_blend", {1e-3, 0.1, false, false, ""}, st.mach_blend);
-  st.terminal = o->choice("terminal", {"impulsive", "circular"}, "impulsive") == "circular" ? TerminalCondition::circular
-                                                                                          : TerminalCondition::impulsive;
+  {
+    const std::string terminal = o->choice("terminal", {"impulsive", "circular", "finite_burn"}, "impulsive");
+    st.terminal = terminal == "circular"      ? TerminalCondition::circular
+                  : terminal == "finite_burn" ? TerminalCondition::finite_burn
+                                              : TerminalCondition::impulsive;
+  }
   {
     const std::string objective = o->choice("objective", {"final_mass", "payload", "liftoff_mass"}, "final_mass");
     st.objective = objective == "payload"        ? AscentObjective::payload
@@ -737,6 +811,8 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
                                                  : AscentObjective::final_mass;
   }
   st.max_payload = o->number("max_payload_kg", Range::positive("kg"), 0.0);
+  if (o->has("circularisation_reserve_kg"))
+    st.circularisation_reserve = o->number("circularisation_reserve_kg", Range::non_negative("kg"), 0.0);
   if (auto d = o->map("design", false)) {
     d->only_keys({"stages", "inert", "liftoff_mass"});
     st.design.inert_fraction = d->choice("inert", {"fraction", "fixed"}, "fraction") == "fraction";
@@ -838,7 +914,8 @@ bool reuse_warm_mesh(const WarmStart& warm, const OptimizeSettings& settings, op
 }
 }  // namespace
 
-OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings, const WarmStart* warm) {
+namespace {
+OptimizeResult optimize_ascent_once(const core::Mission& mission, const OptimizeSettings& settings, const WarmStart* warm) {
   const auto start = std::chrono::steady_clock::now();
   OptimizeResult out;
   const core::SimulationResult hand = core::simulate(mission);
@@ -936,6 +1013,16 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   resim.vehicle.payload_mass = out.payload;
   auto& last_drops = resim.vehicle.phases.back().drop_at_end;
   for (std::size_t s : b.kept) std::erase(last_drops, s);
+  if (b.finite_circularisation) {  // the NLP's two closing phases, flown as the schedule says
+    core::Phase coast;
+    coast.name = b.model.phases[b.model.phases.size() - 3].name;
+    coast.end.on_depletion = false;
+    core::Phase burn;
+    burn.name = b.model.phases[b.model.phases.size() - 2].name;
+    burn.burning = {v.circularisation_stage};
+    resim.vehicle.phases.push_back(coast);
+    resim.vehicle.phases.push_back(burn);
+  }
   core::ControlSchedule sc;
   const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
   auto add_sample = [&sc](double t, const double* u) {
@@ -1005,6 +1092,30 @@ OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSetti
   }
   out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+}  // namespace
+
+OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings, const WarmStart* warm) {
+  OptimizeResult r = optimize_ascent_once(mission, settings, warm);
+  if (settings.terminal != TerminalCondition::circular || (r.solver.success && !r.below_hand_tuned)) return r;
+  // The circular terminal leaves the circularisation stage unfired; the
+  // hand-tuned flight fires it (the thesis's impulse). Where that is the
+  // difference between an orbit and none, or between the hand-tuned flight
+  // and an optimum below it, the stage flies its own burn (terminal
+  // finite_burn): an unused stage is then the optimum's choice.
+  OptimizeSettings finite = settings;
+  finite.terminal = TerminalCondition::finite_burn;
+  try {
+    OptimizeResult f = optimize_ascent_once(mission, finite, nullptr);
+    if (f.solver.success && (!r.solver.success || f.final_mass > r.final_mass || r.below_hand_tuned)) {
+      f.total_seconds += r.total_seconds;
+      f.finite_burn_fallback = true;
+      return f;
+    }
+  } catch (const UnsupportedMission&) {  // no stage to fly a burn with: the circular solve's answer stands
+  }
+  return r;
 }
 
 double simulated_payload_capability(const core::Mission& mission) {

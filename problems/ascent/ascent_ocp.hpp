@@ -24,7 +24,11 @@
 
 namespace ascentopt::problems {
 
-enum class TerminalCondition { impulsive, circular };
+// impulsive: eqs 77-79's impulse of the circularisation stage at the end;
+// circular: reach the circular orbit on the phases' own burns; finite_burn:
+// as circular, with a coast and the circularisation stage's own burn
+// closing the ascent.
+enum class TerminalCondition { impulsive, circular, finite_burn };
 
 // What the ascent maximises (`optimize.objective`): the mass in orbit of the
 // configured vehicle (everything that reaches the target orbit: payload,
@@ -83,6 +87,10 @@ struct OptimizeSettings : optim::OcpSolveSettings {
   AscentObjective objective = AscentObjective::final_mass;
   double max_payload = 0.0;  // kg, the payload objective's upper bound; 0: the configured liftoff mass
   DesignSettings design;
+  // kg of the circularisation stage's propellant the NLP's burns leave for
+  // the re-flight's residual impulse; < 0: 0.1 % of its load with the
+  // payload and liftoff-mass objectives (which burn it dry), 0 with final_mass.
+  double circularisation_reserve = -1.0;
 };
 
 // One NLP phase: which engines burn (per-group flows), aerodynamic body
@@ -223,7 +231,7 @@ struct AscentModel {
   template <class T>
   T mass_in_orbit(const T* z) const {
     using std::exp;
-    if (terminal_condition == TerminalCondition::circular) return z[3];
+    if (terminal_condition != TerminalCondition::impulsive) return z[3];
     return z[3] * exp(-circularisation_delta_v(z) / circularisation_exhaust_speed);  // eq 79
   }
   template <class T>
@@ -277,6 +285,9 @@ struct OptimizeResult {
   // definition (mass in orbit, or payload) by more than the NLP's model
   // error: not an optimum (optimize exits 1).
   bool below_hand_tuned = false;
+  // terminal circular failed (or ended below the hand-tuned flight) with the
+  // circularisation stage unfired; this is the solve with its finite burn.
+  bool finite_burn_fallback = false;
   std::vector<optim::PhaseTrajectory> trajectory;
   std::vector<std::string> phase_names;
   core::SimulationResult resimulation;   // the optimal controls flown with the exact models
@@ -330,7 +341,10 @@ WarmStart warm_start_from_json(const nlohmann::json& solution, const std::string
 
 // Builds the model from the mission, seeds it with the hand-tuned
 // simulation (or the warm start, whose phases must be this mission's),
-// solves with mesh refinement and re-simulates the optimum.
+// solves with mesh refinement and re-simulates the optimum. With the
+// circular terminal, a solve that fails or ends below the hand-tuned flight
+// is solved again with the circularisation stage's finite burn
+// (OptimizeResult::finite_burn_fallback).
 OptimizeResult optimize_ascent(const core::Mission& mission, const OptimizeSettings& settings,
                                const WarmStart* warm = nullptr);
 

@@ -588,6 +588,34 @@ TEST(OptimalAscent, TheLightestDeltaIIRunsItsUpperStageDry) {
   EXPECT_GT(heavier.final_mass - (2032.1 + 1.03 * k * (2141.0 + 949.0)), 10.0);
 }
 
+TEST(OptimalAscent, AnUnfiredCircularisationStageIsTheOptimumsChoice) {
+  // The tutorial's launcher to 400 km: the hand-tuned flight gets there with
+  // its kick motor's impulse; the circular terminal, which leaves the kick
+  // motor unfired, has no orbit at all (Ipopt: infeasible). optimize then
+  // flies the kick motor's own burn (a coast, a free-length burn) and is
+  // above the hand-tuned flight. Fed the finite burn directly, the same.
+  core::Mission m = problems::load_mission(source_path("configs/smallsat_tutorial.yaml")).mission;
+  m.target.orbital_altitude = m.target.burnout_altitude = 400000.0;
+  m.guidance.thrust_vector->target_altitude = 405000.0;
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/smallsat_tutorial.yaml"));
+  ASSERT_EQ(st.terminal, problems::TerminalCondition::circular);
+  const problems::OptimizeResult r = problems::optimize_ascent(m, st);
+  ASSERT_GT(r.hand_tuned_final_mass, 0.0);
+  ASSERT_TRUE(r.solver.success) << r.solver.status;
+  EXPECT_TRUE(r.finite_burn_fallback);
+  EXPECT_FALSE(r.below_hand_tuned);
+  EXPECT_GT(r.final_mass, r.hand_tuned_final_mass);
+  ASSERT_GE(r.phase_names.size(), 3u);
+  EXPECT_EQ(r.phase_names[r.phase_names.size() - 2], "circularisation burn (kick)");
+  st.terminal = problems::TerminalCondition::finite_burn;
+  const problems::OptimizeResult direct = problems::optimize_ascent(m, st);
+  ASSERT_TRUE(direct.solver.success) << direct.solver.status;
+  EXPECT_FALSE(direct.finite_burn_fallback);
+  EXPECT_NEAR(direct.final_mass, r.final_mass, 1e-6 * r.final_mass);
+  ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
+  EXPECT_LT(std::abs(r.resim_mass_difference), 2.0);
+}
+
 TEST(OptimalAscent, TrapezoidalAgreesWithHermiteSimpson) {
   // Two transcriptions of the same problem, the non-degenerate Delta II:
   // final masses within 0.1 % (each carries its own discretisation error,
