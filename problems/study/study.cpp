@@ -507,8 +507,13 @@ void run_launch(const StudySpec& spec, ConfigReader& file, const std::string* wa
         break;
       }
       o.outputs[kMass] = r.final_mass;
-      o.outputs[kCapability] = r.final_mass - r.attached_inert_mass;
-      o.outputs[kMargin] = r.final_mass - r.attached_inert_mass - m.vehicle.payload_mass;
+      if (r.objective == AscentObjective::payload) {  // exact: the optimum's payload
+        o.outputs[kCapability] = r.payload;
+        o.outputs[kMargin] = r.payload - m.vehicle.payload_mass;
+      } else {  // first order: the propellant left in orbit as payload
+        o.outputs[kCapability] = r.final_mass - r.attached_inert_mass;
+        o.outputs[kMargin] = r.final_mass - r.attached_inert_mass - m.vehicle.payload_mass;
+      }
       fill_lambda(o, r.lambda);
       o.solution = solution_json(r).dump();
       break;

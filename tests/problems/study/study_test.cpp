@@ -154,6 +154,33 @@ TEST(Study, ACaseRowIsTheSimulatorsOwnResult) {
   EXPECT_NEAR(t.rows[0].outputs[column(cols, "mass_in_orbit_kg")], s.final_mass, 1e-9 * s.final_mass);  // 12 digits
 }
 
+// An optimize case of a mission whose objective is the payload: its
+// capability column is the optimum's payload (exact), not the first-order
+// "propellant left in orbit".
+TEST(Study, APayloadObjectiveCasesCapabilityIsTheOptimumsPayload) {
+  std::string mission = ascentopt::testing::read_text(source_path("configs/delta2.yaml"));
+  const std::size_t at = mission.find("\noptimize:\n");
+  ASSERT_NE(at, std::string::npos);
+  mission.insert(at + 10, "\n  objective: payload");
+  const std::string mission_path = scratch_path("payload_mission.yaml").string();
+  std::ofstream(mission_path) << mission;
+  const std::string path = scratch_path("payload_study.yaml").string();
+  std::ofstream(path) << "kind: study\nmission: " << mission_path
+                      << "\ncommand: optimize\nsweep:\n  - {key: vehicle.payload_kg, values: [2032.1]}\n";
+  const auto spec = problems::read_study(path);
+  const auto cases = problems::study_cases(spec);
+  const auto o = problems::run_study_case(spec, cases[0], nullptr);
+  ASSERT_TRUE(o.ok) << o.reason;
+  const auto m = problems::load_mission(mission_path).mission;
+  const auto r = problems::optimize_ascent(m, problems::load_optimize_settings(mission_path));
+  ASSERT_EQ(r.objective, problems::AscentObjective::payload);
+  const auto& cols = problems::study_output_columns();
+  EXPECT_NEAR(o.outputs[column(cols, "payload_capability_kg")], r.payload, 1e-9 * r.payload);
+  EXPECT_NEAR(o.outputs[column(cols, "payload_margin_kg")], r.payload - 2032.1, 1e-9 * r.payload);
+  EXPECT_NEAR(o.outputs[column(cols, "mass_in_orbit_kg")], r.final_mass, 1e-9 * r.final_mass);
+  EXPECT_GT(r.payload, 2032.1 + 100.0);
+}
+
 // A tune case reads its own text: its tune: parameters are found by their
 // offsets in that text, which a swept value of another length written
 // before them shifts (target.orbital_altitude_m precedes every tuned key
