@@ -777,7 +777,8 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   // A per-phase `intervals` list: one count per mission phase and one for
   // the closing coast.
   const YAML::Node vehicle = root.node()["vehicle"];
-  const YAML::Node phases = vehicle.IsMap() ? vehicle["phases"] : YAML::Node();
+  // (A missing key of a const node is an invalid node: test IsDefined() first.)
+  const YAML::Node phases = vehicle.IsMap() && vehicle["phases"].IsDefined() ? vehicle["phases"] : YAML::Node();
   read_solve_settings(*o, st, (phases.IsSequence() ? phases.size() : 0) + 1);
   st.max_thrust_angle = o->number("max_thrust_angle_deg", Range::closed(0.0, 90.0, "deg"), 30.0) * core::kDegToRad;
   st.min_wing_angle = o->number("min_wing_angle_deg", Range::closed(-45.0, 45.0, "deg"), 0.0) * core::kDegToRad;
@@ -820,16 +821,19 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
     // The stage names and loads as the vehicle section gives them.
     std::vector<std::string> names;
     std::vector<double> loads;
-    const YAML::Node stages = vehicle.IsMap() ? vehicle["stages"] : YAML::Node();
+    const YAML::Node stages = vehicle.IsMap() && vehicle["stages"].IsDefined() ? vehicle["stages"] : YAML::Node();
     if (stages.IsSequence()) {
+      auto scalar = [](const YAML::Node& map, const char* key) {
+        return map.IsMap() && map[key].IsDefined() && map[key].IsScalar();
+      };
       for (const YAML::Node& sn : stages) {
-        names.push_back(sn.IsMap() && sn["name"].IsScalar() ? sn["name"].Scalar() : "");
+        names.push_back(scalar(sn, "name") ? sn["name"].Scalar() : "");
         double load = 0.0;
         try {
-          const double count = sn.IsMap() && sn["count"].IsScalar() ? sn["count"].as<double>() : 1.0;
-          if (sn.IsMap() && sn["fueled_mass_kg"].IsScalar() && sn["empty_mass_kg"].IsScalar())
+          const double count = scalar(sn, "count") ? sn["count"].as<double>() : 1.0;
+          if (scalar(sn, "fueled_mass_kg") && scalar(sn, "empty_mass_kg"))
             load = count * (sn["fueled_mass_kg"].as<double>() - sn["empty_mass_kg"].as<double>());
-        } catch (const YAML::Exception&) {
+        } catch (const YAML::Exception&) {  // not numbers: the vehicle section reports them
         }
         loads.push_back(load);
       }

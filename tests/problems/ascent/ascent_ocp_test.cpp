@@ -708,6 +708,23 @@ TEST(WarmStart, AnotherMissionsOrAMalformedSolutionIsAConfigError) {
                problems::ConfigError);
 }
 
+TEST(OptimizeSettings, TheDesignDefaultsToHalfToOneAndAHalfTimesEachLoad) {
+  const std::string path = ascentopt::testing::scratch_path("design_defaults.yaml").string();
+  std::ofstream(path) << "vehicle:\n  stages:\n    - {name: a, fueled_mass_kg: 1000, empty_mass_kg: 100}\n"
+                         "    - {name: b, count: 3, fueled_mass_kg: 500, empty_mass_kg: 50}\n"
+                         "optimize:\n  design:\n    stages: [{stage: b}, {stage: a, max_propellant_kg: 2000}]\n"
+                         "    liftoff_mass: free\n    inert: fixed\n";
+  const problems::OptimizeSettings st = problems::load_optimize_settings(path);
+  ASSERT_EQ(st.design.stages.size(), 2u);
+  EXPECT_EQ(st.design.stages[0].name, "b");
+  EXPECT_DOUBLE_EQ(st.design.stages[0].min_propellant, 0.5 * 3 * 450.0);
+  EXPECT_DOUBLE_EQ(st.design.stages[0].max_propellant, 1.5 * 3 * 450.0);
+  EXPECT_DOUBLE_EQ(st.design.stages[1].min_propellant, 450.0);
+  EXPECT_DOUBLE_EQ(st.design.stages[1].max_propellant, 2000.0);
+  EXPECT_FALSE(st.design.liftoff_fixed);
+  EXPECT_FALSE(st.design.inert_fraction);
+}
+
 TEST(OptimizeSettings, NewKeysAreRangeCheckedWithTheirKeyPath) {
   const std::string dir = ascentopt::testing::scratch_path("optimize_keys").string();
   std::filesystem::create_directories(dir);
@@ -718,10 +735,26 @@ TEST(OptimizeSettings, NewKeysAreRangeCheckedWithTheirKeyPath) {
       {"control_smoothing_kg: -3", "optimize.control_smoothing_kg"},
       {"mach_blend: 0.5", "optimize.mach_blend"},
       {"mesh_refinement: halve", "optimize.mesh_refinement"},
+      {"objective: payloads", "optimize.objective"},
+      {"max_payload_kg: -5", "optimize.max_payload_kg"},
+      {"circularisation_reserve_kg: -1", "optimize.circularisation_reserve_kg"},
+      {"terminal: finite", "optimize.terminal"},
+      {"design: {stages: [{stage: stage_1}]}", "optimize.design.stages[0].stage"},
+      {"design: {stages: [{stage: stage1, min_propellant_kg: 96986, max_propellant_kg: 99266}]}",
+       "optimize.design.stages[0].stage"},  // the configured 95800 kg lies outside
+      {"design: {stages: [{stage: stage1, min_propellant_kg: 9e4, max_propellant_kg: 8e4}]}",
+       "optimize.design.stages[0].max_propellant_kg"},
+      {"design: {stages: [{stage: stage1}, {stage: stage1}]}", "optimize.design.stages[1].stage"},
+      {"design: {stages: [{stage: stage1}], inert: free}", "optimize.design.inert"},
+      {"objective: payload\n  design: {stages: [{stage: stage1}]}", "optimize.design"},
   };
+  // A vehicle section for the design's stage names and loads.
+  const std::string vehicle =
+      "vehicle:\n  stages:\n    - {name: stage1, fueled_mass_kg: 101900, empty_mass_kg: 6100}\n"
+      "    - {name: stage2, count: 2, fueled_mass_kg: 6953, empty_mass_kg: 949}\n";
   for (const auto& [body, key] : cases) {
     const std::string path = dir + "/bad.yaml";
-    std::ofstream(path) << "optimize:\n  " << body << "\n";
+    std::ofstream(path) << vehicle << "optimize:\n  " << body << "\n";
     try {
       problems::load_optimize_settings(path);
       ADD_FAILURE() << body << " was accepted";
