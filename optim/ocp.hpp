@@ -492,6 +492,25 @@ class OcpTranscription : public Nlp {
     double scale;
   };
 
+  // The nonzero entries of a terminal-rows matrix (NT x columns; empty:
+  // none), as (row, column, coefficient).
+  static std::vector<InitialTerm> linear_terms(const Eigen::MatrixXd& m, int columns, const std::string& wrong_size) {
+    if (m.size() > 0 && (m.rows() != NT || m.cols() != columns)) throw std::invalid_argument(wrong_size);
+    std::vector<InitialTerm> out;
+    for (int l = 0; l < m.rows(); ++l)
+      for (int k = 0; k < m.cols(); ++k)
+        if (m(l, k) != 0.0) out.push_back({l, k, m(l, k)});
+    return out;
+  }
+  // The nonzero entries of an objective vector (columns entries; empty: none).
+  static std::vector<std::pair<int, double>> linear_terms(const Eigen::VectorXd& v, int columns, const std::string& wrong_size) {
+    if (v.size() > 0 && v.size() != columns) throw std::invalid_argument(wrong_size);
+    std::vector<std::pair<int, double>> out;
+    for (int k = 0; k < v.size(); ++k)
+      if (v[k] != 0.0) out.emplace_back(k, v[k]);
+    return out;
+  }
+
   void lay_out() {
     const std::size_t np = spec_.phases.size();
     const std::string name = grid_.name;
@@ -534,33 +553,14 @@ class OcpTranscription : public Nlp {
     n_ += np_;
     terminal_row_ = m_;
     m_ += NT;
-    parameter_terminal_.clear();
-    parameter_objective_.clear();
-    const Eigen::MatrixXd& tp = spec_.terminal_per_parameter;
-    if (tp.size() > 0 && (tp.rows() != NT || tp.cols() != np_))
-      throw std::invalid_argument(name + ": terminal_per_parameter must be NT x NP");
-    for (int l = 0; l < tp.rows(); ++l)
-      for (int j = 0; j < tp.cols(); ++j)
-        if (tp(l, j) != 0.0) parameter_terminal_.push_back({l, j, tp(l, j)});
-    const Eigen::VectorXd& op = spec_.objective_per_parameter;
-    if (op.size() > 0 && op.size() != np_) throw std::invalid_argument(name + ": objective_per_parameter must have NP entries");
-    for (int j = 0; j < op.size(); ++j)
-      if (op[j] != 0.0) parameter_objective_.emplace_back(j, op[j]);
     for (const PhaseSpec& ph : spec_.phases)
       if (ph.jump_per_parameter.size() > 0 && (ph.jump_per_parameter.rows() != NZ || ph.jump_per_parameter.cols() != np_))
         throw std::invalid_argument(name + ": jump_per_parameter must be NZ x NP");
-    initial_terminal_.clear();
-    initial_objective_.clear();
-    const Eigen::MatrixXd& tz = spec_.terminal_per_initial_state;
-    if (tz.size() > 0 && (tz.rows() != NT || tz.cols() != NZ))
-      throw std::invalid_argument(name + ": terminal_per_initial_state must be NT x NZ");
-    for (int l = 0; l < tz.rows(); ++l)
-      for (int k = 0; k < tz.cols(); ++k)
-        if (tz(l, k) != 0.0) initial_terminal_.push_back({l, k, tz(l, k)});
-    const Eigen::VectorXd& oz = spec_.objective_per_initial_state;
-    if (oz.size() > 0 && oz.size() != NZ) throw std::invalid_argument(name + ": objective_per_initial_state must have NZ entries");
-    for (int k = 0; k < oz.size(); ++k)
-      if (oz[k] != 0.0) initial_objective_.emplace_back(k, oz[k]);
+    parameter_terminal_ = linear_terms(spec_.terminal_per_parameter, np_, name + ": terminal_per_parameter must be NT x NP");
+    parameter_objective_ = linear_terms(spec_.objective_per_parameter, np_, name + ": objective_per_parameter must have NP entries");
+    initial_terminal_ = linear_terms(spec_.terminal_per_initial_state, NZ, name + ": terminal_per_initial_state must be NT x NZ");
+    initial_objective_ =
+        linear_terms(spec_.objective_per_initial_state, NZ, name + ": objective_per_initial_state must have NZ entries");
     // The first point is also the end point only for a one-phase, one-point
     // problem, which no transcription builds; the terms' Jacobian entries
     // would otherwise sum with the terminal jets' on one entry.

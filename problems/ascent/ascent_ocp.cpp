@@ -1134,11 +1134,11 @@ double simulated_payload_capability(const core::Mission& mission) {
     }
   };
   double lo = mission.vehicle.payload_mass, hi = lo;
-  if (reaches(lo)) {
+  const core::SimulationResult configured = core::simulate(mission, summary_only);
+  if (configured.reached_orbit) {
     // Step up until a payload fails: the unused propellant is the first-order
     // margin, so a few steps of it bracket the limit.
-    const core::SimulationResult r = core::simulate(mission, summary_only);
-    double step = std::max(1.0, r.payload_margin);
+    double step = std::max(1.0, configured.payload_margin);
     hi = lo + step;
     for (int k = 0; k < 40 && reaches(hi); ++k) {
       lo = hi;
