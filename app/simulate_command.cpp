@@ -17,6 +17,8 @@ namespace ascentopt::app {
 
 namespace {
 
+using core::kRadToDeg;
+
 void print_summary(const core::Mission& mission, const core::SimulationResult& r, double capability) {
   fmt::print("mission: {}\n", mission.name);
   for (const auto& e : r.events) {
@@ -35,18 +37,32 @@ void print_summary(const core::Mission& mission, const core::SimulationResult& r
   } else {
     fmt::print("FAILED: {}\n  advice: {}\n", r.failure_message, core::failure_advice(r.failure));
   }
+  if (mission.models.globe) {
+    fmt::print("globe: from {:.3f} deg, {:.3f} deg at azimuth {:.3f} deg, Earth turning at {:.4e} rad/s", mission.launch.latitude * kRadToDeg,
+               mission.launch.longitude * kRadToDeg, r.launch_azimuth * kRadToDeg, mission.models.earth_rotation_rate);
+    if (r.reached_orbit) fmt::print("; orbit inclination {:.3f} deg", r.inclination * kRadToDeg);
+    fmt::print("\n  the site's rotation gives {:.1f} m/s, {:.3f} % of the final specific kinetic energy\n",
+               r.energy.earth_rotation_speed, 100.0 * r.energy.rotation_share_of_final_kinetic);
+  }
   fmt::print("max q {:.0f} Pa, max axial acceleration {:.2f} g; {} RHS evaluations, {} steps, {:.3f} s\n",
              r.max_dynamic_pressure, r.max_axial_accel_g, r.stats.rhs_evaluations, r.stats.accepted_steps,
              r.wall_seconds);
   const core::EnergyReport& e = r.energy;
-  fmt::print("energy: fuel {:.4e} J = kinetic {:.4e} + potential {:.4e} + lost work {:.4e} + dropped {:.4e} (closure {:.1e})\n",
-             e.fuel, e.kinetic, e.potential, e.lost_work, e.dropped, e.closure_rel);
+  if (mission.models.globe) {
+    fmt::print("energy: fuel {:.4e} J + rotating air's work {:.4e} = kinetic {:.4e} + potential {:.4e} + lost work {:.4e} + "
+               "dropped {:.4e} (closure {:.1e})\n",
+               e.fuel, e.rotating_air_work, e.kinetic, e.potential, e.lost_work, e.dropped, e.closure_rel);
+  } else {
+    fmt::print("energy: fuel {:.4e} J = kinetic {:.4e} + potential {:.4e} + lost work {:.4e} + dropped {:.4e} (closure {:.1e})\n",
+               e.fuel, e.kinetic, e.potential, e.lost_work, e.dropped, e.closure_rel);
+  }
   fmt::print("lambda: P {:.4f} (KE {:.4f}, PE {:.4f}, LOSS {:.4f}), UP {:.4f}, D {:.4f}, PL {:.4f}; eta_mission {:.3f}\n",
              e.lambda.P, e.lambda.P_KE, e.lambda.P_PE, e.lambda.P_LOSS, e.lambda.UP, e.lambda.D, e.lambda.PL, e.eta_mission);
   fmt::print("losses: exhaust {:.3e} J, drag {:.3e} J, steering {:.3e} J, air-breather cycle {:.3e} J, accelerator {:.3e} J\n",
              e.exhaust, e.drag, e.steering, e.airbreather_cycle, e.accelerator);
   fmt::print("delta-v: ideal {:.1f} = achieved {:.1f} + gravity {:.1f} + drag {:.1f} + steering {:.1f} m/s\n", e.dv_ideal,
              e.dv_achieved, e.dv_gravity, e.dv_drag, e.dv_steering);
+  if (mission.models.globe) fmt::print("  (plus {:.1f} m/s from the rotating air's work; achieved is inertial)\n", e.dv_rotating_air);
   for (const auto& w : r.warnings) fmt::print("warning: {}\n", w);
 }
 
@@ -70,7 +86,7 @@ int SimulateCommand::run() const {
   print_summary(loaded.mission, result, capability);
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
-    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(result));
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(result, loaded.mission.models.globe));
     nlohmann::json summary = problems::summary_json(loaded.mission, result);
     summary["payload_capability_kg"] = capability;
     summary["payload_capability_margin_kg"] = result.reached_orbit ? capability - loaded.mission.vehicle.payload_mass : 0.0;

@@ -49,4 +49,86 @@ PlanarState<T> planar_rhs(const PlanarState<T>& s, const PlanarForces<T>& f, Ear
   return d;
 }
 
+// The same point mass over a spherical Earth turning at omega about its
+// polar axis, in spherical coordinates of the Earth-fixed frame (Vinh,
+// Busemann and Culp, "Hypersonic and Planetary Entry Flight Mechanics",
+// 1980, eqs 2.16-2.21). V, gamma and the heading are those of the velocity
+// relative to the Earth (the air co-rotates, so it is also the airspeed);
+// the heading is measured from east toward north. Thrust and lift act in
+// the vertical plane of the velocity (the thesis's planar forces), a side
+// force normal to it. The rotation adds the Coriolis and centrifugal
+// accelerations; with omega = 0 and a due-east heading on the equator the
+// in-plane equations are planar_rhs's, term for term.
+template <typename T>
+struct GlobeState {
+  T latitude;  // rad, geocentric
+  T longitude; // rad, Earth-fixed
+  T heading;   // rad from east toward north
+};
+
+template <typename T>
+struct GlobeRates {
+  T latitude, longitude, heading;
+  T speed_rotation;  // dV/dt added by the rotation (centrifugal), m/s^2
+  T path_rotation;   // dgamma/dt added by the rotation (Coriolis and centrifugal), rad/s
+};
+
+// The rotation's share of dV/dt and dgamma/dt, and the heading, latitude
+// and longitude rates. side_force: N along the horizontal normal to the
+// velocity toward increasing heading. hold_plane: the side force cancels the
+// rotation's turn of the heading (the caller computes it with
+// plane_holding_side_force), so the heading follows the Earth-fixed great
+// circle exactly; computed without the 1/cos(gamma) of either term, which
+// cancel and are singular at the vertical.
+template <typename T>
+GlobeRates<T> globe_rates(const PlanarState<T>& s, const GlobeState<T>& g, const T& side_force, bool hold_plane,
+                          double omega) {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  const T cg = cos(s.flight_path_angle), sg = sin(s.flight_path_angle);
+  const T cl = cos(g.latitude), sl = sin(g.latitude);
+  const T ch = cos(g.heading), sh = sin(g.heading);
+  GlobeRates<T> d;
+  d.latitude = s.speed * cg * sh / s.radius;
+  d.longitude = s.speed * cg * ch / (s.radius * cl);
+  const T w2r = omega * omega * s.radius;
+  d.speed_rotation = w2r * cl * (sg * cl - cg * sl * sh);
+  d.path_rotation = 2.0 * omega * cl * ch + w2r * cl * (cg * cl + sg * sl * sh) / s.speed;
+  d.heading = -s.speed * cg * ch * tan(g.latitude) / s.radius;
+  if (!hold_plane) {
+    d.heading += side_force / (s.mass * s.speed * cg) + 2.0 * omega * (tan(s.flight_path_angle) * cl * sh - sl) -
+                 w2r * cl * sl * ch / (s.speed * cg);
+  }
+  return d;
+}
+
+// The side force (N) that holds the velocity in the vertical plane of the
+// Earth-fixed great circle: it cancels the Coriolis and centrifugal
+// accelerations normal to that plane. Bounded (m (2 omega V + omega^2 r)).
+template <typename T>
+T plane_holding_side_force(const PlanarState<T>& s, const GlobeState<T>& g, double omega) {
+  using std::cos;
+  using std::sin;
+  const T cg = cos(s.flight_path_angle), sg = sin(s.flight_path_angle);
+  const T cl = cos(g.latitude), sl = sin(g.latitude);
+  const T ch = cos(g.heading), sh = sin(g.heading);
+  return -s.mass * (2.0 * omega * s.speed * (sg * cl * sh - sl * cg) - omega * omega * s.radius * cl * sl * ch);
+}
+
+// The velocity in the inertial frame, in the local (up, east, north) axes:
+// the Earth-relative velocity plus omega x r.
+template <typename T>
+struct LocalVelocity {
+  T up, east, north;
+};
+template <typename T>
+LocalVelocity<T> inertial_velocity(const PlanarState<T>& s, const GlobeState<T>& g, double omega) {
+  using std::cos;
+  using std::sin;
+  const T cg = cos(s.flight_path_angle);
+  return {s.speed * sin(s.flight_path_angle), s.speed * cg * cos(g.heading) + omega * s.radius * cos(g.latitude),
+          s.speed * cg * sin(g.heading)};
+}
+
 }  // namespace ascentopt::core

@@ -85,14 +85,17 @@ double wing_command_rate(const Guidance& g, const WingLeg* leg, const WingLegSta
 }
 
 double thrust_vector_angle(const ThrustVectorControl& tvc, const PlanarState<double>& state, double altitude,
-                           double gravity, double lift, double thrust, EarthShape earth) {
+                           double gravity, double lift, double thrust, EarthShape earth,
+                           double apparent_turn_rate) {
   const double speed = state.speed, mass = state.mass;
   const double climb_cmd = std::clamp((tvc.target_altitude - altitude) / tvc.altitude_time_constant,
                                       -tvc.max_climb_rate, tvc.max_climb_rate);
   const double path_cmd = std::asin(std::clamp(climb_cmd / speed, -1.0, 1.0));
   const double turn_cmd = (path_cmd - state.flight_path_angle) / tvc.path_time_constant;
   const double curvature = earth == EarthShape::round ? speed / state.radius : 0.0;
-  const double needed = mass * speed * (turn_cmd + (gravity / speed - curvature) * std::cos(state.flight_path_angle)) - lift;
+  const double needed =
+      mass * speed * (turn_cmd + (gravity / speed - curvature) * std::cos(state.flight_path_angle) - apparent_turn_rate) -
+      lift;
   const double limit = std::sin(tvc.max_angle);
   return std::asin(std::clamp(needed / thrust, -limit, limit));
 }

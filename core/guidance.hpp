@@ -49,8 +49,10 @@ double wing_command_rate(const Guidance& guidance, const WingLeg* leg, const Win
 // the commanded climb rate toward the target altitude: the turn rate the
 // command asks for, less what gravity, the Earth's curvature and the lift
 // already give (the flight-path equation of eqs 41-46 solved for the
-// thrust's normal component), within the angle limit.
+// thrust's normal component), within the angle limit. apparent_turn_rate:
+// what the Earth's rotation adds to dgamma/dt (globe model; 0 planar).
 double thrust_vector_angle(const ThrustVectorControl& tvc, const PlanarState<double>& state, double altitude,
-                           double gravity, double lift, double thrust, EarthShape earth);
+                           double gravity, double lift, double thrust, EarthShape earth,
+                           double apparent_turn_rate = 0.0);
 
 }  // namespace ascentopt::core

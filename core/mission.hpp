@@ -42,11 +42,20 @@ struct Guidance {
 struct Launch {
   double altitude = 0.0;  // m
   double speed = 1.0;     // m/s, small so the equations of motion are defined
+  // The launch site and the launch plane, read by the globe model alone
+  // (Models::globe): geocentric latitude and longitude, and the azimuth of
+  // the Earth-fixed great circle flown, clockwise from north.
+  double latitude = 0.0;            // rad
+  double longitude = 0.0;           // rad
+  double azimuth = 0.5 * 3.14159265358979323846;  // rad: due east
 };
 
 struct Target {
   double orbital_altitude = 0.0;  // m
   double burnout_altitude = 0.0;  // m: engines cut off here, then coast
+  // Globe model: the orbit's inclination; the launch azimuth follows from it
+  // (core/orbit.hpp, launch_azimuth) and replaces Launch::azimuth.
+  std::optional<double> inclination;  // rad
 };
 
 struct Models {
@@ -55,6 +64,12 @@ struct Models {
   EarthShape earth = EarthShape::round;
   AeroOptions aero;
   PhysicalConstants constants;
+  // The globe model: the flight over a spherical Earth turning at
+  // earth_rotation_rate about its axis, from a launch site and in a launch
+  // plane (core/dynamics.hpp, globe_rates), the guidance acting in that
+  // plane. Off: the thesis's planar flight over a non-rotating Earth.
+  bool globe = false;
+  double earth_rotation_rate = 0.0;  // rad/s, globe model only
 };
 
 struct SimulationSettings {

@@ -25,6 +25,20 @@ inline ApsisAltitudes apsis_altitudes(double mu, double re, double r, double v, 
   return {rp - re, ra - re};
 }
 
+// The launch azimuth (rad clockwise from north, the northbound solution)
+// from a site at geocentric latitude `latitude` into an orbit of inclination
+// `inclination`: the inertial azimuth sin(A_i) = cos(i) / cos(latitude),
+// turned into the Earth-relative azimuth of a vehicle that reaches the
+// orbital speed v_orbit while the site moves east at v_site (the standard
+// launch-window relation, e.g. Vallado, Fundamentals of Astrodynamics, eq 6-47).
+// NaN where the inclination is below the latitude (no direct ascent).
+inline double launch_azimuth(double latitude, double inclination, double v_orbit, double v_site) {
+  const double s = std::cos(inclination) / std::cos(latitude);
+  if (!(std::abs(s) <= 1.0 + 1e-12)) return std::numeric_limits<double>::quiet_NaN();
+  const double inertial = std::asin(std::clamp(s, -1.0, 1.0));
+  return std::atan2(v_orbit * std::sin(inertial) - v_site, v_orbit * std::cos(inertial));
+}
+
 struct CircularisationBurn {
   double circular_speed;  // m/s
   double delta_v;         // m/s, eq 78

@@ -18,11 +18,14 @@ namespace ascentopt::core {
 namespace {
 
 // State vector layout.
-constexpr int kRadius = 0, kRange = 1, kSpeed = 2, kPath = 3, kMass = 4, kWing = 5, kStageBase = 6;
+// Range is the central angle along the track; latitude, longitude and
+// heading move only under the globe model (Models::globe).
+constexpr int kRadius = 0, kRange = 1, kSpeed = 2, kPath = 3, kMass = 4, kWing = 5, kLatitude = 6, kLongitude = 7,
+              kHeading = 8, kStageBase = 9;
 // The energy ledger follows the per-stage propellant states.
 enum Ledger {
   kFuel, kPotential, kLostWork, kExhaust, kDragLoss, kSteering, kCycle, kAccelerator,
-  kDmKinetic, kDmPotential, kDvIdeal, kDvDrag, kDvGravity, kDvSteering, kLedgerSize
+  kDmKinetic, kDmPotential, kDvIdeal, kDvDrag, kDvGravity, kDvSteering, kAirWork, kDvAirWork, kLedgerSize
 };
 constexpr std::size_t kMaxBurning = 16;  // stages burning together in one phase
 
@@ -75,10 +78,14 @@ class MissionSimulator {
     atol[kPath] = 1e-9;
     atol[kMass] = 1e-3;
     atol[kWing] = 1e-9;
+    atol[kLatitude] = atol[kLongitude] = 1e-10;
+    atol[kHeading] = 1e-9;
     for (std::size_t s = 0; s < n_stages_; ++s) atol[kStageBase + static_cast<Eigen::Index>(s)] = 1e-3;
     for (int k = kFuel; k <= kAccelerator; ++k) atol[ledger(k)] = 1e2;  // J
     atol[ledger(kDmKinetic)] = atol[ledger(kDmPotential)] = 1e-3;     // kg
     for (int k = kDvIdeal; k <= kDvSteering; ++k) atol[ledger(k)] = 1e-5;  // m/s
+    atol[ledger(kAirWork)] = 1e2;
+    atol[ledger(kDvAirWork)] = 1e-5;
     integrator_.set_absolute_tolerances(atol * scale);
   }
 
@@ -90,7 +97,7 @@ class MissionSimulator {
     return y.segment(kStageBase, static_cast<Eigen::Index>(n_stages_)).sum();
   }
   PhaseSnapshot snapshot(double t, const StateVector& y) const {
-    return {t, y[kSpeed], y[kRadius] - re_, y[kMass], y[ledger(kFuel)], y[ledger(kLostWork)], propellant_used(y),
+    return {t, inertial_speed(y), y[kRadius] - re_, y[kMass], y[ledger(kFuel)], y[ledger(kLostWork)], propellant_used(y),
             y[ledger(kCycle)]};
   }
   void fill_energy_report(const StateVector& y);
@@ -101,6 +108,26 @@ class MissionSimulator {
     return vehicle_.stages[s].total_propellant() - y[kStageBase + static_cast<Eigen::Index>(s)];
   }
   Derived evaluate(double t, const StateVector& y, const FlightMode& mode) const;
+  bool globe() const { return models_.globe; }
+  // The globe turning: without rotation the inertial velocity is the
+  // Earth-relative one, and the planar ledger's own arithmetic is kept (its
+  // states enter the step-size control, so even a rounding would move steps).
+  bool rotating() const { return models_.globe && models_.earth_rotation_rate != 0.0; }
+  PlanarState<double> planar(const StateVector& y) const { return {y[kRadius], y[kRange], y[kSpeed], y[kPath], y[kMass]}; }
+  GlobeState<double> site(const StateVector& y) const { return {y[kLatitude], y[kLongitude], y[kHeading]}; }
+  // The speed and flight-path angle in the inertial frame, which the energy
+  // ledger, the circularisation and the orbit read: the state's own under
+  // the planar model, which has no rotation.
+  double inertial_speed(const StateVector& y) const {
+    if (!rotating()) return y[kSpeed];
+    const LocalVelocity<double> v = inertial_velocity(planar(y), site(y), models_.earth_rotation_rate);
+    return std::sqrt(v.up * v.up + v.east * v.east + v.north * v.north);
+  }
+  double inertial_path_angle(const StateVector& y) const {
+    if (!rotating()) return y[kPath];
+    const LocalVelocity<double> v = inertial_velocity(planar(y), site(y), models_.earth_rotation_rate);
+    return std::atan2(v.up, std::hypot(v.east, v.north));
+  }
   double dynamic_pressure(double radius, double speed) const {
     return 0.5 * models_.atmosphere.at(radius - re_).density * speed * speed;  // as aero_forces has it
   }
@@ -122,6 +149,7 @@ class MissionSimulator {
   double dropped_energy_ = 0.0; // kinetic and potential energy carried off by jettisoned masses
   double dropped_potential_ = 0.0;  // its potential part
   double initial_kinetic_ = 0.0;
+  double initial_speed_ = 0.0;  // inertial, at liftoff
   long negative_cycle_steps_ = 0;  // steps where eq 54 returns more jet power than the fuel supplies
 };
 
@@ -134,6 +162,11 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
     std::ostringstream os;
     os << "r=" << radius << " V=" << speed << " m=" << mass;
     throw ModelDomainError("non-physical state (speed and mass must stay positive)", t, os.str());
+  }
+  if (globe() && std::abs(y[kLatitude]) > 89.9 * kDegToRad) {
+    // The spherical coordinates of globe_rates are singular at the poles.
+    throw ModelDomainError("the track passes within 0.1 deg of a pole, where the globe model's coordinates are singular",
+                           t, "latitude " + std::to_string(y[kLatitude] / kDegToRad) + " deg");
   }
   d.altitude = radius - re_;
   const AtmosphereState<double> atm = models_.atmosphere.at(d.altitude);
@@ -193,18 +226,40 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
 
   // Only rocket nozzles gimbal: an air-breathing leg flies on its wing.
   if (mode.thrust_vector_active && d.thrust > 0.0 && !d.air_breathing && mission_.guidance.thrust_vector) {
+    const double apparent_turn =
+        globe() ? globe_rates(planar(y), site(y), 0.0, true, models_.earth_rotation_rate).path_rotation : 0.0;
     d.thrust_angle = thrust_vector_angle(*mission_.guidance.thrust_vector, {radius, y[kRange], speed, y[kPath], mass},
-                                         d.altitude, d.gravity, d.lift, d.thrust, models_.earth);
+                                         d.altitude, d.gravity, d.lift, d.thrust, models_.earth, apparent_turn);
   }
   return d;
 }
 
 void MissionSimulator::derivatives(const StateVector& y, const Derived& d, StateVector& dy,
                                    EnergyRates<double>* rates_out) const {
-  const PlanarState<double> s{y[kRadius], y[kRange], y[kSpeed], y[kPath], y[kMass]};
-  const PlanarForces<double> f{d.thrust, d.thrust_angle, d.lift, d.drag, d.gravity, d.mass_rate};
-  const PlanarState<double> ds = planar_rhs(s, f, models_.earth, re_);
+  const PlanarState<double> s = planar(y);
+  // Globe model: under thrust the guidance holds the launch plane with a
+  // side component of the thrust (its yaw), so the thesis's laws keep
+  // acting in that plane; a coast cannot, and the rotation turns it.
+  const double omega = models_.earth_rotation_rate;
+  double side_force = 0.0, thrust_in_plane = d.thrust;
+  bool holds_plane = false;
+  if (globe() && d.thrust > 0.0) {
+    const double wanted = plane_holding_side_force(s, site(y), omega);
+    holds_plane = std::abs(wanted) <= d.thrust;
+    side_force = holds_plane ? wanted : std::copysign(d.thrust, wanted);
+    thrust_in_plane = side_force == 0.0 ? d.thrust : std::sqrt(d.thrust * d.thrust - side_force * side_force);
+  }
+  const PlanarForces<double> f{thrust_in_plane, d.thrust_angle, d.lift, d.drag, d.gravity, d.mass_rate};
+  PlanarState<double> ds = planar_rhs(s, f, models_.earth, re_);
   dy.setZero(y.size());
+  if (globe()) {
+    const GlobeRates<double> g = globe_rates(s, site(y), side_force, holds_plane, omega);
+    ds.speed += g.speed_rotation;
+    ds.flight_path_angle += g.path_rotation;
+    dy[kLatitude] = g.latitude;
+    dy[kLongitude] = g.longitude;
+    dy[kHeading] = g.heading;
+  }
   dy[kRadius] = ds.radius;
   dy[kRange] = ds.range_angle;
   dy[kSpeed] = ds.speed;
@@ -213,8 +268,33 @@ void MissionSimulator::derivatives(const StateVector& y, const Derived& d, State
   dy[kWing] = d.wing_rate;
   for (std::size_t i = 0; i < d.engines.size; ++i)
     dy[kStageBase + static_cast<Eigen::Index>(d.engines.slot[i])] = d.engines.flow[i].mass_flow;
-  const EnergyRates<double> e =
-      energy_rates(s.mass, s.speed, ds.radius, ds.speed, d.gravity, d.thrust_angle, d.drag, d.engines);
+  // The ledger is written on the inertial velocity (kinetic energy, useful
+  // power and the exhaust's slip are inertial): under the globe model the
+  // thrust's angle to it and its rate are those of the 3-D vectors. The
+  // aerodynamic force's inertial work splits into the dissipation D V on
+  // the airspeed, lost work >= 0, and its work on the moving air's omega x r,
+  // which the rotating atmosphere gives (or takes): an energy input of its
+  // own, not lost work, so that the lost-work rate keeps the second law.
+  double ledger_speed = s.speed, ledger_speed_rate = ds.speed, ledger_thrust_angle = d.thrust_angle,
+         ledger_drag = d.drag, air_work = 0.0;
+  if (rotating()) {
+    const double u = omega * s.radius * std::cos(y[kLatitude]);  // the Earth's surface speed under the vehicle
+    const double cg = std::cos(s.flight_path_angle), sg = std::sin(s.flight_path_angle);
+    const double ch = std::cos(y[kHeading]), sh = std::sin(y[kHeading]);
+    // v_inertial along the velocity, the in-plane normal and the side axis
+    const double along = s.speed + u * cg * ch, normal = -u * sg * ch, side = -u * sh;
+    const double vi = std::sqrt(along * along + normal * normal + side * side);
+    const double thrust_work =
+        thrust_in_plane * (std::cos(d.thrust_angle) * along + std::sin(d.thrust_angle) * normal) + side_force * side;
+    const double aero_work = d.lift * normal - d.drag * along;
+    ledger_speed = vi;
+    ledger_speed_rate = (thrust_work + aero_work) / (s.mass * vi) - d.gravity * ds.radius / vi;
+    ledger_thrust_angle = d.thrust > 0.0 ? std::acos(std::clamp(thrust_work / (d.thrust * vi), -1.0, 1.0)) : 0.0;
+    ledger_drag = d.drag * s.speed / vi;  // booked as D V
+    air_work = aero_work + d.drag * s.speed;
+  }
+  const EnergyRates<double> e = energy_rates(s.mass, ledger_speed, ds.radius, ledger_speed_rate, d.gravity,
+                                             ledger_thrust_angle, ledger_drag, d.engines);
   dy[ledger(kFuel)] = e.fuel_power;
   dy[ledger(kPotential)] = e.potential_power;
   dy[ledger(kLostWork)] = e.lost_work_rate;
@@ -229,6 +309,8 @@ void MissionSimulator::derivatives(const StateVector& y, const Derived& d, State
   dy[ledger(kDvDrag)] = e.drag_accel;
   dy[ledger(kDvGravity)] = e.gravity_accel;
   dy[ledger(kDvSteering)] = e.steering_accel;
+  dy[ledger(kAirWork)] = air_work;
+  dy[ledger(kDvAirWork)] = rotating() ? air_work / (s.mass * ledger_speed) : 0.0;
   if (rates_out) *rates_out = e;
 }
 
@@ -253,12 +335,24 @@ void MissionSimulator::fill_energy_report(const StateVector& y) {
   EnergyReport& e = result_.energy;
   const double m0 = vehicle_.liftoff_mass();
   e.fuel = y[ledger(kFuel)];
-  e.kinetic = 0.5 * y[kMass] * y[kSpeed] * y[kSpeed] - initial_kinetic_;
+  const double final_speed = inertial_speed(y);
+  e.kinetic = 0.5 * y[kMass] * final_speed * final_speed - initial_kinetic_;
+  if (globe()) {
+    // The launch site's speed omega r cos(latitude) is inertial kinetic
+    // energy the vehicle has before it burns anything (launch3d's figures).
+    const double site_speed = models_.earth_rotation_rate * (re_ + mission_.launch.altitude) * std::cos(mission_.launch.latitude);
+    e.earth_rotation_speed = site_speed;
+    e.rotation_share_of_final_kinetic = final_speed > 0.0 ? (site_speed * site_speed) / (final_speed * final_speed) : 0.0;
+  }
   e.potential = y[ledger(kPotential)];
   e.lost_work = y[ledger(kLostWork)];
   e.dropped = dropped_energy_;
   e.dropped_potential = dropped_potential_;
-  e.closure_rel = e.fuel > 0.0 ? std::abs(e.fuel - e.kinetic - e.potential - e.lost_work - e.dropped) / e.fuel : 0.0;
+  e.rotating_air_work = y[ledger(kAirWork)];
+  e.closure_rel =
+      e.fuel > 0.0
+          ? std::abs(e.fuel + e.rotating_air_work - e.kinetic - e.potential - e.lost_work - e.dropped) / e.fuel
+          : 0.0;
   e.exhaust = y[ledger(kExhaust)];
   e.drag = y[ledger(kDragLoss)];
   e.steering = y[ledger(kSteering)];
@@ -287,14 +381,15 @@ void MissionSimulator::fill_energy_report(const StateVector& y) {
     e.lambda_energy_integrals.P_LOSS = e.lost_work / hm;
     e.dropped_kinetic_share = (e.dropped - e.dropped_potential) / hm;
   }
-  e.lambda_velocity_change = velocity_change_breakdown(e.lambda, e.mean_heating_value, mission_.launch.speed, y[kSpeed],
+  e.lambda_velocity_change = velocity_change_breakdown(e.lambda, e.mean_heating_value, initial_speed_, final_speed,
                                                        mission_.launch.altitude, y[kRadius] - re_, models_.constants.g0,
                                                        e.lost_work, m0);
   e.dv_ideal = y[ledger(kDvIdeal)];
   e.dv_drag = y[ledger(kDvDrag)];
   e.dv_gravity = y[ledger(kDvGravity)];
   e.dv_steering = y[ledger(kDvSteering)];
-  e.dv_achieved = y[kSpeed] - mission_.launch.speed;
+  e.dv_rotating_air = y[ledger(kDvAirWork)];
+  e.dv_achieved = final_speed - initial_speed_;
 }
 
 std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) const {
@@ -353,7 +448,10 @@ std::vector<EventFunction> MissionSimulator::events(const FlightMode& mode) cons
     }
     if (phase.end.speed_above) {
       const double v = *phase.end.speed_above;
-      ev.push_back({kPhaseEnd, +1, [=](double, const StateVector& y) { return y[kSpeed] - v; }});
+      // The inertial speed, the orbit's (the Earth-relative one in the planar
+      // model, which has no rotation): a cut-off at orbital speed means the
+      // same on the globe.
+      ev.push_back({kPhaseEnd, +1, [this, v](double, const StateVector& y) { return inertial_speed(y) - v; }});
     }
     if (phase.min_altitude) {
       const double h = *phase.min_altitude;
@@ -389,7 +487,11 @@ TrajectoryRow MissionSimulator::row(double t, const StateVector& y, const Flight
   r.downrange = re_ * y[kRange];
   r.altitude = d.altitude;
   r.speed = y[kSpeed];
+  r.inertial_speed = inertial_speed(y);
   r.flight_path_angle = y[kPath];
+  r.latitude = y[kLatitude];
+  r.longitude = y[kLongitude];
+  r.heading = y[kHeading];
   r.body_angle = y[kPath] + d.thrust_angle;
   r.angle_of_attack = d.wing_angle;
   r.thrust_angle = d.thrust_angle;
@@ -405,7 +507,7 @@ TrajectoryRow MissionSimulator::row(double t, const StateVector& y, const Flight
   EnergyRates<double> e;
   derivatives(y, d, dy, &e);
   r.fuel_energy = y[ledger(kFuel)];
-  r.kinetic_energy = 0.5 * y[kMass] * y[kSpeed] * y[kSpeed] - initial_kinetic_;
+  r.kinetic_energy = 0.5 * y[kMass] * r.inertial_speed * r.inertial_speed - initial_kinetic_;
   r.potential_energy = y[ledger(kPotential)];
   r.lost_work = y[ledger(kLostWork)];
   r.dropped_energy = dropped_energy_;
@@ -421,7 +523,8 @@ TrajectoryRow MissionSimulator::row(double t, const StateVector& y, const Flight
 }
 
 void MissionSimulator::log_event(const std::string& name, double t, const StateVector& y) {
-  result_.events.push_back({name, t, y[kRadius] - re_, y[kSpeed], re_ * y[kRange], y[kMass]});
+  result_.events.push_back({name, t, y[kRadius] - re_, y[kSpeed], re_ * y[kRange], y[kMass], inertial_speed(y),
+                            y[kLatitude], y[kLongitude]});
 }
 
 void MissionSimulator::fail(FailureReason reason, double t, const StateVector& y) {
@@ -446,8 +549,32 @@ SimulationResult MissionSimulator::run() {
   y[kPath] = mission_.schedule ? mission_.schedule->launch_angle : guidance.launch_angle;
   y[kMass] = vehicle_.liftoff_mass();
   y[kWing] = guidance.initial_wing_angle;
+  if (globe()) {
+    y[kLatitude] = mission_.launch.latitude;
+    y[kLongitude] = mission_.launch.longitude;
+    const double azimuth =
+        mission_.target.inclination
+            ? launch_azimuth(mission_.launch.latitude, *mission_.target.inclination,
+                             circular_speed(models_.constants.mu(), re_ + mission_.target.orbital_altitude),
+                             models_.earth_rotation_rate * y[kRadius] * std::cos(mission_.launch.latitude))
+            : mission_.launch.azimuth;
+    if (!std::isfinite(azimuth))
+      throw ModelDomainError("no direct ascent from this latitude into this inclination", 0.0);
+    result_.launch_azimuth = azimuth;
+    y[kHeading] = 0.5 * kPi - azimuth;
+    // The launch angle is measured from the horizon of the plumb line: on a
+    // rotating Earth the centrifugal acceleration tilts it off the radius,
+    // by delta in the launch plane (toward the heading in the north when
+    // heading north), and a gravity turn falls away from the plumb line.
+    const double w2r = models_.earth_rotation_rate * models_.earth_rotation_rate * y[kRadius];
+    const double cl = std::cos(y[kLatitude]), sl = std::sin(y[kLatitude]);
+    const double along_heading = -w2r * cl * sl * std::sin(y[kHeading]);
+    const double tilt = std::atan2(-along_heading, models_.gravity.at(mission_.launch.altitude) - w2r * cl * cl);
+    y[kPath] -= tilt;
+  }
   max_altitude_ = mission_.launch.altitude;
-  initial_kinetic_ = 0.5 * y[kMass] * y[kSpeed] * y[kSpeed];
+  initial_speed_ = inertial_speed(y);
+  initial_kinetic_ = 0.5 * y[kMass] * initial_speed_ * initial_speed_;
   PhaseSnapshot phase_start = snapshot(0.0, y);
 
   FlightMode mode;
@@ -537,7 +664,14 @@ SimulationResult MissionSimulator::run() {
         max_altitude_ = std::max(max_altitude_, d.altitude);
       };
 
-      const IntegrationOutcome out = integrator_.integrate(rhs, t, y, t_max, events(mode), observer, result_.stats);
+      // A speed cut-off already passed when its phase starts ends the phase
+      // there (a burn "to orbital speed" after a stage that overshot it):
+      // no crossing is left for the event to find.
+      const bool cut_off_passed = !mission_.schedule && powered(mode) && vehicle_.phases[mode.phase].end.speed_above &&
+                                  inertial_speed(y) >= *vehicle_.phases[mode.phase].end.speed_above;
+      const IntegrationOutcome out = cut_off_passed ? IntegrationOutcome{t, y, kPhaseEnd}
+                                                    : integrator_.integrate(rhs, t, y, t_max, events(mode), observer,
+                                                                            result_.stats);
       t = out.t;
       y = out.y;
       if (out.event_id < 0) {
@@ -554,7 +688,8 @@ SimulationResult MissionSimulator::run() {
           const Phase& phase = vehicle_.phases[mode.phase];
           log_event(phase.name + " end", t, y);
           close_stage_entry(phase.name, phase_start, snapshot(t, y));
-          const double specific_energy = 0.5 * y[kSpeed] * y[kSpeed] +
+          const double carried_speed = inertial_speed(y);
+          const double specific_energy = 0.5 * carried_speed * carried_speed +
                                          specific_potential(models_.gravity, y[kRadius] - re_, mission_.launch.altitude);
           for (std::size_t s : phase.drop_at_end) {
             const double left = remaining(s, y);
@@ -607,8 +742,9 @@ SimulationResult MissionSimulator::run() {
           record_burnout(t, y);
           const std::size_t cs = vehicle_.circularisation_stage;
           const double exhaust = vehicle_.stages[cs].engine->rocket.exhaust_speed;
+          const double speed_i = inertial_speed(y), path_i = inertial_path_angle(y);
           const CircularisationBurn burn =
-              circularise(models_.constants.mu(), y[kRadius], y[kSpeed], y[kPath], y[kMass], exhaust);
+              circularise(models_.constants.mu(), y[kRadius], speed_i, path_i, y[kMass], exhaust);
           result_.circular_speed = burn.circular_speed;
           result_.circularisation_delta_v = burn.delta_v;
           result_.circularisation_propellant = burn.propellant;
@@ -622,7 +758,7 @@ SimulationResult MissionSimulator::run() {
             result_.failure_message += os.str();
           } else {
             const RocketEngine& rocket = vehicle_.stages[cs].engine->rocket;
-            const ImpulseLedger imp = impulse_ledger(y[kMass], y[kSpeed], y[kPath], burn.circular_speed,
+            const ImpulseLedger imp = impulse_ledger(y[kMass], speed_i, path_i, burn.circular_speed,
                                                      rocket.exhaust_speed, rocket.heating_value());
             const PhaseSnapshot before = snapshot(t, y);
             y[ledger(kFuel)] += imp.fuel;
@@ -635,13 +771,27 @@ SimulationResult MissionSimulator::run() {
             y[ledger(kDvSteering)] += imp.steering_delta_v;
             y[kMass] = burn.final_mass;
             y[kStageBase + static_cast<Eigen::Index>(cs)] += burn.propellant;
-            y[kSpeed] = burn.circular_speed;
+            if (globe()) {
+              // The impulse turns the inertial velocity horizontal, its
+              // direction kept; the state keeps the Earth-relative velocity.
+              const LocalVelocity<double> v = inertial_velocity(planar(y), site(y), models_.earth_rotation_rate);
+              const double horizontal = std::hypot(v.east, v.north);
+              const double cl = std::cos(y[kLatitude]);
+              result_.inclination = std::acos(std::clamp(v.east * cl / horizontal, -1.0, 1.0));
+              const double east = burn.circular_speed * v.east / horizontal - models_.earth_rotation_rate * y[kRadius] * cl;
+              const double north = burn.circular_speed * v.north / horizontal;
+              y[kSpeed] = std::hypot(east, north);
+              y[kHeading] = std::atan2(north, east);
+            } else {
+              y[kSpeed] = burn.circular_speed;
+            }
             y[kPath] = 0.0;
             result_.final_mass = burn.final_mass;
             result_.reached_orbit = true;
             // In the field the dynamics fly (the gravity model's mu), so a
             // circular speed from another mu would show as an ellipse here.
-            const ApsisAltitudes apses = apsis_altitudes(models_.gravity.mu(), re_, y[kRadius], y[kSpeed], y[kPath]);
+            const ApsisAltitudes apses =
+                apsis_altitudes(models_.gravity.mu(), re_, y[kRadius], inertial_speed(y), inertial_path_angle(y));
             result_.perigee_altitude = apses.perigee;
             result_.apogee_altitude = apses.apogee;
             log_event("circularisation", t, y);
@@ -716,7 +866,48 @@ SimulationResult MissionSimulator::run() {
 }  // namespace
 
 SimulationResult simulate(const Mission& mission, const SimulationOptions& options) {
-  return MissionSimulator(mission, options).run();
+  if (!(mission.models.globe && mission.target.inclination && !mission.schedule))
+    return MissionSimulator(mission, options).run();
+  // The launch azimuth that ends the flight in the target inclination: the
+  // closed form (core/orbit.hpp) is exact for a vehicle that reaches orbital
+  // speed over its site; the flown ascent moves the insertion point east and
+  // north of it, so whole flights correct it by a secant iteration
+  // (d inclination / d azimuth is near -1 for a northbound launch).
+  const double target = *mission.target.inclination;
+  Mission m = mission;
+  m.target.inclination.reset();
+  const double re = mission.models.constants.earth_radius;
+  const double r0 = re + mission.launch.altitude;
+  m.launch.azimuth = launch_azimuth(mission.launch.latitude, target,
+                                    circular_speed(mission.models.constants.mu(), re + mission.target.orbital_altitude),
+                                    mission.models.earth_rotation_rate * r0 * std::cos(mission.launch.latitude));
+  const SimulationOptions summary_only{TrajectoryRows::events_only};
+  auto miss = [&](double azimuth) {
+    m.launch.azimuth = azimuth;
+    const SimulationResult r = MissionSimulator(m, summary_only).run();
+    return r.reached_orbit ? r.inclination - target : std::numeric_limits<double>::quiet_NaN();
+  };
+  constexpr double kInclinationTolerance = 1e-9;  // rad, 2e-4 arc seconds
+  double a0 = m.launch.azimuth, f0 = miss(a0);
+  double best = a0, best_miss = f0;
+  if (std::isfinite(f0) && std::abs(f0) > kInclinationTolerance) {
+    double a1 = a0 + f0, f1 = miss(a1);
+    for (int k = 0; k < 12 && std::isfinite(f1); ++k) {
+      if (std::abs(f1) < std::abs(best_miss)) best = a1, best_miss = f1;
+      if (std::abs(f1) <= kInclinationTolerance || f1 == f0) break;
+      const double a2 = a1 - f1 * (a1 - a0) / (f1 - f0);
+      a0 = a1, f0 = f1, a1 = a2, f1 = miss(a2);
+    }
+  }
+  m.launch.azimuth = best;
+  SimulationResult r = MissionSimulator(m, options).run();
+  if (r.reached_orbit && std::abs(r.inclination - target) > 1e-5) {
+    r.warnings.push_back("the flown ascent ends in inclination " + std::to_string(r.inclination * kRadToDeg) +
+                         " deg, not the target " + std::to_string(target * kRadToDeg) +
+                         " deg: no launch azimuth of this guidance reaches it (a target near the site's latitude, or "
+                         "flights that fail near it)");
+  }
+  return r;
 }
 
 TrajectoryRow trajectory_at(const std::vector<TrajectoryRow>& rows, double t) {

@@ -20,6 +20,10 @@ struct TrajectoryRow {
   double fuel_power = 0, lost_work_rate = 0, exhaust_loss_rate = 0, drag_loss_rate = 0, steering_loss_rate = 0;
   double cycle_loss_rate = 0, accelerator_loss_rate = 0;
   double effectiveness = 0;  // eq 19, instantaneous; NaN while no propellant flows
+  // speed is relative to the Earth (the airspeed); inertial_speed equals it
+  // in the planar model. The site and heading (rad, heading from east toward
+  // north) move only under the globe model.
+  double inertial_speed = 0, latitude = 0, longitude = 0, heading = 0;
 };
 
 // One burn segment (phase) of the ledger, with eq 81 beside the integral
@@ -62,12 +66,24 @@ struct EnergyReport {
   double mean_heating_value = 0;
   // Delta-v budget (m/s): ideal = achieved + gravity + drag + steering.
   double dv_ideal = 0, dv_achieved = 0, dv_gravity = 0, dv_drag = 0, dv_steering = 0;
+  // Globe model: the launch site's speed omega r cos(latitude), inertial
+  // kinetic energy at liftoff, and its share of the final specific kinetic
+  // energy (V0^2 / Vf^2); 0 in the planar model.
+  double earth_rotation_speed = 0, rotation_share_of_final_kinetic = 0;
+  // Globe model: the work of the aerodynamic force on the moving air's
+  // omega x r (J), what the rotating atmosphere gives the vehicle (negative:
+  // takes), and its share of the delta-v (m/s). The balance is then
+  // fuel + rotating_air_work = kinetic + potential + lost_work + dropped,
+  // and ideal + rotating_air = achieved + gravity + drag + steering;
+  // lost_work stays the second law's (drag is D V on the airspeed).
+  double rotating_air_work = 0, dv_rotating_air = 0;
   std::vector<StageEnergy> stages;
 };
 
 struct MissionEvent {
   std::string name;
   double time = 0, altitude = 0, speed = 0, downrange = 0, mass = 0;
+  double inertial_speed = 0, latitude = 0, longitude = 0;  // as in TrajectoryRow
 };
 
 struct SimulationResult {
@@ -83,6 +99,10 @@ struct SimulationResult {
   // NaN when no orbit was reached.
   double perigee_altitude = std::numeric_limits<double>::quiet_NaN();
   double apogee_altitude = std::numeric_limits<double>::quiet_NaN();
+  // Globe model: the launch azimuth flown (rad clockwise from north) and the
+  // orbit's inclination after the circularisation; NaN otherwise.
+  double launch_azimuth = std::numeric_limits<double>::quiet_NaN();
+  double inclination = std::numeric_limits<double>::quiet_NaN();
   double attached_inert_mass = 0;       // inert still attached in orbit
   double unused_propellant = 0;         // propellant still attached in orbit (after circularisation)
   double dropped_propellant = 0;        // propellant jettisoned with spent stages

@@ -121,6 +121,9 @@ void hand_tuned_windows(const core::Mission& m, const core::SimulationResult& si
 void hand_tuned_slot_starts(Built& b, const core::SimulationResult& sim);
 
 Built build(const core::Mission& mission, const OptimizeSettings& st, const core::SimulationResult& hand) {
+  if (mission.models.globe)
+    throw UnsupportedMission("models.earth", "optimize: the NLP flies the planar model; the globe model (rotating) is "
+                                             "for simulate, tune and study");
   Built b;
   Model& model = b.model;
   model.models = mission.models;

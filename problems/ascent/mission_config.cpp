@@ -39,8 +39,8 @@ std::optional<double> if_valid(const ConfigMap& map, const std::string& key, dou
 void read_models(ConfigMap& root, core::Mission& m) {
   auto models = root.map("models", false);
   if (!models) return;
-  models->only_keys({"atmosphere", "smooth_atmosphere", "density_scale", "earth", "gravity", "wing_aerodynamics",
-                     "prandtl_meyer_inverse"});
+  models->only_keys({"atmosphere", "smooth_atmosphere", "density_scale", "earth", "earth_rotation_rate_rad_s", "gravity",
+                     "wing_aerodynamics", "prandtl_meyer_inverse"});
   m.models.atmosphere.kind = models->choice("atmosphere", {"seven_region", "exponential"}, "seven_region") == "exponential"
                                  ? core::AtmosphereKind::exponential
                                  : core::AtmosphereKind::seven_region;
@@ -48,8 +48,17 @@ void read_models(ConfigMap& root, core::Mission& m) {
   // Pressure and density at every altitude times this factor, temperature
   // unchanged (core/atmosphere.hpp): an air-density dispersion.
   m.models.atmosphere.density_scale = models->number("density_scale", Range::positive_up_to(10.0), 1.0);
-  m.models.earth = models->choice("earth", {"round", "flat"}, "round") == "flat" ? core::EarthShape::flat
-                                                                                  : core::EarthShape::round;
+  const std::string earth = models->choice("earth", {"round", "flat", "rotating"}, "round");
+  m.models.earth = earth == "flat" ? core::EarthShape::flat : core::EarthShape::round;
+  // rotating: the globe model, a spherical Earth turning about its axis
+  // (the IERS rate by default; 0 flies the same globe without rotation).
+  m.models.globe = earth == "rotating";
+  if (m.models.globe) {
+    m.models.earth_rotation_rate =
+        models->number("earth_rotation_rate_rad_s", Range::closed(-1e-2, 1e-2, "rad/s"), 7.292115e-5);
+  } else if (models->has("earth_rotation_rate_rad_s")) {
+    models->error("earth_rotation_rate_rad_s", "needs models.earth: rotating (the planar model does not rotate)");
+  }
   m.models.gravity.kind = models->choice("gravity", {"inverse_square", "constant"}, "inverse_square") == "constant"
                               ? core::GravityModel::Kind::constant
                               : core::GravityModel::Kind::inverse_square;
@@ -86,15 +95,46 @@ void read_constants(ConfigMap& root, core::Mission& m) {
 // against them (thesis Appendix A's input checks).
 void read_launch_target(ConfigMap& root, core::Mission& m, Known& known) {
   known.launch_altitude = m.launch.altitude;
+  bool azimuth_given = false;
   if (auto launch = root.map("launch", false)) {
-    launch->only_keys({"altitude_m", "speed_m_s"});
+    launch->only_keys({"altitude_m", "speed_m_s", "latitude_deg", "longitude_deg", "azimuth_deg"});
     m.launch.altitude = launch->number("altitude_m", Range::closed(0.0, kMaxAltitude, "m"), 0.0);
     m.launch.speed = launch->number("speed_m_s", Range::positive_up_to(kMaxSpeed, "m/s"), 1.0);
     known.launch_altitude = if_valid(*launch, "altitude_m", m.launch.altitude);
+    // The launch site and plane exist only on the globe.
+    for (const char* key : {"latitude_deg", "longitude_deg", "azimuth_deg"})
+      if (!m.models.globe && launch->has(key))
+        launch->error(key, "needs models.earth: rotating (the planar model has no launch site or plane)");
+    if (m.models.globe) {
+      // Short of the poles, where the globe's coordinates are singular.
+      m.launch.latitude = launch->number("latitude_deg", Range::closed(-89.0, 89.0, "deg"), 0.0) * kDegToRad;
+      m.launch.longitude = launch->number("longitude_deg", Range::closed(-360.0, 360.0, "deg"), 0.0) * kDegToRad;
+      m.launch.azimuth = launch->number("azimuth_deg", Range::closed(-360.0, 360.0, "deg"), 90.0) * kDegToRad;
+      azimuth_given = launch->has("azimuth_deg");
+    }
   }
   auto target = root.map("target", true);
   if (!target) return;
-  target->only_keys({"orbital_altitude_m", "burnout_altitude_m"});
+  target->only_keys({"orbital_altitude_m", "burnout_altitude_m", "inclination_deg"});
+  if (target->has("inclination_deg")) {
+    if (!m.models.globe) {
+      target->error("inclination_deg", "needs models.earth: rotating (the planar model has no orbit plane)");
+    } else if (azimuth_given) {
+      target->error("inclination_deg", "give launch.azimuth_deg or target.inclination_deg, not both");
+    } else {
+      const double i = target->number("inclination_deg", Range::closed(0.0, 180.0, "deg")) * kDegToRad;
+      if (target->valid("inclination_deg")) {
+        const double latitude = std::abs(m.launch.latitude);
+        if (std::cos(i) * std::cos(i) > std::cos(latitude) * std::cos(latitude) * (1.0 + 1e-12))
+          target->error("inclination_deg",
+                        fmt::format("inclination {:g} deg cannot be reached by a direct ascent from latitude {:g} deg "
+                                    "(it must lie between the latitude and 180 deg less it)",
+                                    i / kDegToRad, m.launch.latitude / kDegToRad));
+        else
+          m.target.inclination = i;
+      }
+    }
+  }
   m.target.orbital_altitude = target->number("orbital_altitude_m", Range::positive_up_to(kMaxAltitude, "m"));
   known.orbital_altitude = if_valid(*target, "orbital_altitude_m", m.target.orbital_altitude);
   m.target.burnout_altitude = target->number("burnout_altitude_m", Range::positive_up_to(kMaxAltitude, "m"),

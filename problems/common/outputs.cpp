@@ -46,13 +46,32 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
                 {"apogee_altitude_m", r.reached_orbit && std::isfinite(r.apogee_altitude) ? nlohmann::json(r.apogee_altitude)
                                                                                          : nlohmann::json(nullptr)},
                 {"gravitational_parameter_m3_s2", mission.models.constants.mu()}};
+  if (mission.models.globe) {
+    // The globe model's site, plane and orbit plane; its velocities: `speed`
+    // is relative to the Earth, `inertial_speed` includes omega x r.
+    j["globe"] = {{"earth_rotation_rate_rad_s", mission.models.earth_rotation_rate},
+                  {"latitude_deg", mission.launch.latitude * kRadToDeg},
+                  {"longitude_deg", mission.launch.longitude * kRadToDeg},
+                  {"launch_azimuth_deg", r.launch_azimuth * kRadToDeg},
+                  {"target_inclination_deg", mission.target.inclination ? nlohmann::json(*mission.target.inclination * kRadToDeg)
+                                                                        : nlohmann::json(nullptr)},
+                  {"inclination_deg", r.reached_orbit ? nlohmann::json(r.inclination * kRadToDeg) : nlohmann::json(nullptr)},
+                  {"earth_rotation_speed_m_s", r.energy.earth_rotation_speed},
+                  {"rotation_share_of_final_kinetic_energy", r.energy.rotation_share_of_final_kinetic}};
+  }
   j["burnout"] = {{"time_s", r.burnout_time}, {"altitude_m", r.burnout_altitude}, {"speed_m_s", r.burnout_speed}};
   j["max_dynamic_pressure_pa"] = r.max_dynamic_pressure;
   j["max_axial_accel_g"] = r.max_axial_accel_g;
   json events = json::array();
   for (const auto& e : r.events) {
-    events.push_back({{"name", e.name}, {"time_s", e.time}, {"altitude_m", e.altitude}, {"speed_m_s", e.speed},
-                      {"downrange_m", e.downrange}, {"mass_kg", e.mass}});
+    json ev = {{"name", e.name}, {"time_s", e.time}, {"altitude_m", e.altitude}, {"speed_m_s", e.speed},
+               {"downrange_m", e.downrange}, {"mass_kg", e.mass}};
+    if (mission.models.globe) {
+      ev["inertial_speed_m_s"] = e.inertial_speed;
+      ev["latitude_deg"] = e.latitude * kRadToDeg;
+      ev["longitude_deg"] = e.longitude * kRadToDeg;
+    }
+    events.push_back(std::move(ev));
   }
   j["events"] = events;
   const core::EnergyReport& e = r.energy;
@@ -64,6 +83,7 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
                  {"dropped_mass_potential_J", e.dropped_potential},
                  {"closure_rel", e.closure_rel},
                  {"mean_heating_value_J_kg", e.mean_heating_value}};
+  if (mission.models.globe) j["energy"]["rotating_air_work_J"] = e.rotating_air_work;
   auto lambda_json = [](const core::LambdaBreakdown& l) {
     return json{{"P", l.P}, {"P_KE", l.P_KE}, {"P_PE", l.P_PE}, {"P_LOSS", l.P_LOSS},
                 {"UP", l.UP}, {"D", l.D}, {"PL", l.PL}};
@@ -86,6 +106,7 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
                       {"gravity", e.dv_gravity},
                       {"drag", e.dv_drag},
                       {"steering", e.dv_steering}};
+  if (mission.models.globe) j["delta_v_m_s"]["rotating_air"] = e.dv_rotating_air;
   json stages = json::array();
   for (const auto& st : e.stages) {
     stages.push_back({{"name", st.name},
@@ -110,14 +131,15 @@ nlohmann::json summary_json(const core::Mission& mission, const core::Simulation
   return j;
 }
 
-std::string trajectory_csv(const core::SimulationResult& r) {
+std::string trajectory_csv(const core::SimulationResult& r, bool globe) {
   std::string out =
       "time_s,downrange_m,altitude_m,speed_m_s,flight_path_angle_deg,body_angle_deg,angle_of_attack_deg,"
       "thrust_angle_deg,mach,dynamic_pressure_pa,thrust_n,lift_n,drag_n,mass_kg,axial_accel_g,phase,"
       "fuel_energy_j,kinetic_energy_j,potential_energy_j,lost_work_j,dropped_energy_j,"
       "d_fuel_energy_j,d_kinetic_energy_j,d_potential_energy_j,d_lost_work_j,"
       "fuel_power_w,lost_work_rate_w,exhaust_loss_w,drag_loss_w,steering_loss_w,airbreather_cycle_loss_w,"
-      "accelerator_loss_w,effectiveness\n";
+      "accelerator_loss_w,effectiveness";
+  out += globe ? ",inertial_speed_m_s,latitude_deg,longitude_deg,heading_deg\n" : "\n";
   const core::TrajectoryRow* previous = nullptr;
   for (const auto& x : r.trajectory) {
     const std::string phase = x.phase < static_cast<int>(r.phase_names.size()) ? r.phase_names[static_cast<std::size_t>(x.phase)] : "coast";
@@ -133,6 +155,12 @@ std::string trajectory_csv(const core::SimulationResult& r) {
                        x.potential_energy - p.potential_energy, x.lost_work - p.lost_work, x.fuel_power,
                        x.lost_work_rate, x.exhaust_loss_rate, x.drag_loss_rate, x.steering_loss_rate, x.cycle_loss_rate,
                        x.accelerator_loss_rate, std::isnan(x.effectiveness) ? std::string() : fmt::format("{:.6f}", x.effectiveness));
+    if (globe) {
+      out.pop_back();
+      // heading as an azimuth, clockwise from north like launch.azimuth_deg
+      out += fmt::format(",{:.6f},{:.8f},{:.8f},{:.6f}\n", x.inertial_speed, x.latitude * kRadToDeg,
+                         x.longitude * kRadToDeg, std::remainder(90.0 - x.heading * kRadToDeg, 360.0));
+    }
     previous = &x;
   }
   return out;

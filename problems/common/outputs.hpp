@@ -13,7 +13,9 @@
 namespace ascentopt::problems {
 
 nlohmann::json summary_json(const core::Mission& mission, const core::SimulationResult& result);
-std::string trajectory_csv(const core::SimulationResult& result);
+// globe: the globe model's columns too (inertial speed, latitude,
+// longitude, heading as an azimuth).
+std::string trajectory_csv(const core::SimulationResult& result, bool globe = false);
 void write_file_atomically(const std::string& path, const std::string& content);
 
 // What the `solver` block of every optimum's summary.json reports: the last

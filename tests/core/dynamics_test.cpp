@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -151,3 +152,117 @@ TEST(PlanarRhs, VectoredThrustSplitsIntoAlongAndNormalComponents) {
 }
 
 }  // namespace
+
+// The globe model (globe_rates, Vinh et al. eqs 2.16-2.21) against Newton's
+// law written in Cartesian axes of the Earth-fixed frame:
+//   dp/dt = v,   dv/dt = F/m - g e_r - 2 w x v - w x (w x p),
+// with p and v rebuilt from (r, latitude, longitude, V, gamma, heading) and
+// their rates. The rotating frame's acceleration is the central difference
+// of v along the state's own rate vector (h = 1e-3 s: truncation ~1e-9,
+// round-off ~V 1e-16 / h ~ 1e-9 m/s^2), so bound 1e-6 m/s^2 plus 1e-7 of
+// the acceleration (the truncation grows with it: 4e-8 of 240 m/s^2 at the
+// worst of 300 states); the position's round-off is r 1e-16 / h ~ 4e-7 m/s, so
+// 1e-5 m/s on the velocity. A sign error in any Coriolis or centrifugal
+// term is 1e-3 to 1 m/s^2.
+namespace globe_check {
+using ascentopt::core::globe_rates;
+using ascentopt::core::GlobeState;
+using ascentopt::core::plane_holding_side_force;
+using V3 = std::array<double, 3>;
+V3 add(V3 a, V3 b, double k = 1.0) { return {a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]}; }
+V3 cross(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+struct Frame {
+  V3 up, east, north;
+};
+Frame frame(double lat, double lon) {
+  return {{std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)},
+          {-std::sin(lon), std::cos(lon), 0.0},
+          {-std::sin(lat) * std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat)}};
+}
+// x = (r, lat, lon, V, gamma, heading)
+using X = std::array<double, 6>;
+V3 position(const X& x) {
+  const Frame f = frame(x[1], x[2]);
+  return {x[0] * f.up[0], x[0] * f.up[1], x[0] * f.up[2]};
+}
+V3 velocity(const X& x) {
+  const Frame f = frame(x[1], x[2]);
+  const double V = x[3], cg = std::cos(x[4]), sg = std::sin(x[4]), ch = std::cos(x[5]), sh = std::sin(x[5]);
+  V3 v{0, 0, 0};
+  v = add(v, f.up, V * sg);
+  v = add(v, f.east, V * cg * ch);
+  v = add(v, f.north, V * cg * sh);
+  return v;
+}
+}  // namespace globe_check
+
+TEST(GlobeRates, MatchCartesianNewtonInTheRotatingFrameAtRandomStates) {
+  using namespace globe_check;
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double omega = 7.292115e-5;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double r = kRe + 2e5 * u(rng), lat = (u(rng) - 0.5) * 2.8, lon = (u(rng) - 0.5) * 6.0;
+    const double V = 50.0 + 8000.0 * u(rng), gamma = (u(rng) - 0.5) * 2.8, heading = (u(rng) - 0.5) * 6.2;
+    const double m = 1e4 + 1e6 * u(rng), thrust = 1e7 * u(rng), eps = (u(rng) - 0.5) * 0.6;
+    const double lift = 1e6 * (u(rng) - 0.5), drag = 5e5 * u(rng), side = 2e5 * (u(rng) - 0.5);
+    const double g = gravity_at(r);
+    const PlanarState<double> s{r, 0.0, V, gamma, m};
+    const GlobeState<double> site{lat, lon, heading};
+    PlanarState<double> ds = planar_rhs(s, PlanarForces<double>{thrust, eps, lift, drag, g, 0.0}, EarthShape::round, kRe);
+    const auto gr = globe_rates(s, site, side, false, omega);
+    const X x{r, lat, lon, V, gamma, heading};
+    const X xdot{ds.radius, gr.latitude, gr.longitude, ds.speed + gr.speed_rotation, ds.flight_path_angle + gr.path_rotation,
+                 gr.heading};
+    const double h = 1e-3;
+    X xp = x, xm = x;
+    for (int i = 0; i < 6; ++i) xp[i] += h * xdot[i], xm[i] -= h * xdot[i];
+    const V3 p_rate = add(position(xp), position(xm), -1.0);
+    const V3 a_rate = add(velocity(xp), velocity(xm), -1.0);
+    const V3 v = velocity(x), p = position(x);
+    const Frame f = frame(lat, lon);
+    const double cg = std::cos(gamma), sg = std::sin(gamma), ch = std::cos(heading), sh = std::sin(heading);
+    const V3 e_v = v[0] == 0 && v[1] == 0 && v[2] == 0 ? v : V3{v[0] / V, v[1] / V, v[2] / V};
+    V3 e_n{0, 0, 0};
+    e_n = add(add(add(e_n, f.up, cg), f.east, -sg * ch), f.north, -sg * sh);
+    V3 e_l{0, 0, 0};
+    e_l = add(add(e_l, f.east, -sh), f.north, ch);
+    const V3 w{0, 0, omega};
+    V3 a{0, 0, 0};
+    a = add(a, e_v, (thrust * std::cos(eps) - drag) / m);
+    a = add(a, e_n, (thrust * std::sin(eps) + lift) / m);
+    a = add(a, e_l, side / m);
+    a = add(a, f.up, -g);
+    a = add(a, cross(w, v), -2.0);
+    a = add(a, cross(w, cross(w, p)), -1.0);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(p_rate[j] / (2 * h), v[j], 1e-5) << "trial " << trial;
+      EXPECT_NEAR(a_rate[j] / (2 * h), a[j], 1e-6 + 1e-7 * std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]))
+          << "trial " << trial << " axis " << j;
+    }
+    // The plane-holding side force cancels the rotation's turn: the heading
+    // then turns as the Earth-fixed great circle does, on either path.
+    const double hold = plane_holding_side_force(s, site, omega);
+    const auto held = globe_rates(s, site, hold, true, omega);
+    const auto free = globe_rates(s, site, hold, false, omega);
+    EXPECT_NEAR(held.heading, free.heading, 1e-12 * (1.0 + 1.0 / std::abs(cg))) << "trial " << trial;
+    EXPECT_NEAR(held.heading, globe_rates(s, site, 0.0, false, 0.0).heading, 1e-15) << "trial " << trial;
+    EXPECT_LE(std::abs(hold), m * (2.0 * omega * V + omega * omega * r) * (1.0 + 1e-12));
+  }
+}
+
+// With no rotation, a due-east heading on the equator stays there: no
+// latitude or heading rate, and the longitude advances as planar_rhs's
+// range angle (bit for bit: the same product, times cos 0 = 1).
+TEST(GlobeRates, EquatorialEastboundFlightWithoutRotationIsThePlanarModel) {
+  using ascentopt::core::globe_rates;
+  using ascentopt::core::GlobeState;
+  const PlanarState<double> s{kRe + 5e4, 0.1, 2500.0, 0.3, 2e5};
+  const auto ds = planar_rhs(s, PlanarForces<double>{3e6, 0.05, 1e5, 2e4, gravity_at(s.radius), -700.0}, EarthShape::round, kRe);
+  const auto g = globe_rates(s, GlobeState<double>{0.0, 0.0, 0.0}, 0.0, true, 0.0);
+  EXPECT_EQ(g.latitude, 0.0);
+  EXPECT_EQ(g.heading, 0.0);
+  EXPECT_EQ(g.speed_rotation, 0.0);
+  EXPECT_EQ(g.path_rotation, 0.0);
+  EXPECT_EQ(g.longitude, ds.range_angle);
+}

@@ -734,4 +734,126 @@ TEST(Trajectory, RowsAreTimeOrderedAndPhysical) {
   EXPECT_GT(r.max_axial_accel_g, 1.0);
 }
 
+// ---- The globe model (models.earth: rotating; core/dynamics.hpp globe_rates)
+
+const core::MissionEvent& r_last(const core::SimulationResult& r) { return r.events.back(); }
+
+core::Mission on_globe(core::Mission m, double rate, double latitude_deg, double azimuth_deg) {
+  m.models.globe = true;
+  m.models.earth_rotation_rate = rate;
+  m.launch.latitude = latitude_deg * core::kDegToRad;
+  m.launch.longitude = -80.6 * core::kDegToRad;
+  m.launch.azimuth = azimuth_deg * core::kDegToRad;
+  return m;
+}
+
+// Issue 19: a 3-D run with zero latitude, azimuth 90 deg and the rotation
+// off equals the planar model to 1e-8. The in-plane equations are the same
+// products; what differs is the inertial speed rebuilt from its components
+// (one rounding, 1e-16) that the ledger and the speed cut-off read. Final
+// mass, burnout state, lambdas and every event time within 1e-8 relative;
+// the longitude is the planar range angle.
+TEST(GlobeModel, WithoutRotationEastboundOnTheEquatorIsThePlanarFlight) {
+  for (const std::string cfg : {"delta2.yaml", "apollo11.yaml", "rabcc.yaml", "smallsat_tutorial.yaml"}) {
+    SCOPED_TRACE(cfg);
+    const core::Mission planar = load(cfg);
+    core::Mission globe = on_globe(planar, 0.0, 0.0, 90.0);
+    globe.launch.longitude = 0.0;
+    const core::SimulationResult a = core::simulate(planar), b = core::simulate(globe);
+    ASSERT_TRUE(a.reached_orbit) << a.failure_message;
+    ASSERT_TRUE(b.reached_orbit) << b.failure_message;
+    const double dm = std::abs(a.final_mass - b.final_mass) / a.final_mass;
+    std::printf("%s: planar %.9f kg, globe without rotation %.9f kg, relative difference %.1e\n", cfg.c_str(), a.final_mass,
+                b.final_mass, dm);
+    EXPECT_LE(dm, 1e-8);
+    EXPECT_NEAR(b.burnout_speed, a.burnout_speed, 1e-8 * a.burnout_speed);
+    EXPECT_NEAR(b.burnout_altitude, a.burnout_altitude, 1e-8 * a.burnout_altitude);
+    EXPECT_NEAR(b.energy.lambda.P_KE, a.energy.lambda.P_KE, 1e-8);
+    EXPECT_NEAR(b.energy.lambda.P_LOSS, a.energy.lambda.P_LOSS, 1e-8);
+    EXPECT_NEAR(b.energy.lost_work, a.energy.lost_work, 1e-8 * a.energy.lost_work);
+    EXPECT_EQ(b.energy.rotating_air_work, 0.0);
+    ASSERT_EQ(a.events.size(), b.events.size());
+    for (std::size_t i = 0; i < a.events.size(); ++i) {
+      EXPECT_EQ(a.events[i].name, b.events[i].name);
+      EXPECT_NEAR(a.events[i].time, b.events[i].time, 1e-8 * (1.0 + a.events[i].time));
+      EXPECT_EQ(b.events[i].latitude, 0.0);
+      EXPECT_NEAR(b.events[i].longitude * planar.models.constants.earth_radius, a.events[i].downrange,
+                  1e-8 * (1.0 + a.events[i].downrange));
+    }
+    EXPECT_NEAR(b.inclination, 0.0, 1e-12);
+  }
+}
+
+// Delta II from Cape Canaveral into 28.7 and 51.6 deg: the ledger closes
+// with the rotating air's work (fuel + W_air = kinetic + potential + lost +
+// dropped; 1.1e-11 measured, bound 1e-9, the planar flights' 5e-12 class),
+// the delta-v budget closes, no row has a negative lost-work rate or
+// mechanism (a rocket vehicle: the second law), the site's speed is
+// omega Re cos(latitude), the orbit is circular in the simulator's gravity
+// to 1 m, and the secant on the azimuth meets the inclination to 1e-7 rad
+// (it stops at 1e-9). While the engines burn the track is the Earth-fixed
+// great circle of the launch azimuth (the plane hold): spherical
+// trigonometry gives the latitude from the distance flown.
+TEST(GlobeModel, RotatingLedgerClosesKeepsTheSecondLawAndMeetsTheInclination) {
+  const double omega = 7.292115e-5;
+  for (const double inclination_deg : {28.7, 51.6}) {
+    SCOPED_TRACE(inclination_deg);
+    core::Mission m = on_globe(load("delta2.yaml"), omega, 28.5, 90.0);
+    m.target.inclination = inclination_deg * core::kDegToRad;
+    const core::SimulationResult r = core::simulate(m);
+    ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+    const core::EnergyReport& e = r.energy;
+    EXPECT_LT(e.closure_rel, 1e-9);
+    EXPECT_NEAR(e.dv_ideal + e.dv_rotating_air, e.dv_achieved + e.dv_gravity + e.dv_drag + e.dv_steering, 1e-6 * e.dv_ideal);
+    EXPECT_NEAR(e.earth_rotation_speed, omega * m.models.constants.earth_radius * std::cos(m.launch.latitude), 1e-9);
+    EXPECT_NEAR(r.events.front().inertial_speed, e.earth_rotation_speed + m.launch.speed * std::cos(m.guidance.launch_angle),
+                0.01);
+    EXPECT_NEAR(r.inclination, *m.target.inclination, 1e-7);
+    const double a = r.launch_azimuth, lat0 = m.launch.latitude, re = m.models.constants.earth_radius;
+    int powered_rows = 0;
+    for (const core::TrajectoryRow& row : r.trajectory) {
+      if (row.phase >= static_cast<int>(m.vehicle.phases.size()) || row.time == 0.0) continue;
+      const double sigma = row.downrange / re;
+      const double sin_lat = std::sin(lat0) * std::cos(sigma) + std::cos(lat0) * std::sin(sigma) * std::cos(a);
+      EXPECT_NEAR(row.latitude, std::asin(sin_lat), 1e-9) << "t = " << row.time;
+      ++powered_rows;
+    }
+    EXPECT_GT(powered_rows, 100);
+    EXPECT_NEAR(r.perigee_altitude, m.target.orbital_altitude, 1.0);
+    EXPECT_NEAR(r.apogee_altitude, m.target.orbital_altitude, 1.0);
+    EXPECT_NEAR(e.lambda.P_KE + e.lambda.P_PE + e.lambda.P_LOSS, e.lambda.P, 1e-9);
+    for (const core::TrajectoryRow& row : r.trajectory) {
+      EXPECT_GE(row.lost_work_rate, -1e-9 * std::max(1.0, row.fuel_power)) << "t = " << row.time;
+      EXPECT_GE(row.exhaust_loss_rate, 0.0);
+      EXPECT_GE(row.drag_loss_rate, 0.0);
+      EXPECT_GE(row.steering_loss_rate, -1e-9 * std::max(1.0, row.fuel_power));
+    }
+  }
+}
+
+// The Earth's rotation is worth propellant: from the Cape, due east, Delta II
+// puts more in orbit than over a non-rotating Earth (the site's 409 m/s),
+// and a flight due west puts less or fails; and the track moves: the
+// 51.6 deg flight ends north-east of the site.
+TEST(GlobeModel, RotationHelpsEastboundAndHurtsWestboundFlights) {
+  const core::Mission planar = load("delta2.yaml");
+  const core::SimulationResult still = core::simulate(on_globe(planar, 0.0, 28.5, 90.0));
+  const core::SimulationResult east = core::simulate(on_globe(planar, 7.292115e-5, 28.5, 90.0));
+  const core::SimulationResult west = core::simulate(on_globe(planar, 7.292115e-5, 28.5, 270.0));
+  ASSERT_TRUE(still.reached_orbit) << still.failure_message;
+  ASSERT_TRUE(east.reached_orbit) << east.failure_message;
+  std::printf("Delta II from 28.5 deg N: no rotation %.1f kg, eastbound %.1f kg, westbound %s %.1f kg\n", still.final_mass,
+              east.final_mass, west.reached_orbit ? "reached" : "failed,", west.final_mass);
+  EXPECT_GT(east.final_mass, still.final_mass + 500.0);
+  EXPECT_TRUE(!west.reached_orbit || west.final_mass < still.final_mass - 500.0);
+  // The planar flight's mass is the no-rotation globe's: the sphere is
+  // symmetric, whatever the site and azimuth (1e-8 as above).
+  EXPECT_NEAR(still.final_mass, core::simulate(planar).final_mass, 1e-8 * still.final_mass);
+  // Due east is the northernmost point of its great circle: the track
+  // bends south as it goes east.
+  const core::MissionEvent& end = r_last(east);
+  EXPECT_LT(end.latitude, 28.5 * core::kDegToRad - 0.01);
+  EXPECT_GT(end.longitude, -80.6 * core::kDegToRad + 0.1);
+}
+
 }  // namespace

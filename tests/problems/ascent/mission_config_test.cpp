@@ -150,7 +150,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"throttle_above_one", "engine: {type: rocket, isp_s: 319.2, thrust_n: 43580}",
                 "engine: {type: rocket, isp_s: 319.2, thrust_n: 43580, min_throttle: 1.2}",
                 "vehicle.stages[3].engine.min_throttle", "out of range"},
-        BadCase{"phase_not_list", "      drop: [gem_ground]", "      drop: {a: 1}", "vehicle.phases[0].drop", "expected a list"}),
+        BadCase{"phase_not_list", "      drop: [gem_ground]", "      drop: {a: 1}", "vehicle.phases[0].drop", "expected a list"},
+        // The globe model's keys (models.earth: rotating).
+        BadCase{"site_without_globe", "  speed_m_s: 1.0 ", "  speed_m_s: 1.0\n  latitude_deg: 28.5\n ", "launch.latitude_deg",
+                "needs models.earth: rotating"},
+        BadCase{"inclination_without_globe", "  burnout_altitude_m: 189000.0", "  burnout_altitude_m: 189000.0\n  inclination_deg: 30",
+                "target.inclination_deg", "needs models.earth: rotating"},
+        BadCase{"rotation_rate_without_globe", "  earth: round ", "  earth: round\n  earth_rotation_rate_rad_s: 7e-5\n ",
+                "models.earth_rotation_rate_rad_s", "needs models.earth: rotating"},
+        BadCase{"rotation_rate_string", "  earth: round ", "  earth: rotating\n  earth_rotation_rate_rad_s: fast\n ",
+                "models.earth_rotation_rate_rad_s", "expected a number"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 
 TEST(BadConfigFile, ReportsAllErrorsAtOnce) {
@@ -253,3 +262,45 @@ TEST(Kind, LaunchIsAcceptedOthersAreNot) {
 }
 
 }  // namespace
+
+// The globe model's site, plane and target: read in SI, the inclination
+// giving no azimuth of its own, and the cross-key errors with their paths.
+TEST(GlobeConfig, ReadsTheSiteAndPlaneAndRejectsWhatNoAscentReaches) {
+  std::string text = read_text(source_path("configs/delta2.yaml"));
+  text = replaced(text, "  earth: round ", "  earth: rotating\n ");
+  const std::string site = replaced(text, "  speed_m_s: 1.0 ", "  speed_m_s: 1.0\n  latitude_deg: 28.5\n  longitude_deg: -80.6\n ");
+  {
+    const core::Mission m = problems::load_mission_from_string(replaced(site, "  burnout_altitude_m: 189000.0",
+                                                                        "  burnout_altitude_m: 189000.0\n  inclination_deg: 51.6"))
+                                .mission;
+    EXPECT_TRUE(m.models.globe);
+    EXPECT_DOUBLE_EQ(m.models.earth_rotation_rate, 7.292115e-5);
+    EXPECT_DOUBLE_EQ(m.launch.latitude, 28.5 * core::kDegToRad);
+    EXPECT_DOUBLE_EQ(m.launch.longitude, -80.6 * core::kDegToRad);
+    ASSERT_TRUE(m.target.inclination.has_value());
+    EXPECT_DOUBLE_EQ(*m.target.inclination, 51.6 * core::kDegToRad);
+  }
+  struct Bad {
+    std::string from, to, key_path, fragment;
+  };
+  for (const Bad& b : {Bad{"  burnout_altitude_m: 189000.0", "  burnout_altitude_m: 189000.0\n  inclination_deg: 20",
+                           "target.inclination_deg", "cannot be reached by a direct ascent from latitude 28.5"},
+                       Bad{"  burnout_altitude_m: 189000.0", "  burnout_altitude_m: 189000.0\n  inclination_deg: 165",
+                           "target.inclination_deg", "cannot be reached"},
+                       Bad{"  latitude_deg: 28.5", "  latitude_deg: 90", "launch.latitude_deg", "out of range"},
+                       Bad{"  latitude_deg: 28.5", "  latitude_deg: 28.5\n  azimuth_deg: 90\n  ", "target.inclination_deg",
+                           "not both"}}) {
+    SCOPED_TRACE(b.to);
+    std::string bad = replaced(site, b.from, b.to);
+    if (b.fragment == "not both")
+      bad = replaced(bad, "  burnout_altitude_m: 189000.0", "  burnout_altitude_m: 189000.0\n  inclination_deg: 40");
+    try {
+      problems::load_mission_from_string(bad);
+      FAIL() << "expected a ConfigError";
+    } catch (const problems::ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(b.key_path), std::string::npos) << msg;
+      EXPECT_NE(msg.find(b.fragment), std::string::npos) << msg;
+    }
+  }
+}
