@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,29 @@ TEST(Cli, SimulateWritesSummaryAndTrajectory) {
   EXPECT_TRUE(j["orbit"]["reached"].get<bool>());
   EXPECT_GT(j["final_mass_kg"].get<double>(), 2032.1);
   EXPECT_TRUE(std::filesystem::exists(dir + "/trajectory.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+// The globe model's file: simulate writes the site, plane and orbit plane;
+// optimize, which flies the planar model, refuses it at models.earth.
+TEST(Cli, TheGlobeFileSimulatesAndOptimizeRefusesIt) {
+  const std::string dir = temp_dir("globe");
+  const std::string cfg = source_path("configs/delta2_cape.yaml");
+  const CommandResult r = run("simulate " + cfg + " --out " + dir);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("orbit inclination 28.700 deg"), std::string::npos) << r.output;
+  std::ifstream in(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j["globe"]["inclination_deg"].get<double>(), 28.7, 1e-6);
+  EXPECT_NEAR(j["globe"]["earth_rotation_speed_m_s"].get<double>(), 7.292115e-5 * 6378137.0 * std::cos(28.45 * M_PI / 180), 1e-6);
+  EXPECT_TRUE(j["energy"].contains("rotating_air_work_J"));
+  std::ifstream csv(dir + "/trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find(",inertial_speed_m_s,latitude_deg,longitude_deg,heading_deg"), std::string::npos) << header;
+  const CommandResult o = run("optimize " + cfg + " --out " + dir + "/opt");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("models.earth"), std::string::npos) << o.output;
   std::filesystem::remove_all(dir);
 }
 
