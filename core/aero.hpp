@@ -617,6 +617,17 @@ AeroForces<T> aero_forces(const AtmosphereState<T>& atm, const T& speed, const T
   if (value_of(atm.density) == 0.0) return {T(0.0), T(0.0), mach, T(0.0), false};
 
   const T q = 0.5 * atm.density * speed * speed;
+  // A flight at exactly zero incidence (the simulator's exact switches, not
+  // the optimiser's blends, and not a jet, whose lift slope it would lose):
+  // the plate's lift is zero (its shock-expansion evaluation leaves 1e-16)
+  // and eq 59's rule makes its drag zero, so the wing costs nothing. Most of
+  // a hand-tuned flight's right-hand sides are such points.
+  if constexpr (std::is_same_v<T, double>) {
+    if (alpha_rad == 0.0 && opt.regime_blend == 0.0) {
+      const double cd_body = body_factor * body_drag_coefficient(mach, geometry.body_drag_coefficient, opt.gamma, 0.0);
+      return {0.0, q * (0.0 * geometry.wing_area + cd_body * geometry.cross_section), mach, q, false};
+    }
+  }
   const WingCoefficients<T> wing = wing_coefficients(mach, alpha_rad, opt);
   const T cd_body =
       body_factor * body_drag_coefficient(mach, geometry.body_drag_coefficient, opt.gamma, opt.regime_blend);
