@@ -353,6 +353,20 @@ void flight_page(const std::string& run_dir, const json& s, Page& page, HtmlRepo
     rows.push_back({"orbit after insertion (perigee / apogee)",
                     num(number(orbit, "perigee_altitude_m") / 1000, "{:.3f}") + " / " +
                         num(number(orbit, "apogee_altitude_m") / 1000, "{:.3f}") + " km"});
+  if (s.contains("globe") && s["globe"].is_object()) {
+    // The globe model's site and planes (docs/config.md).
+    const json& g = s["globe"];
+    rows.push_back({"launch site (globe model)",
+                    fmt::format("{} deg, {} deg; azimuth {} deg; Earth turning at {} rad/s",
+                                num(number(g, "latitude_deg"), "{:.3f}"), num(number(g, "longitude_deg"), "{:.3f}"),
+                                num(number(g, "launch_azimuth_deg"), "{:.3f}"),
+                                num(number(g, "earth_rotation_rate_rad_s"), "{:.4e}"))});
+    if (g.contains("inclination_deg") && g["inclination_deg"].is_number())
+      rows.push_back({"orbit inclination", num(number(g, "inclination_deg"), "{:.3f}") + " deg"});
+    rows.push_back({"the site's rotation", fmt::format("{} m/s, {} % of the final specific kinetic energy",
+                                                       num(number(g, "earth_rotation_speed_m_s"), "{:.1f}"),
+                                                       num(100.0 * number(g, "rotation_share_of_final_kinetic_energy"), "{:.3f}"))});
+  }
   rows.push_back({"maximum dynamic pressure", num(number(s, "max_dynamic_pressure_pa") / 1000, "{:.2f}") + " kPa"});
   rows.push_back({"maximum axial acceleration", num(number(s, "max_axial_accel_g"), "{:.2f}") + " g"});
   if (s.contains("resimulation")) {

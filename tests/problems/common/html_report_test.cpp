@@ -82,6 +82,22 @@ TEST(HtmlReport, ThesisFiguresAreTheTestDataFigures) {
   EXPECT_FALSE(problems::thesis_reference("Delta II, 20 % lighter payload"));
 }
 
+// A globe-model flight shows its site, azimuth and orbit inclination from
+// summary.json's `globe` block; a planar flight has no such rows.
+TEST(HtmlReport, GlobeFlightShowsItsSiteAndOrbitPlane) {
+  const std::string dir = flight_folder("configs/apollo11_cape.yaml", "report_cape");
+  const nlohmann::json s = problems::read_json_file(dir + "/summary.json");
+  const std::string html = problems::html_report(dir, "test").html;
+  EXPECT_NE(row_of(html, "launch site (globe model)").find("28.608 deg, -80.604 deg; azimuth 72.000 deg"), std::string::npos)
+      << row_of(html, "launch site (globe model)");
+  EXPECT_NE(row_of(html, "orbit inclination").find(fmt::format("{:.3f} deg", s["globe"]["inclination_deg"].get<double>())),
+            std::string::npos)
+      << row_of(html, "orbit inclination");
+  EXPECT_NE(row_of(html, "the site's rotation").find("408."), std::string::npos) << row_of(html, "the site's rotation");
+  const std::string planar = problems::html_report(flight_folder("configs/delta2.yaml", "report_planar"), "test").html;
+  EXPECT_EQ(row_of(planar, "launch site (globe model)"), "");
+}
+
 TEST(HtmlReport, FlightPageShowsTheFoldersNumbersAndIsSelfContained) {
   const std::string dir = flight_folder("configs/delta2.yaml", "report_delta2");
   const nlohmann::json s = problems::read_json_file(dir + "/summary.json");
