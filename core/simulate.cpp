@@ -552,14 +552,8 @@ SimulationResult MissionSimulator::run() {
   if (globe()) {
     y[kLatitude] = mission_.launch.latitude;
     y[kLongitude] = mission_.launch.longitude;
-    const double azimuth =
-        mission_.target.inclination
-            ? launch_azimuth(mission_.launch.latitude, *mission_.target.inclination,
-                             circular_speed(models_.constants.mu(), re_ + mission_.target.orbital_altitude),
-                             models_.earth_rotation_rate * y[kRadius] * std::cos(mission_.launch.latitude))
-            : mission_.launch.azimuth;
-    if (!std::isfinite(azimuth))
-      throw ModelDomainError("no direct ascent from this latitude into this inclination", 0.0);
+    // A target inclination was turned into this azimuth by simulate().
+    const double azimuth = mission_.launch.azimuth;
     result_.launch_azimuth = azimuth;
     y[kHeading] = 0.5 * kPi - azimuth;
     // The launch angle is measured from the horizon of the plumb line: on a
@@ -866,8 +860,7 @@ SimulationResult MissionSimulator::run() {
 }  // namespace
 
 SimulationResult simulate(const Mission& mission, const SimulationOptions& options) {
-  if (!(mission.models.globe && mission.target.inclination && !mission.schedule))
-    return MissionSimulator(mission, options).run();
+  if (!(mission.models.globe && mission.target.inclination)) return MissionSimulator(mission, options).run();
   // The launch azimuth that ends the flight in the target inclination: the
   // closed form (core/orbit.hpp) is exact for a vehicle that reaches orbital
   // speed over its site; the flown ascent moves the insertion point east and
@@ -881,6 +874,10 @@ SimulationResult simulate(const Mission& mission, const SimulationOptions& optio
   m.launch.azimuth = launch_azimuth(mission.launch.latitude, target,
                                     circular_speed(mission.models.constants.mu(), re + mission.target.orbital_altitude),
                                     mission.models.earth_rotation_rate * r0 * std::cos(mission.launch.latitude));
+  if (!std::isfinite(m.launch.azimuth))
+    throw ModelDomainError("no direct ascent from this latitude into this inclination", 0.0);
+  // Scheduled controls fly as given: no search.
+  if (mission.schedule) return MissionSimulator(m, options).run();
   const SimulationOptions summary_only{TrajectoryRows::events_only};
   auto miss = [&](double azimuth) {
     m.launch.azimuth = azimuth;
