@@ -110,6 +110,13 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
                "an optimum; {} {:.2f} kg\n",
                r.solver.status, r.final_mass, r.solver.max_violation, reference, r.hand_tuned_final_mass);
   }
+  if (r.globe) {
+    const auto& target = loaded.mission.target.inclination;
+    fmt::print("globe: launch azimuth {:.4f} deg (hand-tuned {:.4f} deg), orbit inclination {:.5f} deg{}\n",
+               r.launch_azimuth * core::kRadToDeg, r.hand_tuned_launch_azimuth * core::kRadToDeg,
+               r.inclination * core::kRadToDeg,
+               target ? fmt::format(" (target {:.5f} deg)", *target * core::kRadToDeg) : std::string(" (azimuth given)"));
+  }
   if (r.finite_burn_fallback)
     fmt::print("terminal: with the circularisation stage unfired the circular terminal gave no orbit at or above the "
                "hand-tuned flight; solved again with its finite burn (terminal: finite_burn)\n");
@@ -169,9 +176,13 @@ int run_ascent(problems::ConfigReader& file, const std::string& out_dir, const s
     j["lambda_optimal_nlp"] = {{"P", r.lambda.P}, {"P_KE", r.lambda.P_KE}, {"P_PE", r.lambda.P_PE},
                                {"P_LOSS", r.lambda.P_LOSS}, {"UP", r.lambda.UP}, {"D", r.lambda.D}, {"PL", r.lambda.PL}};
     j["solver"] = problems::optimum_solver_json(r, settings);
+    if (r.globe)  // the NLP's; the `globe` block is the re-simulation's
+      j["globe_optimum"] = {{"launch_azimuth_deg", r.launch_azimuth * core::kRadToDeg},
+                            {"hand_tuned_launch_azimuth_deg", r.hand_tuned_launch_azimuth * core::kRadToDeg},
+                            {"inclination_deg", r.inclination * core::kRadToDeg}};
     j["resimulation"] = {{"altitude_error_m", r.resim_altitude_error}, {"speed_error_m_s", r.resim_speed_error},
                          {"final_mass_difference_kg", r.resim_mass_difference}};
-    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(r.resimulation));
+    problems::write_file_atomically(out_dir + "/trajectory.csv", problems::trajectory_csv(r.resimulation, loaded.mission.models.globe));
     problems::write_file_atomically(out_dir + "/solution.json", problems::solution_json(r).dump() + "\n");
     problems::write_file_atomically(out_dir + "/summary.json", j.dump(2) + "\n");
     fmt::print("wrote {}/summary.json and {}/trajectory.csv\n", out_dir, out_dir);

@@ -106,6 +106,16 @@ simulation:
   max_time_s: 10000.0
   output_interval_s: 1.0
 
+optimize:
+  # As configs/apollo11.yaml: multiple shooting flies every segment with the
+  # adaptive integrator (the S-IC pitch-over is sensitive to the control
+  # between collocation points).
+  transcription: multiple_shooting
+  intervals_per_phase: 40
+  vertical_rise_s: 20             # liftoff T/W 1.30: 20 s of vertical climb
+  max_thrust_angle_deg: 30
+  terminal: circular
+  mesh_iterations: 3
 
 # NLopt outer tuning (ascentopt tune / compare; docs/tune.md).
 tune:

@@ -131,4 +131,66 @@ LocalVelocity<T> inertial_velocity(const PlanarState<T>& s, const GlobeState<T>&
           s.speed * cg * sin(g.heading)};
 }
 
+// The thrust on the globe while it holds the launch plane: the side
+// component plane_holding_side_force asks for, at most the whole thrust
+// (then the plane is not held), and what is left in the vertical plane.
+template <typename T>
+struct GlobeThrust {
+  T side_force{0.0}, in_plane{0.0};
+  bool holds_plane = false;
+};
+template <typename T>
+GlobeThrust<T> globe_thrust(const PlanarState<T>& s, const GlobeState<T>& g, const T& thrust, double omega) {
+  using std::abs;
+  using std::sqrt;
+  GlobeThrust<T> out;
+  out.in_plane = thrust;
+  if (!(value_of(thrust) > 0.0)) return out;
+  const T wanted = plane_holding_side_force(s, g, omega);
+  out.holds_plane = value_of(abs(wanted)) <= value_of(thrust);
+  out.side_force = out.holds_plane ? wanted : (value_of(wanted) < 0.0 ? T(0.0) - thrust : thrust);
+  if (value_of(out.side_force) != 0.0) out.in_plane = sqrt(thrust * thrust - out.side_force * out.side_force);
+  return out;
+}
+
+// The energy ledger's view of a flight over the rotating Earth: it is
+// written on the inertial velocity (kinetic energy, useful power and the
+// exhaust's slip are inertial), so the thrust's angle and the speed's rate
+// are those of the 3-D vectors. The aerodynamic force's inertial work splits
+// into the dissipation D V on the airspeed (booked as drag, >= 0) and its
+// work on the moving air's omega x r: an input of the rotating atmosphere,
+// not lost work, so that the lost-work rate keeps the second law.
+template <typename T>
+struct InertialLedger {
+  T speed, speed_rate;  // |v_inertial| and its rate, m/s and m/s^2
+  T cos_thrust_angle;   // the thrust's work over T |v_inertial| (1 without thrust)
+  T drag;               // N, booked as drag * speed = D V
+  T air_work;           // W, the aerodynamic force's work on the air's omega x r
+};
+template <typename T>
+InertialLedger<T> inertial_ledger(const PlanarState<T>& s, const GlobeState<T>& g, const T& climb_rate,
+                                  const T& thrust, const T& thrust_angle, const GlobeThrust<T>& split, const T& lift,
+                                  const T& drag, const T& gravity, double omega) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T u = omega * s.radius * cos(g.latitude);  // the Earth's surface speed under the vehicle
+  const T cg = cos(s.flight_path_angle), sg = sin(s.flight_path_angle);
+  const T ch = cos(g.heading), sh = sin(g.heading);
+  // v_inertial along the velocity, the in-plane normal and the side axis
+  const T along = s.speed + u * cg * ch, normal = T(0.0) - u * sg * ch, side = T(0.0) - u * sh;
+  const T vi = sqrt(along * along + normal * normal + side * side);
+  const T thrust_work =
+      split.in_plane * (cos(thrust_angle) * along + sin(thrust_angle) * normal) + split.side_force * side;
+  const T aero_work = lift * normal - drag * along;
+  InertialLedger<T> out{vi, (thrust_work + aero_work) / (s.mass * vi) - gravity * climb_rate / vi, T(1.0),
+                        drag * s.speed / vi, aero_work + drag * s.speed};
+  if (value_of(thrust) > 0.0) {
+    out.cos_thrust_angle = thrust_work / (thrust * vi);
+    if (value_of(out.cos_thrust_angle) > 1.0) out.cos_thrust_angle = T(1.0);  // round-off
+    if (value_of(out.cos_thrust_angle) < -1.0) out.cos_thrust_angle = T(-1.0);
+  }
+  return out;
+}
+
 }  // namespace ascentopt::core

@@ -43,10 +43,12 @@ struct EnergyRates {
 
 // Rates of the ledger states. speed_rate is dV/dt from the equations of
 // motion (so the kinetic allocation uses the same acceleration as the state).
+// This form takes the cosine of the thrust's angle to the velocity: a 3-D
+// thrust's is the ratio of its work to T V, which has no smooth angle where
+// the two are parallel. energy_rates below takes the angle.
 template <typename T, typename Flows>
-EnergyRates<T> energy_rates(const T& mass, const T& speed, const T& climb_rate, const T& speed_rate,
-                            const T& gravity, const T& thrust_angle, const T& drag, const Flows& flows) {
-  using std::cos;
+EnergyRates<T> energy_rates_cos(const T& mass, const T& speed, const T& climb_rate, const T& speed_rate,
+                                const T& gravity, const T& cos_thrust_angle, const T& drag, const Flows& flows) {
   EnergyRates<T> r;
   const T v2 = 0.5 * speed * speed;
   T thrust{0.0};
@@ -62,11 +64,11 @@ EnergyRates<T> energy_rates(const T& mass, const T& speed, const T& climb_rate, 
       r.airbreather_cycle += f.mass_flow * (f.heating_value + v2) - f.thrust * speed;
     }
   }
-  const T one_minus_cos = 1.0 - cos(thrust_angle);
+  const T one_minus_cos = 1.0 - cos_thrust_angle;
   r.steering = thrust * speed * one_minus_cos;
   r.drag = drag * speed;
   r.potential_power = mass * gravity * climb_rate;
-  r.lost_work_rate = r.fuel_power + r.propellant_rate * v2 - (thrust * cos(thrust_angle) - drag) * speed;
+  r.lost_work_rate = r.fuel_power + r.propellant_rate * v2 - (thrust * cos_thrust_angle - drag) * speed;
   if (value_of(r.propellant_rate) > 0.0) {
     const T effective_h = r.fuel_power / r.propellant_rate;
     r.propellant_to_kinetic = mass * speed * speed_rate / (effective_h + v2);
@@ -77,6 +79,13 @@ EnergyRates<T> energy_rates(const T& mass, const T& speed, const T& climb_rate, 
   r.drag_accel = drag / mass;
   r.gravity_accel = climb_rate / speed * gravity;  // g sin(gamma)
   return r;
+}
+
+template <typename T, typename Flows>
+EnergyRates<T> energy_rates(const T& mass, const T& speed, const T& climb_rate, const T& speed_rate,
+                            const T& gravity, const T& thrust_angle, const T& drag, const Flows& flows) {
+  using std::cos;
+  return energy_rates_cos(mass, speed, climb_rate, speed_rate, gravity, T(cos(thrust_angle)), drag, flows);
 }
 
 // Potential energy per kilogram gained from h0 to h: integral of g dh, which

@@ -91,6 +91,11 @@ struct ControlSchedule {
   std::vector<double> phase_durations;                 // one per vehicle phase
   double end_time = 0.0;
   double launch_angle = 0.0;                           // rad, replaces the guidance's
+  // s: under the globe model the thrust angle holds the flight-path angle
+  // until then (an optimum's vertical rise, in which the thrust cancels the
+  // rotation's turn of the path; sampled, the cancellation would be lost at
+  // liftoff speeds, where a vertical climb is unstable).
+  double vertical_rise = 0.0;
 
   double thrust_angle_at(double t) const { return interpolate(thrust_angle, t); }
   double wing_angle_at(double t) const { return interpolate(wing_angle, t); }

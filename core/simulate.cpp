@@ -221,6 +221,15 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   }
   if (schedule) {
     if (d.thrust > 0.0) d.thrust_angle = schedule->thrust_angle_at(t);
+    if (globe() && d.thrust > 0.0 && t < schedule->vertical_rise) {
+      // dgamma/dt = 0: the in-plane thrust's normal component cancels the
+      // lift, gravity's turn and the rotation's (planar_rhs, globe_rates).
+      const PlanarState<double> s = planar(y);
+      const GlobeThrust<double> split = globe_thrust(s, site(y), d.thrust, models_.earth_rotation_rate);
+      const double turn = globe_rates(s, site(y), split.side_force, split.holds_plane, models_.earth_rotation_rate).path_rotation;
+      const double normal = mass * speed * ((d.gravity / speed - speed / radius) * std::cos(y[kPath]) - turn) - d.lift;
+      d.thrust_angle = std::asin(std::clamp(normal / split.in_plane, -1.0, 1.0));
+    }
     return d;
   }
 
@@ -241,19 +250,14 @@ void MissionSimulator::derivatives(const StateVector& y, const Derived& d, State
   // side component of the thrust (its yaw), so the thesis's laws keep
   // acting in that plane; a coast cannot, and the rotation turns it.
   const double omega = models_.earth_rotation_rate;
-  double side_force = 0.0, thrust_in_plane = d.thrust;
-  bool holds_plane = false;
-  if (globe() && d.thrust > 0.0) {
-    const double wanted = plane_holding_side_force(s, site(y), omega);
-    holds_plane = std::abs(wanted) <= d.thrust;
-    side_force = holds_plane ? wanted : std::copysign(d.thrust, wanted);
-    thrust_in_plane = side_force == 0.0 ? d.thrust : std::sqrt(d.thrust * d.thrust - side_force * side_force);
-  }
-  const PlanarForces<double> f{thrust_in_plane, d.thrust_angle, d.lift, d.drag, d.gravity, d.mass_rate};
+  GlobeThrust<double> split;
+  split.in_plane = d.thrust;
+  if (globe()) split = globe_thrust(s, site(y), d.thrust, omega);
+  const PlanarForces<double> f{split.in_plane, d.thrust_angle, d.lift, d.drag, d.gravity, d.mass_rate};
   PlanarState<double> ds = planar_rhs(s, f, models_.earth, re_);
   dy.setZero(y.size());
   if (globe()) {
-    const GlobeRates<double> g = globe_rates(s, site(y), side_force, holds_plane, omega);
+    const GlobeRates<double> g = globe_rates(s, site(y), split.side_force, split.holds_plane, omega);
     ds.speed += g.speed_rotation;
     ds.flight_path_angle += g.path_rotation;
     dy[kLatitude] = g.latitude;
@@ -268,33 +272,18 @@ void MissionSimulator::derivatives(const StateVector& y, const Derived& d, State
   dy[kWing] = d.wing_rate;
   for (std::size_t i = 0; i < d.engines.size; ++i)
     dy[kStageBase + static_cast<Eigen::Index>(d.engines.slot[i])] = d.engines.flow[i].mass_flow;
-  // The ledger is written on the inertial velocity (kinetic energy, useful
-  // power and the exhaust's slip are inertial): under the globe model the
-  // thrust's angle to it and its rate are those of the 3-D vectors. The
-  // aerodynamic force's inertial work splits into the dissipation D V on
-  // the airspeed, lost work >= 0, and its work on the moving air's omega x r,
-  // which the rotating atmosphere gives (or takes): an energy input of its
-  // own, not lost work, so that the lost-work rate keeps the second law.
-  double ledger_speed = s.speed, ledger_speed_rate = ds.speed, ledger_thrust_angle = d.thrust_angle,
-         ledger_drag = d.drag, air_work = 0.0;
+  // Over the rotating Earth the ledger is the inertial one (core::inertial_ledger).
+  EnergyRates<double> e;
+  double ledger_speed = s.speed, air_work = 0.0;
   if (rotating()) {
-    const double u = omega * s.radius * std::cos(y[kLatitude]);  // the Earth's surface speed under the vehicle
-    const double cg = std::cos(s.flight_path_angle), sg = std::sin(s.flight_path_angle);
-    const double ch = std::cos(y[kHeading]), sh = std::sin(y[kHeading]);
-    // v_inertial along the velocity, the in-plane normal and the side axis
-    const double along = s.speed + u * cg * ch, normal = -u * sg * ch, side = -u * sh;
-    const double vi = std::sqrt(along * along + normal * normal + side * side);
-    const double thrust_work =
-        thrust_in_plane * (std::cos(d.thrust_angle) * along + std::sin(d.thrust_angle) * normal) + side_force * side;
-    const double aero_work = d.lift * normal - d.drag * along;
-    ledger_speed = vi;
-    ledger_speed_rate = (thrust_work + aero_work) / (s.mass * vi) - d.gravity * ds.radius / vi;
-    ledger_thrust_angle = d.thrust > 0.0 ? std::acos(std::clamp(thrust_work / (d.thrust * vi), -1.0, 1.0)) : 0.0;
-    ledger_drag = d.drag * s.speed / vi;  // booked as D V
-    air_work = aero_work + d.drag * s.speed;
+    const InertialLedger<double> l =
+        inertial_ledger(s, site(y), ds.radius, d.thrust, d.thrust_angle, split, d.lift, d.drag, d.gravity, omega);
+    ledger_speed = l.speed;
+    air_work = l.air_work;
+    e = energy_rates_cos(s.mass, l.speed, ds.radius, l.speed_rate, d.gravity, l.cos_thrust_angle, l.drag, d.engines);
+  } else {
+    e = energy_rates(s.mass, s.speed, ds.radius, ds.speed, d.gravity, d.thrust_angle, d.drag, d.engines);
   }
-  const EnergyRates<double> e = energy_rates(s.mass, ledger_speed, ds.radius, ledger_speed_rate, d.gravity,
-                                             ledger_thrust_angle, ledger_drag, d.engines);
   dy[ledger(kFuel)] = e.fuel_power;
   dy[ledger(kPotential)] = e.potential_power;
   dy[ledger(kLostWork)] = e.lost_work_rate;
@@ -560,11 +549,13 @@ SimulationResult MissionSimulator::run() {
     // rotating Earth the centrifugal acceleration tilts it off the radius,
     // by delta in the launch plane (toward the heading in the north when
     // heading north), and a gravity turn falls away from the plumb line.
+    // A control schedule (an optimum's) gives its launch angle from the
+    // local horizontal, as the NLP's state is.
     const double w2r = models_.earth_rotation_rate * models_.earth_rotation_rate * y[kRadius];
     const double cl = std::cos(y[kLatitude]), sl = std::sin(y[kLatitude]);
     const double along_heading = -w2r * cl * sl * std::sin(y[kHeading]);
     const double tilt = std::atan2(-along_heading, models_.gravity.at(mission_.launch.altitude) - w2r * cl * cl);
-    y[kPath] -= tilt;
+    if (!mission_.schedule) y[kPath] -= tilt;
   }
   max_altitude_ = mission_.launch.altitude;
   initial_speed_ = inertial_speed(y);
@@ -923,6 +914,10 @@ TrajectoryRow trajectory_at(const std::vector<TrajectoryRow>& rows, double t) {
       r.speed = mix(a.speed, b.speed);
       r.flight_path_angle = mix(a.flight_path_angle, b.flight_path_angle);
       r.mass = mix(a.mass, b.mass);
+      r.inertial_speed = mix(a.inertial_speed, b.inertial_speed);
+      r.latitude = mix(a.latitude, b.latitude);
+      r.longitude = mix(a.longitude, b.longitude);
+      r.heading = mix(a.heading, b.heading);
       return r;
     }
   }

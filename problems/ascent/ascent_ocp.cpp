@@ -121,9 +121,6 @@ void hand_tuned_windows(const core::Mission& m, const core::SimulationResult& si
 void hand_tuned_slot_starts(Built& b, const core::SimulationResult& sim);
 
 Built build(const core::Mission& mission, const OptimizeSettings& st, const core::SimulationResult& hand) {
-  if (mission.models.globe)
-    throw UnsupportedMission("models.earth", "optimize: the NLP flies the planar model; the globe model (rotating) is "
-                                             "for simulate, tune and study");
   Built b;
   Model& model = b.model;
   model.models = mission.models;
@@ -701,46 +698,49 @@ optim::GuessFunction guess_from_simulation(const Built& b, const core::Simulatio
   };
 }
 
-template <class NlpT>
-NlpT make_nlp(const Model& model, const optim::OcpSpec& spec, const OptimizeSettings&) {
-  return NlpT(model, spec);
-}
-template <>
-optim::MultipleShooting<Model> make_nlp<optim::MultipleShooting<Model>>(const Model& model, const optim::OcpSpec& spec,
-                                                                       const OptimizeSettings& st) {
-  optim::ShootingOptions o;
-  o.integrator.relative_tolerance = st.shooting_tolerance;
-  return optim::MultipleShooting<Model>(model, spec, o);
+template <class NlpT, class M>
+NlpT make_nlp(const M& model, const optim::OcpSpec& spec, const OptimizeSettings& st) {
+  if constexpr (std::is_same_v<NlpT, optim::MultipleShooting<M>>) {
+    optim::ShootingOptions o;
+    o.integrator.relative_tolerance = st.shooting_tolerance;
+    return NlpT(model, spec, o);
+  } else {
+    return NlpT(model, spec);
+  }
 }
 
 // Solve on the mesh, refine where the local error is large, re-solve warm;
-// the first mesh from the warm start or from the hand-tuned flight.
-template <class NlpT>
-std::vector<optim::PhaseTrajectory> solve_on_meshes(Built& b, const OptimizeSettings& settings,
-                                                    const core::SimulationResult& hand, const WarmStart* warm,
-                                                    OptimizeResult& out) {
+// the first mesh from the warm start's phases (in the model's layout) or
+// from the hand-tuned flight's guess.
+template <class NlpT, class M>
+std::vector<optim::PhaseTrajectory> solve_on_meshes(const M& model, optim::OcpSpec& problem,
+                                                    const OptimizeSettings& settings,
+                                                    const optim::GuessFunction& hand_guess,
+                                                    const std::vector<optim::PhaseTrajectory>* warm_phases,
+                                                    const WarmStart* warm, OptimizeResult& out,
+                                                    Eigen::VectorXd& parameters) {
   auto first_guess = [&](NlpT& nlp) {
     std::vector<double> durations;
-    if (warm) {
-      for (std::size_t p = 0; p < b.spec.phases.size(); ++p)
-        durations.push_back(std::clamp(warm->phases[p].duration, b.spec.phases[p].duration_lo, b.spec.phases[p].duration_hi));
-      nlp.set_guess(durations, optim::guess_from_trajectory(warm->phases, false));
+    if (warm_phases) {
+      for (std::size_t p = 0; p < problem.phases.size(); ++p)
+        durations.push_back(std::clamp((*warm_phases)[p].duration, problem.phases[p].duration_lo, problem.phases[p].duration_hi));
+      nlp.set_guess(durations, optim::guess_from_trajectory(*warm_phases, false));
     } else {
-      for (const auto& p : b.spec.phases) durations.push_back(p.duration_guess);
-      nlp.set_guess(durations, guess_from_simulation(b, hand, b.model.earth_radius));
+      for (const auto& p : problem.phases) durations.push_back(p.duration_guess);
+      nlp.set_guess(durations, hand_guess);
     }
   };
-  auto make = [&](const optim::OcpSpec& spec) { return make_nlp<NlpT>(b.model, spec, settings); };
+  auto make = [&](const optim::OcpSpec& spec) { return make_nlp<NlpT>(model, spec, settings); };
   // The neighbour's own NLP point fits only on its mesh (reuse_warm_mesh).
   const optim::PrimalDualStart* point = warm && warm->point && warm->mesh_reused ? &*warm->point : nullptr;
-  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(b.spec, settings, make, first_guess, warm != nullptr, point);
+  optim::MeshSolveResult r = optim::solve_on_meshes<NlpT>(problem, settings, make, first_guess, warm != nullptr, point);
   out.solver = std::move(r.solver);
   out.mesh_iterations = r.mesh_iterations;
   out.iterations_per_mesh = std::move(r.iterations_per_mesh);
   out.intervals = std::move(r.intervals);
   out.points = r.points;
   out.max_defect_error = r.max_defect_error;
-  b.solved_parameters = r.parameters;
+  parameters = r.parameters;
   return std::move(r.trajectory);
 }
 
@@ -922,6 +922,130 @@ bool reuse_warm_mesh(const WarmStart& warm, const OptimizeSettings& settings, op
 }  // namespace
 
 namespace {
+// The globe model's NLP (AscentGlobeModel) is the planar one with the
+// latitude and heading inserted after the four point-mass states: the
+// phases, drops, design rows and floors are built once, by build(), and
+// the site states carried through every phase unchanged.
+using GlobeModel = AscentGlobeModel;
+constexpr int kSite = GlobeModel::NX - Model::NX;  // the latitude and heading, at z[4] and z[5]
+static_assert(GlobeModel::kLatitude == Model::NX && GlobeModel::kHeading == Model::NX + 1);
+static_assert(GlobeModel::NQ == Model::NQ && GlobeModel::NT == Model::NT + 1);
+
+Eigen::VectorXd with_site(const Eigen::VectorXd& v, double latitude, double heading) {
+  Eigen::VectorXd out(v.size() + kSite);
+  out << v.head(Model::NX), latitude, heading, v.tail(v.size() - Model::NX);
+  return out;
+}
+Eigen::VectorXd without_site(const Eigen::VectorXd& z) {
+  Eigen::VectorXd out(z.size() - kSite);
+  out << z.head(Model::NX), z.tail(z.size() - GlobeModel::NX);
+  return out;
+}
+// Zero rows (or columns) for the site states.
+Eigen::MatrixXd with_site_rows(const Eigen::MatrixXd& m) {
+  if (m.size() == 0) return m;
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(m.rows() + kSite, m.cols());
+  out.topRows(Model::NX) = m.topRows(Model::NX);
+  out.bottomRows(m.rows() - Model::NX) = m.bottomRows(m.rows() - Model::NX);
+  return out;
+}
+Eigen::MatrixXd with_site_columns(const Eigen::MatrixXd& m) {
+  if (m.size() == 0) return m;
+  return with_site_rows(m.transpose()).transpose();
+}
+
+// The launch plane's heading (from east) for an azimuth (from north).
+double heading_of_azimuth(double azimuth) { return 0.5 * core::kPi - azimuth; }
+
+struct GlobeProblem {
+  GlobeModel model;
+  optim::OcpSpec spec;
+};
+
+GlobeProblem globe_problem(const Built& b, const core::Mission& mission, const OptimizeSettings& st,
+                           const core::SimulationResult& hand) {
+  GlobeProblem g{GlobeModel(b.model), b.spec};
+  g.model.earth_rotation_rate = mission.models.earth_rotation_rate;
+  const bool to_inclination = mission.target.inclination.has_value();
+  if (to_inclination) g.model.target_cos_inclination = std::cos(*mission.target.inclination);
+  optim::OcpSpec& spec = g.spec;
+  // The simulator's coordinates are singular within 0.1 deg of a pole.
+  constexpr double kMaxLatitude = 89.0 * core::kDegToRad;
+  for (optim::PhaseSpec& p : spec.phases) {
+    p.z_lo = with_site(p.z_lo, -kMaxLatitude, -2.0 * core::kPi);
+    p.z_hi = with_site(p.z_hi, kMaxLatitude, 2.0 * core::kPi);
+    p.z_scale = with_site(p.z_scale, 1.0, 1.0);
+    p.jump = with_site(p.jump, 0.0, 0.0);  // the site carries through each phase boundary
+    if (p.jump_per_previous_duration.size()) p.jump_per_previous_duration = with_site(p.jump_per_previous_duration, 0.0, 0.0);
+    p.jump_per_previous_state = with_site_columns(with_site_rows(p.jump_per_previous_state));
+    p.jump_per_parameter = with_site_rows(p.jump_per_parameter);
+  }
+  // The vertical rise holds the local vertical against the rotation's turn
+  // of the flight path (its Coriolis and centrifugal terms, a few 1e-4 rad/s
+  // at launch): the thrust angle is free there, and stays within a few
+  // hundredths of a degree.
+  if (b.rise_phase) {
+    spec.phases.front().u_lo[0] = -st.max_thrust_angle;
+    spec.phases.front().u_hi[0] = st.max_thrust_angle;
+  }
+  // The first heading is the launch azimuth: given, or free within 0.3 rad
+  // of the hand-tuned flight's (the side of the closed form it took), for
+  // the terminal's inclination row.
+  const double heading = heading_of_azimuth(hand.launch_azimuth);
+  if (!std::isfinite(heading))
+    throw UnsupportedMission("launch", "optimize: the hand-tuned flight has no launch azimuth to start the globe NLP from");
+  constexpr double kAzimuthFreedom = 0.3;  // rad
+  const double latitude = mission.launch.latitude;
+  spec.initial_lo = with_site(spec.initial_lo, latitude, to_inclination ? heading - kAzimuthFreedom : heading);
+  spec.initial_hi = with_site(spec.initial_hi, latitude, to_inclination ? heading + kAzimuthFreedom : heading);
+  auto append = [](Eigen::VectorXd v, double x) {
+    v.conservativeResize(v.size() + 1);
+    v[v.size() - 1] = x;
+    return v;
+  };
+  spec.terminal_lo = append(spec.terminal_lo, to_inclination ? 0.0 : -kInf);
+  spec.terminal_hi = append(spec.terminal_hi, to_inclination ? 0.0 : kInf);
+  spec.terminal_scale = append(spec.terminal_scale, 1.0);
+  auto append_row = [](const Eigen::MatrixXd& m) {
+    if (m.size() == 0) return m;
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(m.rows() + 1, m.cols());
+    out.topRows(m.rows()) = m;
+    return out;
+  };
+  spec.terminal_per_parameter = append_row(spec.terminal_per_parameter);
+  spec.terminal_per_initial_state = with_site_columns(append_row(spec.terminal_per_initial_state));
+  if (spec.objective_per_initial_state.size()) spec.objective_per_initial_state = with_site(spec.objective_per_initial_state, 0.0, 0.0);
+  for (optim::LinearRow& row : spec.linear_rows)
+    for (optim::LinearTerm& t : row.terms)
+      if (t.of == optim::LinearTerm::Of::initial_state && t.index >= Model::NX) t.index += kSite;
+  return g;
+}
+
+// The planar guess with the hand-tuned flight's latitude and heading.
+optim::GuessFunction globe_guess_from_simulation(const Built& b, const core::SimulationResult& sim) {
+  return [&b, &sim, planar = guess_from_simulation(b, sim, b.model.earth_radius)](int p, double tau, double* z, double* u) {
+    std::array<double, NZ> zp{};
+    planar(p, tau, zp.data(), u);
+    const std::size_t pi = static_cast<std::size_t>(p);
+    const double t = b.hand_start[pi] + tau * (b.hand_end[pi] - b.hand_start[pi]);
+    const core::TrajectoryRow r = core::trajectory_at(sim.trajectory, t);
+    std::copy_n(zp.begin(), Model::NX, z);
+    z[GlobeModel::kLatitude] = r.latitude;
+    z[GlobeModel::kHeading] = r.heading;
+    std::copy(zp.begin() + Model::NX, zp.end(), z + GlobeModel::NX);
+  };
+}
+
+// A warm start's phases in the globe layout, from its site rows.
+std::vector<optim::PhaseTrajectory> globe_phases(const WarmStart& w) {
+  std::vector<optim::PhaseTrajectory> out = w.phases;
+  for (std::size_t p = 0; p < out.size(); ++p)
+    for (std::size_t k = 0; k < out[p].z.size(); ++k) out[p].z[k] = with_site(out[p].z[k], w.site[p][k][0], w.site[p][k][1]);
+  return out;
+}
+}  // namespace
+
+namespace {
 OptimizeResult optimize_ascent_once(const core::Mission& mission, const OptimizeSettings& settings, const WarmStart* warm) {
   const auto start = std::chrono::steady_clock::now();
   OptimizeResult out;
@@ -938,6 +1062,10 @@ OptimizeResult optimize_ascent_once(const core::Mission& mission, const Optimize
                                           "); it must come from the same vehicle and optimize settings"}});
   }
 
+  const bool globe = mission.models.globe;
+  if (warm && warm->site.empty() == globe)
+    throw ConfigError(warm->source, {{"phases", 0, 0, globe ? "the warm start is a planar solution; this mission flies the globe model"
+                                                          : "the warm start is a globe-model solution; this mission flies the planar model"}});
   std::optional<WarmStart> warm_on_mesh;
   if (warm) {
     warm_on_mesh = *warm;
@@ -949,10 +1077,51 @@ OptimizeResult optimize_ascent_once(const core::Mission& mission, const Optimize
   out.payload = mission.vehicle.payload_mass;
   for (std::size_t s : b.kept) out.kept_stages.push_back(mission.vehicle.stages[s].name);
   out.transcription = optim::transcription_name(settings.transcription);
-  std::vector<optim::PhaseTrajectory> previous =
-      settings.transcription == optim::Transcription::multiple_shooting
-          ? solve_on_meshes<optim::MultipleShooting<Model>>(b, settings, hand, warm, out)
-          : solve_on_meshes<Nlp>(b, settings, hand, warm, out);
+  const bool shooting = settings.transcription == optim::Transcription::multiple_shooting;
+  std::vector<optim::PhaseTrajectory> previous;
+  // The optimum's inertial speed and flight-path angle at the orbit.
+  double final_speed_i = 0.0, final_path_i = 0.0;
+  if (globe) {
+    GlobeProblem g = globe_problem(b, mission, settings, hand);
+    std::vector<optim::PhaseTrajectory> warm_phases;
+    if (warm) warm_phases = globe_phases(*warm);
+    const optim::GuessFunction guess = globe_guess_from_simulation(b, hand);
+    previous = shooting ? solve_on_meshes<optim::MultipleShooting<GlobeModel>>(g.model, g.spec, settings, guess,
+                                                                               warm ? &warm_phases : nullptr, warm, out,
+                                                                               b.solved_parameters)
+                        : solve_on_meshes<optim::Collocation<GlobeModel>>(g.model, g.spec, settings, guess,
+                                                                          warm ? &warm_phases : nullptr, warm, out,
+                                                                          b.solved_parameters);
+    out.globe = true;
+    out.hand_tuned_launch_azimuth = hand.launch_azimuth;
+    if (!previous.empty()) {
+      const Eigen::VectorXd zg = previous.back().z.back();
+      out.final_mass = g.model.mass_in_orbit(zg.data());
+      std::tie(final_speed_i, final_path_i) = g.model.inertial_speed_and_path(zg.data());
+      out.launch_azimuth = 0.5 * core::kPi - previous.front().z.front()[GlobeModel::kHeading];
+      out.inclination = std::acos(std::clamp(g.model.cos_inclination(zg.data()), -1.0, 1.0));
+      // The rest reads the planar layout; the site states go beside it.
+      for (optim::PhaseTrajectory& ph : previous) {
+        std::vector<std::array<double, 2>> rows;
+        for (Eigen::VectorXd& z : ph.z) {
+          rows.push_back({z[GlobeModel::kLatitude], z[GlobeModel::kHeading]});
+          z = without_site(z);
+        }
+        out.site.push_back(std::move(rows));
+      }
+    }
+  } else {
+    const optim::GuessFunction guess = guess_from_simulation(b, hand, b.model.earth_radius);
+    const std::vector<optim::PhaseTrajectory>* warm_phases = warm ? &warm->phases : nullptr;
+    previous = shooting ? solve_on_meshes<optim::MultipleShooting<Model>>(b.model, b.spec, settings, guess, warm_phases,
+                                                                          warm, out, b.solved_parameters)
+                        : solve_on_meshes<Nlp>(b.model, b.spec, settings, guess, warm_phases, warm, out, b.solved_parameters);
+    if (!previous.empty()) {
+      out.final_mass = b.model.mass_in_orbit(previous.back().z.back().data());
+      final_speed_i = previous.back().z.back()[1];
+      final_path_i = previous.back().z.back()[2];
+    }
+  }
   out.trajectory = previous;
   if (previous.empty()) {
     out.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -961,7 +1130,6 @@ OptimizeResult optimize_ascent_once(const core::Mission& mission, const Optimize
 
   // The optimum, and its lambda breakdown from the ledger states.
   const Eigen::VectorXd zf = previous.back().z.back();
-  out.final_mass = b.model.mass_in_orbit(zf.data());
   // The vehicle the optimum flies: the configured one, or the design's loads.
   core::Vehicle v = mission.vehicle;
   bool designed = false;
@@ -995,7 +1163,7 @@ OptimizeResult optimize_ascent_once(const core::Mission& mission, const Optimize
   for (std::size_t p = 1; p < previous.size(); ++p) dropped += previous[p - 1].z.back()[3] - previous[p].z.front()[3];
   const core::ImpulseLedger imp =
       settings.terminal == TerminalCondition::impulsive
-          ? core::impulse_ledger(zf[3], zf[1], zf[2], b.model.circular_speed(zf[0]), b.model.circularisation_exhaust_speed,
+          ? core::impulse_ledger(zf[3], final_speed_i, final_path_i, b.model.circular_speed(zf[0]), b.model.circularisation_exhaust_speed,
                                  v.stages[v.circularisation_stage].engine->rocket.heating_value())
           : core::ImpulseLedger{};
   // From the stages' bookkeeping, not from the jumps.
@@ -1069,6 +1237,11 @@ OptimizeResult optimize_ascent_once(const core::Mission& mission, const Optimize
   sc.end_time = previous.back().start_time + previous.back().duration;
   sc.launch_angle = previous.front().z.front()[2];
   resim.schedule = sc;
+  if (globe) {  // the optimum's launch plane, and its vertical rise held as the NLP holds it
+    resim.launch.azimuth = out.launch_azimuth;
+    resim.target.inclination.reset();
+    if (b.rise_phase) resim.schedule->vertical_rise = previous.front().duration;
+  }
   resim.simulation.max_time = sc.end_time + 10.0;
   out.resimulation = core::simulate(resim);
   for (const auto& e : out.resimulation.events) {
@@ -1172,6 +1345,7 @@ nlohmann::json solution_json(const OptimizeResult& r) {
                       {"tau", ph.tau},
                       {"states", std::move(z)},
                       {"controls", std::move(u)}});
+    if (p < r.site.size()) phases.back()["site"] = r.site[p];
   }
   const auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
   nlohmann::json nlp = nlohmann::json::object();
@@ -1180,14 +1354,18 @@ nlohmann::json solution_json(const OptimizeResult& r) {
            {"multipliers", vec(r.solver.multipliers)},
            {"lower_bound_multipliers", vec(r.solver.lower_bound_multipliers)},
            {"upper_bound_multipliers", vec(r.solver.upper_bound_multipliers)}};
-  return {{"format", "ascentopt solution 2"},
-          {"transcription", r.transcription},
-          {"nlp", std::move(nlp)},
-          {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad", "fuel_energy_GJ",
-                      "lost_work_GJ", "propellant_to_kinetic_kg", "propellant_to_potential_kg",
-                      "variable_flow_stage_burned_kg"}},
-          {"controls", {"thrust_angle_rad", "wing_angle_rad", "throttle"}},
-          {"phases", std::move(phases)}};
+  nlohmann::json out = {{"format", "ascentopt solution 2"},
+                        {"transcription", r.transcription},
+                        {"nlp", std::move(nlp)},
+                        {"states", {"altitude_m", "speed_m_s", "flight_path_angle_rad", "mass_kg", "range_angle_rad",
+                                    "fuel_energy_GJ", "lost_work_GJ", "propellant_to_kinetic_kg",
+                                    "propellant_to_potential_kg", "variable_flow_stage_burned_kg"}},
+                        {"controls", {"thrust_angle_rad", "wing_angle_rad", "throttle"}},
+                        {"phases", std::move(phases)}};
+  // The globe model's latitude and heading, per phase beside the states
+  // (speed and flight-path angle there are relative to the turning Earth).
+  if (r.globe) out["site"] = {"latitude_rad", "heading_from_east_rad"};
+  return out;
 }
 
 WarmStart load_warm_start(const std::string& dir) {
@@ -1281,6 +1459,12 @@ WarmStart warm_start_from_json(const nlohmann::json& j, const std::string& sourc
     }
     if (tr.tau.size() < 2 || tr.z.size() != tr.tau.size() || tr.u.size() != tr.tau.size())
       fail(at, "tau, states and controls need the same length, at least 2");
+    if (j.contains("site")) {  // a globe-model solution
+      std::vector<std::array<double, 2>> site;
+      for (const Eigen::VectorXd& v : rows("site", 2)) site.push_back({v[0], v[1]});
+      if (site.size() != tr.tau.size()) fail(at + ".site", "needs one row per point, as tau");
+      w.site.push_back(std::move(site));
+    }
     w.phases.push_back(std::move(tr));
   }
   return w;

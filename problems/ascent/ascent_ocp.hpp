@@ -3,12 +3,14 @@
 // multi-phase collocation model (maximise the final mass in orbit), built
 // from the same templated core models the simulator flies, in their smooth
 // variants (C1 atmosphere, blended body-drag regime switch).
+#include <array>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <ranges>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/aero.hpp"
@@ -122,27 +124,9 @@ struct AscentPhase {
   double body_factor = 1.0;  // eq 65 while an air-breather burns
 };
 
-// Collocation model: x = (h, V, gamma, m), q = (range angle, fuel energy GJ,
-// lost work GJ, dm_KE, dm_PE, and per variable-flow stage (an air-breather
-// or a throttleable rocket, kVariableFlowSlots of them) the propellant it
-// burned since its stage was last dropped, kg), u = (thrust angle, wing
-// angle, throttle: the fraction of the rated mass flow of the phase's
-// throttleable rockets, 1 where none burns), c = (q_dyn, axial
-// acceleration in g, inlet total temperature over the burner exit
-// temperature while an air-breather burns, q times the angle of attack:
-// the wing angle on a winged vehicle, else the thrust angle, the body being
-// aligned with its engines), psi = (h - h_orbit, V - V_circ,
-// gamma, final mass above the floor).
-struct AscentModel {
-  // One variable-flow stage per vehicle. A second state, even unused, made
-  // delta2 2.1 and apollo11 3 times slower (more iterations and a costlier
-  // factorisation); vehicles with two such stages need the model templated
-  // on the count.
-  static constexpr int kVariableFlowSlots = 1;
-  static constexpr int kFirstSlotState = 9;  // z index of slot 0
-  static constexpr int NX = 4, NQ = 5 + kVariableFlowSlots, NU = 3, NC = 4, NT = 4;
-  // The NLP bounds Tt0/Tt4 itself (path constraint c[2]).
-  static constexpr auto kExtend = core::AirBreatherEngine::PastBurnerLimit::extend;
+// What the collocation model carries beside its state layout: the models,
+// the vehicle, the phases and the terminal's constants.
+struct AscentModelParameters {
   core::Models models;
   core::Vehicle vehicle;
   std::vector<AscentPhase> phases;
@@ -160,6 +144,56 @@ struct AscentModel {
   // The objective is on the first point (the payload or the liftoff mass,
   // OcpSpec::objective_per_initial_state), not the mass in orbit.
   bool first_point_objective = false;
+  // Once the orbit can be reached without the circularisation burn the final
+  // mass saturates and the optimum is a flat manifold; this tie-breaker
+  // (1e-4 kg per kg of propellant burned) picks the solution that burns least.
+  // The same holds for a coast along the circular orbit; a second tie-breaker
+  // (1e-3 kg per radian of range) prefers the earliest insertion.
+  double propellant_tiebreak = 0.0;  // kg per GJ of fuel energy
+  double range_tiebreak = 1e-3;      // kg per rad
+  // The globe model (AscentGlobeModel): the Earth's rotation rate (rad/s)
+  // and the target inclination's cosine (terminal row psi[4]).
+  double earth_rotation_rate = 0.0;
+  double target_cos_inclination = 0.0;
+};
+
+// Collocation model: x = (h, V, gamma, m), q = (range angle, fuel energy GJ,
+// lost work GJ, dm_KE, dm_PE, and per variable-flow stage (an air-breather
+// or a throttleable rocket, kVariableFlowSlots of them) the propellant it
+// burned since its stage was last dropped, kg), u = (thrust angle, wing
+// angle, throttle: the fraction of the rated mass flow of the phase's
+// throttleable rockets, 1 where none burns), c = (q_dyn, axial
+// acceleration in g, inlet total temperature over the burner exit
+// temperature while an air-breather burns, q times the angle of attack:
+// the wing angle on a winged vehicle, else the thrust angle, the body being
+// aligned with its engines), psi = (h - h_orbit, V - V_circ,
+// gamma, final mass above the floor).
+//
+// Globe (the globe model, `models.earth: rotating`): x gains the latitude
+// and the heading (rad, from east toward north; the longitude does not
+// enter the dynamics), V and gamma are relative to the turning Earth (the
+// airspeed, as the simulator's), the powered phases hold the launch plane
+// with the side force core::globe_thrust gives (so the first heading is the
+// launch azimuth's), the ledger is the inertial one (core::inertial_ledger),
+// and psi is (h - h_orbit, V_inertial - V_circ, gamma_inertial, final mass
+// above the floor, cos(inclination) - cos(target)).
+template <bool Globe>
+struct AscentModelT : AscentModelParameters {
+  // One variable-flow stage per vehicle. A second state, even unused, made
+  // delta2 2.1 and apollo11 3 times slower (more iterations and a costlier
+  // factorisation); vehicles with two such stages need the model templated
+  // on the count.
+  static constexpr int kVariableFlowSlots = 1;
+  static constexpr int NX = Globe ? 6 : 4, NQ = 5 + kVariableFlowSlots, NU = 3, NC = 4, NT = Globe ? 5 : 4;
+  static constexpr int kLatitude = 4, kHeading = 5;  // z indices, globe only
+  // z indices of the quadratures
+  static constexpr int kRange = NX, kFuel = NX + 1, kLostWork = NX + 2, kDmKinetic = NX + 3, kDmPotential = NX + 4;
+  static constexpr int kFirstSlotState = NX + 5;  // z index of slot 0
+  // The NLP bounds Tt0/Tt4 itself (path constraint c[2]).
+  static constexpr auto kExtend = core::AirBreatherEngine::PastBurnerLimit::extend;
+
+  AscentModelT() = default;
+  explicit AscentModelT(const AscentModelParameters& p) : AscentModelParameters(p) {}
 
   // The engines of a phase at (h, V) = x[0], x[1] under the throttle u[2].
   template <class T>
@@ -183,13 +217,31 @@ struct AscentModel {
     const core::EngineFlows<T, 9> flows = engines(ph, atm, x, u);
     const core::AeroForces<T> aero = core::aero_forces(atm, speed, u[1], vehicle.geometry, ph.body_factor, models.aero);
     const core::PlanarState<T> s{T(earth_radius) + h, T(0.0), speed, path, mass};
-    const core::PlanarForces<T> f{flows.thrust, u[0], aero.lift, aero.drag, g, -flows.mass_flow};
-    const core::PlanarState<T> d = core::planar_rhs(s, f, models.earth, earth_radius);
+    core::EnergyRates<T> e;
+    core::PlanarState<T> d;
+    if constexpr (Globe) {
+      const core::GlobeState<T> site{x[kLatitude], T(0.0), x[kHeading]};
+      const double omega = earth_rotation_rate;
+      const core::GlobeThrust<T> split = core::globe_thrust(s, site, flows.thrust, omega);
+      const core::PlanarForces<T> f{split.in_plane, u[0], aero.lift, aero.drag, g, -flows.mass_flow};
+      d = core::planar_rhs(s, f, models.earth, earth_radius);
+      const core::GlobeRates<T> gr = core::globe_rates(s, site, split.side_force, split.holds_plane, omega);
+      d.speed += gr.speed_rotation;
+      d.flight_path_angle += gr.path_rotation;
+      dx[kLatitude] = gr.latitude;
+      dx[kHeading] = gr.heading;
+      const core::InertialLedger<T> l =
+          core::inertial_ledger(s, site, d.radius, flows.thrust, u[0], split, aero.lift, aero.drag, g, omega);
+      e = core::energy_rates_cos(mass, l.speed, d.radius, l.speed_rate, g, l.cos_thrust_angle, l.drag, flows);
+    } else {
+      const core::PlanarForces<T> f{flows.thrust, u[0], aero.lift, aero.drag, g, -flows.mass_flow};
+      d = core::planar_rhs(s, f, models.earth, earth_radius);
+      e = core::energy_rates(mass, speed, d.radius, d.speed, g, u[0], aero.drag, flows);
+    }
     dx[0] = d.radius;
     dx[1] = d.speed;
     dx[2] = d.flight_path_angle;
     dx[3] = d.mass;
-    const core::EnergyRates<T> e = core::energy_rates(mass, speed, d.radius, d.speed, g, u[0], aero.drag, flows);
     // Energies in GJ: in joules (~1e12) their defects would carry round-off
     // larger than any absolute constraint tolerance.
     dq[0] = d.range_angle;
@@ -220,13 +272,50 @@ struct AscentModel {
     using std::sqrt;
     return sqrt(mu / (T(earth_radius) + h));
   }
-  // Eq 78: the impulse that turns (V, gamma) into the circular velocity.
+  // The inertial velocity at a point: (up, east, north), m/s; the planar
+  // model's is its (up, horizontal, 0).
+  template <class T>
+  core::LocalVelocity<T> inertial_velocity(const T* z) const {
+    using std::cos;
+    using std::sin;
+    if constexpr (Globe) {
+      const core::PlanarState<T> s{T(earth_radius) + z[0], T(0.0), z[1], z[2], z[3]};
+      return core::inertial_velocity(s, core::GlobeState<T>{z[kLatitude], T(0.0), z[kHeading]}, earth_rotation_rate);
+    } else {
+      return {z[1] * sin(z[2]), z[1] * cos(z[2]), T(0.0)};
+    }
+  }
+  // The inertial speed and flight-path angle (the planar model's are z[1], z[2]).
+  template <class T>
+  std::pair<T, T> inertial_speed_and_path(const T* z) const {
+    using std::atan2;
+    using std::sqrt;
+    if constexpr (Globe) {
+      const core::LocalVelocity<T> v = inertial_velocity(z);
+      const T horizontal = sqrt(v.east * v.east + v.north * v.north);
+      return {sqrt(horizontal * horizontal + v.up * v.up), atan2(v.up, horizontal)};
+    } else {
+      return {z[1], z[2]};
+    }
+  }
+  // cos(inclination) of the orbit through the point (the impulsive
+  // circularisation keeps the horizontal direction, so also after it).
+  template <class T>
+  T cos_inclination(const T* z) const {
+    using std::cos;
+    using std::sqrt;
+    const core::LocalVelocity<T> v = inertial_velocity(z);
+    if constexpr (Globe) return cos(z[kLatitude]) * v.east / sqrt(v.east * v.east + v.north * v.north);
+    else return T(1.0);
+  }
+  // Eq 78: the impulse that turns (V, gamma), inertial, into the circular velocity.
   template <class T>
   T circularisation_delta_v(const T* z) const {
     using std::cos;
     using std::sqrt;
     const T vc = circular_speed(z[0]);
-    return sqrt(vc * vc + z[1] * z[1] - 2.0 * vc * z[1] * cos(z[2]) + 1e-6);
+    const auto [v, gamma] = inertial_speed_and_path(z);
+    return sqrt(vc * vc + v * v - 2.0 * vc * v * cos(gamma) + 1e-6);
   }
   template <class T>
   T mass_in_orbit(const T* z) const {
@@ -236,24 +325,21 @@ struct AscentModel {
   }
   template <class T>
   void terminal(const T* z, T* psi) const {
+    const auto [v, gamma] = inertial_speed_and_path(z);
     psi[0] = z[0] + earth_radius - orbit_radius;
-    psi[1] = z[1] - circular_speed(z[0]);
-    psi[2] = z[2];
+    psi[1] = v - circular_speed(z[0]);
+    psi[2] = gamma;
     psi[3] = mass_in_orbit(z) - mass_floor - floor_per_final_mass * z[3];
+    if constexpr (Globe) psi[4] = cos_inclination(z) - target_cos_inclination;
   }
-  // Once the orbit can be reached without the circularisation burn the final
-  // mass saturates and the optimum is a flat manifold; this tie-breaker
-  // (1e-4 kg per kg of propellant burned) picks the solution that burns least.
-  // The same holds for a coast along the circular orbit; a second tie-breaker
-  // (1e-3 kg per radian of range) prefers the earliest insertion.
-  double propellant_tiebreak = 0.0;  // kg per GJ of fuel energy
-  double range_tiebreak = 1e-3;      // kg per rad
   template <class T>
   T objective(const T* z) const {
-    const T tiebreaks = propellant_tiebreak * z[5] + range_tiebreak * z[4];
+    const T tiebreaks = propellant_tiebreak * z[kFuel] + range_tiebreak * z[kRange];
     return first_point_objective ? T(0.0) - tiebreaks : mass_in_orbit(z) - tiebreaks;
   }
 };
+using AscentModel = AscentModelT<false>;
+using AscentGlobeModel = AscentModelT<true>;
 
 struct OptimizeResult {
   optim::SolveResult solver;
@@ -295,6 +381,15 @@ struct OptimizeResult {
   core::LambdaBreakdown lambda;          // from the NLP's ledger states
   double max_defect_error = 0.0;
   double total_seconds = 0.0;
+  // The globe model (AscentGlobeModel): the launch azimuth the optimum
+  // flies (rad from north, its first heading), the orbit's inclination (rad),
+  // and per phase and point the latitude and heading states (rad; the
+  // trajectory's states are the planar model's, these beside them).
+  bool globe = false;
+  double launch_azimuth = std::numeric_limits<double>::quiet_NaN();
+  double inclination = std::numeric_limits<double>::quiet_NaN();
+  double hand_tuned_launch_azimuth = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::vector<std::array<double, 2>>> site;
   double attached_inert_mass = 0.0;      // kg: stages the phase plan never drops, in orbit with the payload
   std::string transcription;             // optim::transcription_name of the solve
 };
@@ -329,6 +424,9 @@ struct WarmStart {
   bool mesh_reused = false;  // set by optimize_ascent when the solve starts on this solution's mesh
   std::vector<std::string> phase_names;
   std::vector<optim::PhaseTrajectory> phases;
+  // A globe-model solution's latitude and heading per phase and point
+  // (OptimizeResult::site); empty for a planar one.
+  std::vector<std::vector<std::array<double, 2>>> site;
 };
 // The solution file of a result: phase names, durations, and the states and
 // controls at the collocation points (or shooting nodes).
