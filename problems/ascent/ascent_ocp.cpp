@@ -881,6 +881,7 @@ OptimizeSettings load_optimize_settings(ConfigReader& file) { return read_guarde
 OptimizeSettings load_optimize_settings(const std::string& path) { return read_file_guarded(path, read_optimize_settings); }
 
 std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const OptimizeSettings& settings) {
+  if (mission.models.globe) throw UnsupportedMission("models.earth", "build_ascent_nlp: a globe-model mission (build_ascent_globe_nlp)");
   const core::SimulationResult hand = core::simulate(mission);
   const Built b = build(mission, settings, hand);
   auto out = std::make_unique<AscentNlp>();
@@ -1044,6 +1045,21 @@ std::vector<optim::PhaseTrajectory> globe_phases(const WarmStart& w) {
   return out;
 }
 }  // namespace
+
+std::unique_ptr<AscentNlpOf<AscentGlobeModel>> build_ascent_globe_nlp(const core::Mission& mission,
+                                                                      const OptimizeSettings& settings) {
+  if (!mission.models.globe) throw UnsupportedMission("models.earth", "build_ascent_globe_nlp: not a globe-model mission");
+  const core::SimulationResult hand = core::simulate(mission);
+  const Built b = build(mission, settings, hand);
+  GlobeProblem g = globe_problem(b, mission, settings, hand);
+  auto out = std::make_unique<AscentNlpOf<AscentGlobeModel>>();
+  out->model = g.model;
+  out->nlp = std::make_unique<optim::Collocation<AscentGlobeModel>>(out->model, g.spec);
+  std::vector<double> durations;
+  for (const auto& p : g.spec.phases) durations.push_back(p.duration_guess);
+  out->nlp->set_guess(durations, globe_guess_from_simulation(b, hand));
+  return out;
+}
 
 namespace {
 OptimizeResult optimize_ascent_once(const core::Mission& mission, const OptimizeSettings& settings, const WarmStart* warm) {

@@ -405,11 +405,16 @@ nlohmann::json optimum_solver_json(const OptimizeResult& result, const OptimizeS
 
 // The first-mesh NLP of a mission seeded with its hand-tuned flight, for
 // derivative checks and inspection. The NLP refers to the model it owns.
-struct AscentNlp {
-  AscentModel model;
-  std::unique_ptr<optim::Collocation<AscentModel>> nlp;
+template <class Model>
+struct AscentNlpOf {
+  Model model;
+  std::unique_ptr<optim::Collocation<Model>> nlp;
 };
+using AscentNlp = AscentNlpOf<AscentModel>;
 std::unique_ptr<AscentNlp> build_ascent_nlp(const core::Mission& mission, const OptimizeSettings& settings);
+// The same for a globe-model mission (models.earth: rotating).
+std::unique_ptr<AscentNlpOf<AscentGlobeModel>> build_ascent_globe_nlp(const core::Mission& mission,
+                                                                      const OptimizeSettings& settings);
 
 // An earlier solution to start from (`optimize --warm DIR`): the NLP's
 // phases as written to DIR/solution.json.

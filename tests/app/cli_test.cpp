@@ -62,8 +62,9 @@ TEST(Cli, SimulateWritesSummaryAndTrajectory) {
 }
 
 // The globe model's file: simulate writes the site, plane and orbit plane;
-// optimize, which flies the planar model, refuses it at models.earth.
-TEST(Cli, TheGlobeFileSimulatesAndOptimizeRefusesIt) {
+// optimize flies the globe NLP into the same inclination and writes its
+// launch azimuth beside the re-flight's globe block.
+TEST(Cli, TheGlobeFileSimulatesAndOptimizes) {
   const std::string dir = temp_dir("globe");
   const std::string cfg = source_path("configs/delta2_cape.yaml");
   const CommandResult r = run("simulate " + cfg + " --out " + dir);
@@ -79,8 +80,27 @@ TEST(Cli, TheGlobeFileSimulatesAndOptimizeRefusesIt) {
   std::getline(csv, header);
   EXPECT_NE(header.find(",inertial_speed_m_s,latitude_deg,longitude_deg,heading_deg"), std::string::npos) << header;
   const CommandResult o = run("optimize " + cfg + " --out " + dir + "/opt");
-  EXPECT_EQ(o.code, 2) << o.output;
-  EXPECT_NE(o.output.find("models.earth"), std::string::npos) << o.output;
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("orbit inclination 28.70000 deg (target 28.70000 deg)"), std::string::npos) << o.output;
+  std::ifstream oin(dir + "/opt/summary.json");
+  const nlohmann::json oj = nlohmann::json::parse(oin);
+  EXPECT_TRUE(oj["optimal"].get<bool>());
+  EXPECT_GT(oj["mass_in_orbit_kg"].get<double>(), oj["hand_tuned_final_mass_kg"].get<double>());
+  EXPECT_NEAR(oj["globe_optimum"]["inclination_deg"].get<double>(), 28.7, 1e-6);
+  // The re-flight of the optimal controls, in the optimum's launch plane.
+  EXPECT_NEAR(oj["globe"]["launch_azimuth_deg"].get<double>(), oj["globe_optimum"]["launch_azimuth_deg"].get<double>(), 1e-12);
+  EXPECT_NEAR(oj["globe"]["inclination_deg"].get<double>(), 28.7, 1e-3);
+  std::ifstream ocsv(dir + "/opt/trajectory.csv");
+  std::getline(ocsv, header);
+  EXPECT_NE(header.find(",latitude_deg,longitude_deg,heading_deg"), std::string::npos) << header;
+  std::ifstream sol(dir + "/opt/solution.json");
+  const nlohmann::json sj = nlohmann::json::parse(sol);
+  EXPECT_EQ(sj["site"], nlohmann::json({"latitude_rad", "heading_from_east_rad"}));
+  EXPECT_EQ(sj["phases"][0]["site"].size(), sj["phases"][0]["tau"].size());
+  // A planar mission refuses the globe solution as its warm start.
+  const CommandResult w = run("optimize " + source_path("configs/delta2.yaml") + " --warm " + dir + "/opt");
+  EXPECT_EQ(w.code, 2) << w.output;
+  EXPECT_NE(w.output.find("globe-model solution"), std::string::npos) << w.output;
   std::filesystem::remove_all(dir);
 }
 

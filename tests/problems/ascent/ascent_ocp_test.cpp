@@ -42,13 +42,12 @@ namespace check = ascentopt::testing;
 //   2e-7 at the impulsive terminal point (round-off of its large terminal
 //   terms; it grows as the step shrinks), 8 times below the bound. An entry
 //   above 1e-8 of the same reference must be declared.
-void check_ascent_derivatives(const core::Mission& m, const problems::OptimizeSettings& st) {
-  const std::unique_ptr<problems::AscentNlp> problem = problems::build_ascent_nlp(m, st);
-  optim::Collocation<problems::AscentModel>& nlp = *problem->nlp;
+template <class Model>
+void check_derivatives(optim::Collocation<Model>& nlp, const Eigen::VectorXd* at = nullptr, double derivative_step = 1e-7) {
   check::DerivativeCheckOptions o;
   o.step_units = check::StepUnits::scaled;
   o.value_step = 1e-7;
-  o.derivative_step = 1e-7;
+  o.derivative_step = derivative_step;
   o.compare = check::CompareIn::scaled_problem;
   o.gradient = o.jacobian = {1e-6, check::Tolerance::Of::one};
   o.jacobian_sparsity = 1e-6;
@@ -58,8 +57,13 @@ void check_ascent_derivatives(const core::Mission& m, const problems::OptimizeSe
   o.sigma = 1.0;
   o.multipliers = Eigen::VectorXd::LinSpaced(nlp.num_constraints(), -1.0, 1.0).cwiseProduct(nlp.constraint_scaling());
   check::name_ocp_layout(nlp, o);
-  const check::DerivativeCheckReport r = check::expect_nlp_derivatives(nlp, nlp.initial_guess(), o);
+  const check::DerivativeCheckReport r = check::expect_nlp_derivatives(nlp, at ? *at : nlp.initial_guess(), o);
   std::printf("%s", check::describe(r, o).c_str());
+}
+
+void check_ascent_derivatives(const core::Mission& m, const problems::OptimizeSettings& st) {
+  if (m.models.globe) check_derivatives(*problems::build_ascent_globe_nlp(m, st)->nlp);
+  else check_derivatives(*problems::build_ascent_nlp(m, st)->nlp);
 }
 
 void check_ascent_derivatives(const std::string& config, const problems::OptimizeSettings& st) {
@@ -762,6 +766,185 @@ TEST(OptimizeSettings, NewKeysAreRangeCheckedWithTheirKeyPath) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   }
+}
+
+// ---- The globe model: the optimal ascent over the rotating Earth ----
+
+TEST(AscentNlp, GlobeModelHasExactDerivatives) {
+  // Delta II from the Cape into 28.7 deg: the latitude and heading states,
+  // the side force holding the plane, the rotation's terms in dV/dt and
+  // dgamma/dt, the inertial ledger, the inertial terminal with the
+  // inclination row and the free launch heading; impulsive and circular.
+  // The hand-tuned flight reaches the orbital altitude in its last burn, so
+  // the closing coast's guess is the circularised state, where eq 78's
+  // impulse is sqrt(0 + 1e-6): there the differences of the impulsive
+  // terminal measure the smoothing's kink, not the derivatives. That point
+  // is checked 20 m/s slower. Its heading-heading Hessian entry carries the
+  // round-off of the inertial velocity's components through eq 79's
+  // exponential: at the planar step of 1e-7 its difference is 1.3 times the
+  // bound, at 1e-6 within it, at 1e-8 22 times above (round-off: it grows as
+  // the step shrinks); the Hessian's differences step 3e-7 here.
+  const core::Mission m = problems::load_mission(source_path("configs/delta2_cape.yaml")).mission;
+  for (const auto terminal : {problems::TerminalCondition::impulsive, problems::TerminalCondition::circular}) {
+    problems::OptimizeSettings st;
+    st.intervals_per_phase = 3;
+    st.terminal = terminal;
+    const auto built = problems::build_ascent_globe_nlp(m, st);
+    auto& nlp = *built->nlp;
+    Eigen::VectorXd x = nlp.initial_guess();
+    const std::size_t last = nlp.spec().phases.size() - 1;
+    x[nlp.var(last, nlp.points(last) - 1, 1)] -= 20.0;
+    EXPECT_GT(built->model.circularisation_delta_v(x.data() + nlp.var(last, nlp.points(last) - 1, 0)), 10.0);
+    check_derivatives(nlp, &x, 3e-7);
+  }
+}
+
+// Delta II as configs/delta2.yaml flies it, on the globe: the site, the
+// launch azimuth and the rotation given.
+core::Mission delta2_on_the_globe(double latitude_deg, double azimuth_deg, double rotation) {
+  core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  m.models.globe = true;
+  m.models.earth_rotation_rate = rotation;
+  m.launch.latitude = latitude_deg * core::kDegToRad;
+  m.launch.longitude = 0.0;
+  m.launch.azimuth = azimuth_deg * core::kDegToRad;
+  return m;
+}
+
+TEST(GlobeAscent, OnTheEquatorWithoutRotationItIsThePlanarOptimum) {
+  // Zero latitude, due east, the rotation off: the latitude and heading stay
+  // zero and the other states' rates do not see them, so the globe NLP's
+  // optimum is the planar one (the issue asks 1e-8): the mass in orbit and
+  // the powered phases' lengths to 1e-8 relative. The closing coast (0.03
+  // s) is priced only by the 1e-3 kg/rad range tie-breaker, so Ipopt's
+  // tolerance fixes it to about 1e-6 s (measured 1.1e-6): bound 1e-5 s.
+  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const problems::OptimizeResult planar = problems::optimize_ascent(problems::load_mission(source_path("configs/delta2.yaml")).mission, st);
+  const problems::OptimizeResult globe = problems::optimize_ascent(delta2_on_the_globe(0.0, 90.0, 0.0), st);
+  ASSERT_TRUE(planar.solver.success && globe.solver.success);
+  EXPECT_TRUE(globe.globe);
+  EXPECT_NEAR(globe.final_mass, planar.final_mass, 1e-8 * planar.final_mass);
+  ASSERT_EQ(globe.trajectory.size(), planar.trajectory.size());
+  for (std::size_t p = 0; p + 1 < planar.trajectory.size(); ++p)
+    EXPECT_NEAR(globe.trajectory[p].duration, planar.trajectory[p].duration, 1e-8 * planar.trajectory[p].duration) << p;
+  EXPECT_NEAR(globe.trajectory.back().duration, planar.trajectory.back().duration, 1e-5);
+  std::printf("final mass %.9f against %.9f (%.2e)\n", globe.final_mass, planar.final_mass,
+              globe.final_mass / planar.final_mass - 1.0);
+  EXPECT_NEAR(globe.inclination, 0.0, 1e-9);
+  for (const auto& phase : globe.site)
+    for (const auto& point : phase) {
+      EXPECT_EQ(point[0], 0.0);
+      EXPECT_EQ(point[1], 0.0);
+    }
+}
+
+TEST(GlobeAscent, DeltaIIFromTheCapeReachesItsInclinationAlongTheGreatCircle) {
+  // configs/delta2_cape.yaml: SLC-17 (28.45 N) into 28.7 deg.
+  const std::string cfg = source_path("configs/delta2_cape.yaml");
+  const core::Mission m = problems::load_mission(cfg).mission;
+  const problems::OptimizeSettings st = problems::load_optimize_settings(cfg);
+  const problems::OptimizeResult r = problems::optimize_ascent(m, st);
+  ASSERT_TRUE(r.solver.success) << r.solver.status;
+  EXPECT_FALSE(r.below_hand_tuned);
+  EXPECT_GT(r.final_mass, r.hand_tuned_final_mass);
+  // The terminal's inclination row, to Ipopt's constraint tolerance.
+  EXPECT_NEAR(r.inclination, 28.7 * core::kDegToRad, 1e-8);
+  // The launch azimuth is the NLP's: near the closed form's, not equal.
+  EXPECT_GT(std::abs(r.launch_azimuth - r.hand_tuned_launch_azimuth), 1e-4);
+  EXPECT_LT(std::abs(r.launch_azimuth - r.hand_tuned_launch_azimuth), 0.05);
+  // While the engines burn the side force holds the Earth-fixed great
+  // circle of the launch azimuth A: sin(lat) = sin(lat0) cos(d) + cos(lat0)
+  // sin(d) cos(A), d the range angle flown (z[4]). An identity of the
+  // continuous dynamics, met by the collocated states to their defects.
+  // Measured 2e-9 rad worst; bound 1e-8 (a wrong sign in the heading rate
+  // leaves it by 1e-3).
+  const double lat0 = m.launch.latitude, az = r.launch_azimuth;
+  int checked = 0;
+  for (std::size_t p = 0; p + 1 < r.trajectory.size(); ++p) {  // the last is the unpowered coast
+    for (std::size_t k = 0; k < r.trajectory[p].z.size(); ++k) {
+      const double d = r.trajectory[p].z[k][4];
+      const double expected = std::asin(std::sin(lat0) * std::cos(d) + std::cos(lat0) * std::sin(d) * std::cos(az));
+      EXPECT_NEAR(r.site[p][k][0], expected, 1e-8) << r.phase_names[p] << " point " << k;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+  // The re-flight with the exact models, in the optimum's plane: it reaches
+  // the orbit in the target plane (measured 3.7e-7 rad off; bound 1e-5) and
+  // within the planar re-flight's distance of the optimum (-273 m, +0.50
+  // m/s, +0.6 kg measured; the planar delta2's -262 m, +0.51 m/s).
+  ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
+  EXPECT_NEAR(r.resimulation.launch_azimuth, r.launch_azimuth, 1e-15);
+  EXPECT_NEAR(r.resimulation.inclination, 28.7 * core::kDegToRad, 1e-5);
+  EXPECT_LT(std::abs(r.resim_altitude_error), 550.0);
+  EXPECT_LT(std::abs(r.resim_speed_error), 1.0);
+  EXPECT_LT(std::abs(r.resim_mass_difference), 2.0);
+}
+
+TEST(GlobeAscent, TheRotationIsWorthItsSpeedEastbound) {
+  // The same Delta II at 28.45 N due east with and without the rotation.
+  // Without it the site is any point of a sphere: the planar optimum
+  // (5834.20 kg), to the solver's tolerance. With it the site's 409 m/s
+  // eastward: measured 6841.4 kg against 5834.2 (+17.3 %); the AJ10's
+  // rocket equation alone, exp(409 m/s / 3120 m/s) on the planar mass in
+  // orbit, gives +14 %: the gain must lie between 10 and 25 %.
+  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  const problems::OptimizeResult planar = problems::optimize_ascent(problems::load_mission(source_path("configs/delta2.yaml")).mission, st);
+  const problems::OptimizeResult still = problems::optimize_ascent(delta2_on_the_globe(28.45, 90.0, 0.0), st);
+  const problems::OptimizeResult turning = problems::optimize_ascent(delta2_on_the_globe(28.45, 90.0, 7.292115e-5), st);
+  ASSERT_TRUE(planar.solver.success && still.solver.success && turning.solver.success);
+  EXPECT_NEAR(still.final_mass, planar.final_mass, 1e-6 * planar.final_mass);
+  // Due east from 28.45 N the orbit's inclination is the site's latitude.
+  EXPECT_NEAR(still.inclination, 28.45 * core::kDegToRad, 1e-7);  // measured 4.2e-8 rad (the states' collocation error)
+  const double gain = turning.final_mass / still.final_mass - 1.0;
+  EXPECT_GT(gain, 0.10);
+  EXPECT_LT(gain, 0.25);
+  EXPECT_TRUE(turning.resimulation.reached_orbit);
+}
+
+TEST(GlobeAscent, ASolutionRestartsAtItsOptimum) {
+  // solution.json carries the site states beside the planar ones; on the
+  // same mesh Ipopt restarts from the point and its multipliers.
+  const std::string cfg = source_path("configs/delta2_cape.yaml");
+  const core::Mission m = problems::load_mission(cfg).mission;
+  const problems::OptimizeSettings st = problems::load_optimize_settings(cfg);
+  const problems::OptimizeResult first = problems::optimize_ascent(m, st);
+  ASSERT_TRUE(first.solver.success);
+  const problems::WarmStart warm = problems::warm_start_from_json(problems::solution_json(first), "first");
+  ASSERT_EQ(warm.site.size(), first.trajectory.size());
+  const problems::OptimizeResult again = problems::optimize_ascent(m, st, &warm);
+  ASSERT_TRUE(again.solver.success);
+  EXPECT_NEAR(again.final_mass, first.final_mass, 1e-6 * first.final_mass);
+  int iterations = 0, first_iterations = 0;
+  for (int k : again.iterations_per_mesh) iterations += k;
+  for (int k : first.iterations_per_mesh) first_iterations += k;
+  EXPECT_LT(iterations, first_iterations);
+  // A planar mission refuses it, and a globe mission a planar solution.
+  problems::WarmStart planar = warm;
+  planar.site.clear();
+  EXPECT_THROW(problems::optimize_ascent(m, st, &planar), problems::ConfigError);
+  const core::Mission flat_mission = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+  EXPECT_THROW(problems::optimize_ascent(flat_mission, st, &warm), problems::ConfigError);
+}
+
+TEST(GlobeAscent, Apollo11FromLC39AReFliesItsOptimum) {
+  // configs/apollo11_cape.yaml, multiple shooting at azimuth 72 deg. Its
+  // vertical rise holds the local vertical against the rotation with the
+  // thrust angle, and the re-flight holds it the same way
+  // (ControlSchedule::vertical_rise): sampled instead, the climb's
+  // instability at liftoff speed left the re-flight 523 m off at insertion.
+  // Measured -3.3 m, +0.012 m/s, -0.4 kg (the planar apollo11's +5.3 m).
+  const std::string cfg = source_path("configs/apollo11_cape.yaml");
+  const problems::OptimizeResult r =
+      problems::optimize_ascent(problems::load_mission(cfg).mission, problems::load_optimize_settings(cfg));
+  ASSERT_TRUE(r.solver.success) << r.solver.status;
+  EXPECT_GT(r.final_mass, r.hand_tuned_final_mass);
+  EXPECT_NEAR(r.launch_azimuth, 72.0 * core::kDegToRad, 1e-12);
+  ASSERT_TRUE(r.resimulation.reached_orbit) << r.resimulation.failure_message;
+  EXPECT_LT(std::abs(r.resim_altitude_error), 20.0);
+  EXPECT_LT(std::abs(r.resim_speed_error), 0.1);
+  EXPECT_LT(std::abs(r.resim_mass_difference), 3.0);
+  EXPECT_NEAR(r.resimulation.inclination, r.inclination, 1e-5);
 }
 
 }  // namespace
