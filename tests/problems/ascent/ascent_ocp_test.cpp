@@ -902,6 +902,29 @@ TEST(GlobeAscent, TheRotationIsWorthItsSpeedEastbound) {
   EXPECT_TRUE(turning.resimulation.reached_orbit);
 }
 
+TEST(GlobeAscent, AHigherInclinationGivesUpPartOfTheRotation) {
+  // From 28.45 N into 28.7 deg the launch plane is 5 deg off east and takes
+  // omega R cos(lat) sin(A) = 407 m/s from the site; into 51.6 deg (A = 44
+  // deg) 285 m/s. The AJ10's rocket equation on that difference,
+  // exp(122 / 3130) = 1.040, is a first-order estimate of the mass-in-orbit
+  // ratio; measured 6841.4 against 6508.5 kg (1.051): it must lie between
+  // 1.02 and 1.08. (configs/studies/delta2_cape_payload_vs_inclination.yaml
+  // draws the whole curve.)
+  const std::string cfg = source_path("configs/delta2_cape.yaml");
+  const problems::OptimizeSettings st = problems::load_optimize_settings(cfg);
+  core::Mission low = problems::load_mission(cfg).mission;
+  core::Mission high = low;
+  high.target.inclination = 51.6 * core::kDegToRad;
+  const problems::OptimizeResult a = problems::optimize_ascent(low, st), b = problems::optimize_ascent(high, st);
+  ASSERT_TRUE(a.solver.success && b.solver.success);
+  EXPECT_NEAR(b.inclination, 51.6 * core::kDegToRad, 1e-8);
+  const double speed = 7.292115e-5 * 6378137.0 * std::cos(low.launch.latitude);
+  const double estimate = std::exp(speed * (std::sin(a.launch_azimuth) - std::sin(b.launch_azimuth)) / 3130.0);
+  EXPECT_NEAR(estimate, 1.040, 0.002);
+  EXPECT_GT(a.final_mass / b.final_mass, 1.02);
+  EXPECT_LT(a.final_mass / b.final_mass, 1.08);
+}
+
 TEST(GlobeAscent, ASolutionRestartsAtItsOptimum) {
   // solution.json carries the site states beside the planar ones; on the
   // same mesh Ipopt restarts from the point and its multipliers.
