@@ -799,6 +799,24 @@ TEST(AscentNlp, GlobeModelHasExactDerivatives) {
   }
 }
 
+TEST(AscentNlp, GlobeAirBreathingPhasesHaveExactDerivativesToo) {
+  // The RABCC from 28.45 N due east over the rotating Earth: eq 54's thrust
+  // and fuel flow on the airspeed, the plane held by an air-breather's
+  // thrust, the inertial ledger of its cycle, the wing free.
+  core::Mission m = problems::load_mission(source_path("configs/rabcc.yaml")).mission;
+  m.models.globe = true;
+  m.models.earth_rotation_rate = 7.292115e-5;
+  m.launch.latitude = 28.45 * core::kDegToRad;
+  m.launch.azimuth = 90.0 * core::kDegToRad;
+  problems::OptimizeSettings st;
+  st.intervals_per_phase = 3;
+  st.vertical_rise = 0.0;
+  st.min_wing_angle = -5.0 * core::kDegToRad;
+  st.max_wing_angle = 20.0 * core::kDegToRad;
+  st.terminal = problems::TerminalCondition::circular;
+  check_ascent_derivatives(m, st);
+}
+
 // Delta II as configs/delta2.yaml flies it, on the globe: the site, the
 // launch azimuth and the rotation given.
 core::Mission delta2_on_the_globe(double latitude_deg, double azimuth_deg, double rotation) {
@@ -856,8 +874,8 @@ TEST(GlobeAscent, DeltaIIFromTheCapeReachesItsInclinationAlongTheGreatCircle) {
   // circle of the launch azimuth A: sin(lat) = sin(lat0) cos(d) + cos(lat0)
   // sin(d) cos(A), d the range angle flown (z[4]). An identity of the
   // continuous dynamics, met by the collocated states to their defects.
-  // Measured 2e-9 rad worst; bound 1e-8 (a wrong sign in the heading rate
-  // leaves it by 1e-3).
+  // Measured 2e-9 rad worst; bound 1e-8 (a launch heading off by 1e-6 rad
+  // alone would leave it by more at the end of the AJ10's burn).
   const double lat0 = m.launch.latitude, az = r.launch_azimuth;
   int checked = 0;
   for (std::size_t p = 0; p + 1 < r.trajectory.size(); ++p) {  // the last is the unpowered coast
