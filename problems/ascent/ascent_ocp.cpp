@@ -990,15 +990,22 @@ GlobeProblem globe_problem(const Built& b, const core::Mission& mission, const O
     spec.phases.front().u_hi[0] = st.max_thrust_angle;
   }
   // The first heading is the launch azimuth: given, or free within 0.3 rad
-  // of the hand-tuned flight's (the side of the closed form it took), for
-  // the terminal's inclination row.
+  // of the hand-tuned flight's, for the terminal's inclination row. An
+  // inclination is reached by two launch planes, northeast and southeast of
+  // the site (a range's safety picks one); the free azimuth stays on the
+  // hand-tuned flight's side of due east.
   const double heading = heading_of_azimuth(hand.launch_azimuth);
   if (!std::isfinite(heading))
     throw UnsupportedMission("launch", "optimize: the hand-tuned flight has no launch azimuth to start the globe NLP from");
   constexpr double kAzimuthFreedom = 0.3;  // rad
+  double heading_lo = heading, heading_hi = heading;
+  if (to_inclination) {
+    heading_lo = heading > 0.0 ? std::max(0.0, heading - kAzimuthFreedom) : heading - kAzimuthFreedom;
+    heading_hi = heading < 0.0 ? std::min(0.0, heading + kAzimuthFreedom) : heading + kAzimuthFreedom;
+  }
   const double latitude = mission.launch.latitude;
-  spec.initial_lo = with_site(spec.initial_lo, latitude, to_inclination ? heading - kAzimuthFreedom : heading);
-  spec.initial_hi = with_site(spec.initial_hi, latitude, to_inclination ? heading + kAzimuthFreedom : heading);
+  spec.initial_lo = with_site(spec.initial_lo, latitude, heading_lo);
+  spec.initial_hi = with_site(spec.initial_hi, latitude, heading_hi);
   auto append = [](Eigen::VectorXd v, double x) {
     v.conservativeResize(v.size() + 1);
     v[v.size() - 1] = x;
