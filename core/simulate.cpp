@@ -222,13 +222,15 @@ Derived MissionSimulator::evaluate(double t, const StateVector& y, const FlightM
   if (schedule) {
     if (d.thrust > 0.0) d.thrust_angle = schedule->thrust_angle_at(t);
     if (globe() && d.thrust > 0.0 && t < schedule->vertical_rise) {
-      // dgamma/dt = 0: the in-plane thrust's normal component cancels the
-      // lift, gravity's turn and the rotation's (planar_rhs, globe_rates).
+      // dgamma/dt = 0: the in-plane thrust's normal component, T sin(eps) /
+      // (m V) in dgamma/dt, cancels the path's turn without it (planar_rhs
+      // and globe_rates at eps = 0).
       const PlanarState<double> s = planar(y);
       const GlobeThrust<double> split = globe_thrust(s, site(y), d.thrust, models_.earth_rotation_rate);
-      const double turn = globe_rates(s, site(y), split.side_force, split.holds_plane, models_.earth_rotation_rate).path_rotation;
-      const double normal = mass * speed * ((d.gravity / speed - speed / radius) * std::cos(y[kPath]) - turn) - d.lift;
-      d.thrust_angle = std::asin(std::clamp(normal / split.in_plane, -1.0, 1.0));
+      const PlanarForces<double> unsteered{split.in_plane, 0.0, d.lift, d.drag, d.gravity, d.mass_rate};
+      const double turn = planar_rhs(s, unsteered, models_.earth, re_).flight_path_angle +
+                          globe_rates(s, site(y), split.side_force, split.holds_plane, models_.earth_rotation_rate).path_rotation;
+      d.thrust_angle = std::asin(std::clamp(-turn * mass * speed / split.in_plane, -1.0, 1.0));
     }
     return d;
   }

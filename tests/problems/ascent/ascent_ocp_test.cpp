@@ -102,16 +102,22 @@ TEST(AscentNlp, ThrottledPhasesHaveExactDerivativesToo) {
   check_ascent_derivatives(throttled_delta2(0.4), st);
 }
 
-TEST(AscentNlp, AirBreathingPhasesHaveExactDerivativesToo) {
-  // The RABCC: eq 54's thrust and fuel flow in the rates, the fuel-burned
-  // state and its reset at the drop, the Tt0/Tt4 path row, the wing free.
+// The RABCC's derivative checks: 3 intervals, no vertical rise, the wing
+// free, the circular terminal.
+problems::OptimizeSettings rabcc_derivative_settings() {
   problems::OptimizeSettings st;
   st.intervals_per_phase = 3;
   st.vertical_rise = 0.0;
   st.min_wing_angle = -5.0 * core::kDegToRad;
   st.max_wing_angle = 20.0 * core::kDegToRad;
   st.terminal = problems::TerminalCondition::circular;
-  check_ascent_derivatives("rabcc.yaml", st);
+  return st;
+}
+
+TEST(AscentNlp, AirBreathingPhasesHaveExactDerivativesToo) {
+  // The RABCC: eq 54's thrust and fuel flow in the rates, the fuel-burned
+  // state and its reset at the drop, the Tt0/Tt4 path row, the wing free.
+  check_ascent_derivatives("rabcc.yaml", rabcc_derivative_settings());
 }
 
 TEST(AscentNlp, PayloadObjectiveAndKeptStageFloorsHaveExactDerivatives) {
@@ -801,34 +807,27 @@ TEST(AscentNlp, GlobeModelHasExactDerivatives) {
   }
 }
 
-TEST(AscentNlp, GlobeAirBreathingPhasesHaveExactDerivativesToo) {
-  // The RABCC from 28.45 N due east over the rotating Earth: eq 54's thrust
-  // and fuel flow on the airspeed, the plane held by an air-breather's
-  // thrust, the inertial ledger of its cycle, the wing free.
-  core::Mission m = problems::load_mission(source_path("configs/rabcc.yaml")).mission;
-  m.models.globe = true;
-  m.models.earth_rotation_rate = 7.292115e-5;
-  m.launch.latitude = 28.45 * core::kDegToRad;
-  m.launch.azimuth = 90.0 * core::kDegToRad;
-  problems::OptimizeSettings st;
-  st.intervals_per_phase = 3;
-  st.vertical_rise = 0.0;
-  st.min_wing_angle = -5.0 * core::kDegToRad;
-  st.max_wing_angle = 20.0 * core::kDegToRad;
-  st.terminal = problems::TerminalCondition::circular;
-  check_ascent_derivatives(m, st);
-}
-
-// Delta II as configs/delta2.yaml flies it, on the globe: the site, the
+// A shipped planar mission as its file flies it, on the globe: the site, the
 // launch azimuth and the rotation given.
-core::Mission delta2_on_the_globe(double latitude_deg, double azimuth_deg, double rotation) {
-  core::Mission m = problems::load_mission(source_path("configs/delta2.yaml")).mission;
+core::Mission on_the_globe(const std::string& config, double latitude_deg, double azimuth_deg, double rotation) {
+  core::Mission m = problems::load_mission(source_path("configs/" + config)).mission;
   m.models.globe = true;
   m.models.earth_rotation_rate = rotation;
   m.launch.latitude = latitude_deg * core::kDegToRad;
   m.launch.longitude = 0.0;
   m.launch.azimuth = azimuth_deg * core::kDegToRad;
   return m;
+}
+
+TEST(AscentNlp, GlobeAirBreathingPhasesHaveExactDerivativesToo) {
+  // The RABCC from 28.45 N due east over the rotating Earth: eq 54's thrust
+  // and fuel flow on the airspeed, the plane held by an air-breather's
+  // thrust, the inertial ledger of its cycle, the wing free.
+  check_ascent_derivatives(on_the_globe("rabcc.yaml", 28.45, 90.0, 7.292115e-5), rabcc_derivative_settings());
+}
+
+core::Mission delta2_on_the_globe(double latitude_deg, double azimuth_deg, double rotation) {
+  return on_the_globe("delta2.yaml", latitude_deg, azimuth_deg, rotation);
 }
 
 TEST(GlobeAscent, OnTheEquatorWithoutRotationItIsThePlanarOptimum) {
