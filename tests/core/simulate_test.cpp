@@ -856,6 +856,40 @@ TEST(GlobeModel, RotationHelpsEastboundAndHurtsWestboundFlights) {
   EXPECT_GT(end.longitude, -80.6 * core::kDegToRad + 0.1);
 }
 
+// Table 5.2's altitude, range and inertial velocity against a flight at each
+// event after liftoff, printed when asked, beside an optional second flight.
+struct TableFiveTwoErrors {
+  double worst_altitude = 0, worst_range = 0, worst_velocity = 0;
+  double insertion_velocity = 0, insertion_range = 0;  // the last event, parking orbit insertion
+};
+
+TableFiveTwoErrors table_five_two_errors(const core::SimulationResult& r, bool print,
+                                         const core::SimulationResult* beside = nullptr) {
+  const YAML::Node events = YAML::LoadFile(test_data_path("thesis_data.yaml"))["apollo11_events"];
+  TableFiveTwoErrors e;
+  for (const auto& ev : events) {
+    const double t = ev["t"].as<double>();
+    if (t <= 0.0) continue;
+    const double h = ev["h"].as<double>(), range = ev["range"].as<double>(), v = ev["v"].as<double>();
+    const core::TrajectoryRow row = core::trajectory_at(r.trajectory, t);
+    const double dh = row.altitude - h, dr = row.downrange - range, dv = row.inertial_speed - v;
+    if (print) {
+      std::printf("  %-30s %7.1f |", ev["event"].as<std::string>().c_str(), t);
+      if (beside) {
+        const core::TrajectoryRow b = core::trajectory_at(beside->trajectory, t);
+        std::printf(" %+8.1f %+9.1f %+9.0f |", (b.altitude - h) / 1e3, (b.downrange - range) / 1e3, b.inertial_speed - v);
+      }
+      std::printf(" %+8.1f %+9.1f %+9.0f\n", dh / 1e3, dr / 1e3, dv);
+    }
+    e.worst_altitude = std::max(e.worst_altitude, std::abs(dh));
+    e.worst_range = std::max(e.worst_range, std::abs(dr));
+    e.worst_velocity = std::max(e.worst_velocity, std::abs(dv));
+    e.insertion_velocity = dv;
+    e.insertion_range = dr;
+  }
+  return e;
+}
+
 // Issue 19: Apollo 11 from LC-39A (configs/apollo11_cape.yaml: 28.608 deg
 // N, azimuth 72 deg, the Saturn V of Table 5.1 with its 49.7 t spacecraft)
 // against Table 5.2, with the Earth's rotation and without it (the same
@@ -865,13 +899,13 @@ TEST(GlobeModel, RotationHelpsEastboundAndHurtsWestboundFlights) {
 // of the table's inertial velocity and stays about that short; with it the
 // S-IVB ignites 17 m/s and reaches insertion 4 m/s from the table.
 // Measured with rotation (worst over the 13 events): altitude 7.8 km, range
-// 145.8 km (the climb-rate pitch program of the thesis's thrust-vector law
-// keeps the first minute near vertical: range 5 km short at max q, 40 km at
-// S-IC cut-off; the issue's 10 km goal is not met), velocity 553 m/s (at
-// S-II centre-engine cut-off, which the model does not fly); bounds at about
-// twice these. The rotation's effect is bounded on its own: it closes the
-// velocity gap at insertion to within 20 m/s where the planar flight is
-// 300-500 m/s short.
+// 145.8 km (Table 5.1's single 170 s and 395 s burns: the S-IC is 40 km
+// short at its cut-off, and the S-II, its thrust spread evenly over the
+// burn, 550 m/s slow at Table 5.2's centre-engine cut-off; the next test
+// flies Table 5.2's engine timeline), velocity 553 m/s (at S-II centre-engine
+// cut-off); bounds at about twice these. The rotation's effect is bounded
+// on its own: it closes the velocity gap at insertion to within 20 m/s
+// where the planar flight is 300-500 m/s short.
 TEST(GlobeModel, ApolloElevenFromTheCapeAgainstTableFiveTwo) {
   const core::Mission cape = load("apollo11_cape.yaml");
   core::Mission still = cape;
@@ -879,43 +913,48 @@ TEST(GlobeModel, ApolloElevenFromTheCapeAgainstTableFiveTwo) {
   const core::SimulationResult a = core::simulate(still), b = core::simulate(cape);
   ASSERT_TRUE(a.reached_orbit) << a.failure_message;
   ASSERT_TRUE(b.reached_orbit) << b.failure_message;
-  const YAML::Node events = YAML::LoadFile(test_data_path("thesis_data.yaml"))["apollo11_events"];
-  auto inertial_at = [](const core::SimulationResult& r, double t) {
-    for (std::size_t i = 1; i < r.trajectory.size(); ++i)
-      if (r.trajectory[i].time >= t) {
-        const auto &r0 = r.trajectory[i - 1], &r1 = r.trajectory[i];
-        const double w = r1.time > r0.time ? (t - r0.time) / (r1.time - r0.time) : 1.0;
-        return r0.inertial_speed + w * (r1.inertial_speed - r0.inertial_speed);
-      }
-    return r.trajectory.back().inertial_speed;
-  };
-  double worst_h = 0, worst_range = 0, worst_v = 0;
   std::printf("  %-30s %7s | %30s | %30s\n", "Table 5.2 event", "t s", "no rotation: dh, drange km, dV", "rotating: dh, drange km, dV");
-  double insertion_dv_still = 0, insertion_dv_cape = 0;
-  for (const auto& e : events) {
-    const double t = e["t"].as<double>();
-    if (t <= 0.0) continue;
-    const core::TrajectoryRow p = core::trajectory_at(a.trajectory, t), r = core::trajectory_at(b.trajectory, t);
-    const double h = e["h"].as<double>(), range = e["range"].as<double>(), v = e["v"].as<double>();
-    const double dh = r.altitude - h, dr = r.downrange - range, dv = inertial_at(b, t) - v;
-    std::printf("  %-30s %7.1f | %+8.1f %+9.1f %+9.0f | %+8.1f %+9.1f %+9.0f\n", e["event"].as<std::string>().c_str(), t,
-                (p.altitude - h) / 1e3, (p.downrange - range) / 1e3, inertial_at(a, t) - v, dh / 1e3, dr / 1e3, dv);
-    worst_h = std::max(worst_h, std::abs(dh));
-    worst_range = std::max(worst_range, std::abs(dr));
-    worst_v = std::max(worst_v, std::abs(dv));
-    insertion_dv_still = inertial_at(a, t) - v;
-    insertion_dv_cape = dv;
-  }
-  std::printf("Apollo 11 from LC-39A, rotating: worst altitude %.0f m, range %.0f m, inertial velocity %.0f m/s\n", worst_h,
-              worst_range, worst_v);
-  EXPECT_LT(worst_h, 16000.0);
-  EXPECT_LT(worst_range, 300000.0);
-  EXPECT_LT(worst_v, 1100.0);
-  EXPECT_LT(std::abs(insertion_dv_cape), 20.0);
-  EXPECT_LT(insertion_dv_still, -300.0);
+  const TableFiveTwoErrors still_errors = table_five_two_errors(a, false);
+  const TableFiveTwoErrors e = table_five_two_errors(b, true, &a);
+  std::printf("Apollo 11 from LC-39A, rotating: worst altitude %.0f m, range %.0f m, inertial velocity %.0f m/s\n",
+              e.worst_altitude, e.worst_range, e.worst_velocity);
+  EXPECT_LT(e.worst_altitude, 16000.0);
+  EXPECT_LT(e.worst_range, 300000.0);
+  EXPECT_LT(e.worst_velocity, 1100.0);
+  EXPECT_LT(std::abs(e.insertion_velocity), 20.0);
+  EXPECT_LT(still_errors.insertion_velocity, -300.0);
   // The liftoff's inertial speed is the site's: Table 5.2's 409 m/s at first motion.
   EXPECT_NEAR(b.events.front().inertial_speed, 409.0, 2.0);
   EXPECT_NEAR(a.events.front().inertial_speed, 1.0, 1e-9);
+}
+
+// Issue 19 item 5 and the 10 km range goal: configs/apollo11_flown.yaml flies
+// the same vehicle on Table 5.2's engine timeline (centre-engine cut-offs
+// of both stages, the J-2's 421 s). Measured: range within 12.4 km at every
+// event (the goal is 10 km: the worst are the S-IC's centre-engine cut-off,
+// 11.6 km short, where the thesis's climb-rate law holds the climb vertical
+// until the speed passes 550 m/s and the real tilt began at 13 s, and the
+// S-II's outboard cut-off, 12.4 km short), altitude within 14.9 km (S-IC
+// centre-engine cut-off, high for the same reason), inertial velocity
+// within 156 m/s (S-II centre-engine cut-off), and at insertion 1.7 km of
+// range and 4 m/s; bounds at about twice these. Against the Table 5.1
+// burns of apollo11_cape.yaml the worst range error falls from 146 km.
+// Table 5.2's own S-IVB ignition range is 19 km behind its neighbours: it
+// has the vehicle cover 963 m in the 3.1 s after separation, at 6.9 km/s.
+TEST(GlobeModel, ApolloElevenOnTableFiveTwosEngineTimeline) {
+  const core::SimulationResult flown = core::simulate(load("apollo11_flown.yaml"));
+  ASSERT_TRUE(flown.reached_orbit) << flown.failure_message;
+  std::printf("  %-30s %7s | %30s\n", "Table 5.2 event", "t s", "flown timeline: dh, drange km, dV");
+  const TableFiveTwoErrors e = table_five_two_errors(flown, true);
+  std::printf("Apollo 11 on Table 5.2's timeline: worst altitude %.0f m, range %.0f m, inertial velocity %.0f m/s\n",
+              e.worst_altitude, e.worst_range, e.worst_velocity);
+  EXPECT_LT(e.worst_range, 25000.0);
+  EXPECT_LT(e.worst_altitude, 30000.0);
+  EXPECT_LT(e.worst_velocity, 320.0);
+  EXPECT_LT(std::abs(e.insertion_range), 4000.0);
+  EXPECT_LT(std::abs(e.insertion_velocity), 10.0);
+  const TableFiveTwoErrors table_51_burns = table_five_two_errors(core::simulate(load("apollo11_cape.yaml")), false);
+  EXPECT_GT(table_51_burns.worst_range, 5.0 * e.worst_range);
 }
 
 }  // namespace
