@@ -117,6 +117,52 @@ TEST(Apollo11, FollowsTheFlightEventsOfTable52) {
   EXPECT_NEAR(find_event(r, "orbital altitude reached")->time, 710.1, 50.0);
 }
 
+// Issue 19 item 5: Table 5.5 (the thesis's own simulation of apollo11.yaml's
+// vehicle, planar, no rotation) beside ours, per stage. Its stage 1, the
+// S-IC, compares directly: measured dm +0.08 %, lost work +3.8 %, but Vf
+// 2471 against 2895 m/s (-14.6 %) and hf 76.6 against 98.2 km (-22 %):
+// the thesis's pitch program, a gravity turn from 89.99 deg with the
+// thrust-vector law above 105 km, is lost with its deck (Appendix D has
+// Delta II and the RABCC only), and an exact gravity turn of the Saturn V
+// is unstable (configs/apollo11.yaml), so ours flies the climb-rate law
+// from liftoff. Bounds at about twice these. Its stages 2 and 3 are not the
+// vehicle's: stage 2 burns 459.5 t from an S-II of 444.2 t, stage 3 starts
+// at stage 2's end mass (no S-II inert dropped) and is the impulsive
+// circularisation of eqs 77-79 (its 65.6 t give 2708 m/s, which joins its
+// Vi and Vf only from a 19.3 deg climb), so they are printed, not bounded.
+TEST(Apollo11, StageOneOfTableFiveFive) {
+  const core::SimulationResult r = core::simulate(load("apollo11.yaml"));
+  ASSERT_TRUE(r.reached_orbit) << r.failure_message;
+  const YAML::Node table = YAML::LoadFile(test_data_path("thesis_data.yaml"))["apollo11_simulated_thesis"];
+  ASSERT_EQ(table.size(), 3u);
+  ASSERT_GE(r.energy.stages.size(), 4u);
+  // Ours as Table 5.5 groups them: the S-IC; the S-II's two phases; the rest
+  // (the S-IVB's burn and the circularisation).
+  struct Group {
+    double dm = 0, lost_work = 0, vf = 0, hf = 0;
+  };
+  std::vector<Group> ours(3);
+  for (const auto& st : r.energy.stages) {
+    const std::size_t g = st.name == "S-IC" ? 0 : st.name.rfind("S-II", 0) == 0 ? 1 : 2;  // "S-IVB" is not "S-II..."
+    ours[g].dm += st.propellant_used;
+    ours[g].lost_work += st.lost_work_integrated;
+    ours[g].vf = st.final_speed;
+    ours[g].hf = st.final_altitude;
+  }
+  std::printf("  stage | Table 5.5: Vf m/s, dm kg, hf m, LW J          | ours\n");
+  for (std::size_t i = 0; i < 3; ++i) {
+    const YAML::Node t = table[i];
+    std::printf("  %5zu | %8.1f %10.0f %8.0f %.3e | %8.1f %10.0f %8.0f %.3e\n", i + 1, t["Vf"].as<double>(),
+                t["dm"].as<double>(), t["hf"].as<double>(), t["LW"].as<double>(), ours[i].vf, ours[i].dm, ours[i].hf,
+                ours[i].lost_work);
+  }
+  const YAML::Node s1 = table[0];
+  EXPECT_NEAR(ours[0].dm / s1["dm"].as<double>(), 1.0, 2e-3);
+  EXPECT_NEAR(ours[0].lost_work / s1["LW"].as<double>(), 1.0, 0.08);
+  EXPECT_NEAR(ours[0].vf / s1["Vf"].as<double>(), 1.0, 0.30);
+  EXPECT_NEAR(ours[0].hf / s1["hf"].as<double>(), 1.0, 0.45);
+}
+
 struct ModeComparison {
   double adaptive_mass, fixed_mass;
   long adaptive_rhs, fixed_rhs;

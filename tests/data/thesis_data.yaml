@@ -86,6 +86,16 @@ lost_work_eq81:
     - {H: 9874256.9, Vi: 6936.24, Vf: 7791.42, dm: 33045.078, m_i: 120124,  hi: 185932, hf: 188353, LW: 5.704e11}
     - {total_LW: 8.429e12}
 
+# Table 5.5: the thesis's own simulated Apollo 11 per stage (its trajectory
+# code; lost work summed along the trajectory, not from eq 81). Its stage 3
+# starts at stage 2's end mass (no S-II inert mass dropped) and is the
+# impulsive circularisation; its stage 2 burns 15.3 t more than the S-II's
+# 444182 kg of Table 5.1.
+apollo11_simulated_thesis:
+  - {stage: 1, Vi: 0,       Vf: 2894.61,   dm: 2145517,   m_i: 2887051,   hi: 0,         hf: 98176.71,  LW: 5.907e12}
+  - {stage: 2, Vi: 2894.61, Vf: 6501.71,   dm: 459504.78, m_i: 603367.46, hi: 98176.71,  hf: 189994.39, LW: 2.937e12}
+  - {stage: 3, Vi: 6501.71, Vf: 7786.2612, dm: 65634.131, m_i: 143862.68, hi: 189994.39, hf: 190000.27, LW: 1.318e12}
+
 # Section 5.2.3 and Figure 5.16 (Delta II, the Table 5.6 vehicle): "only 8.2 %
 # of the mass of the Delta vehicle is structural", propellant "nearly 91 %".
 delta_ii_reported: {structural_fraction: 0.082, propellant_fraction: 0.91}
