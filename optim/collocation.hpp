@@ -28,8 +28,11 @@ class Collocation final : public OcpTranscription<Model> {
 
   Collocation(const Model& model, OcpSpec spec) : Base(model, std::move(spec), grid_for(spec.transcription)) { layout(); }
 
+  // Ipopt asks for the constraints at every trial point of its line search
+  // and for the derivatives only at the point it accepts, so the values come
+  // from a double evaluation and the jets only when derivatives are asked.
   void constraints(const double* x, double* g) override {
-    prepare(x);
+    prepare_values(x);
     walk_constraints(x, g);
   }
 
@@ -139,11 +142,16 @@ class Collocation final : public OcpTranscription<Model> {
   }
 
   void prepare_objective(const double* x) override { prepare(x); }
+  void prepare_objective_value(const double* x) override { prepare_values(x); }
 
+  bool at(const std::vector<double>& cached, const double* x) const { return std::equal(x, x + n_, cached.data()); }
+
+  // Every jet at x: values, first and second derivatives.
   void prepare(const double* x) {
-    if (have_cache_ && std::equal(x, x + n_, cache_x_.data())) return;
+    if (have_cache_ && at(cache_x_, x)) return;
     cache_x_.assign(x, x + n_);
     have_cache_ = true;
+    have_values_ = false;
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       for (int j = 0; j < points(p); ++j) {
         std::array<PointJet, NX> xs;
@@ -155,6 +163,29 @@ class Collocation final : public OcpTranscription<Model> {
       }
     }
     prepare_ends(x);
+  }
+
+  // The jets' values at x alone (their derivatives are then stale until
+  // prepare(x) is called at the same point).
+  void prepare_values(const double* x) {
+    if ((have_cache_ && at(cache_x_, x)) || (have_values_ && at(values_x_, x))) return;
+    values_x_.assign(x, x + n_);
+    have_values_ = true;
+    have_cache_ = false;
+    for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
+      for (int j = 0; j < points(p); ++j) {
+        std::array<double, NX> xs;
+        std::array<double, NU> us;
+        for (int a = 0; a < NX; ++a) xs[a] = x[var(p, j, a)];
+        for (int a = 0; a < NU; ++a) us[a] = x[var(p, j, NZ + a)];
+        std::array<double, NZ> f;
+        model_.rates(static_cast<int>(p), xs.data(), us.data(), f.data(), f.data() + NX);
+        auto& F = point_jets_[p][static_cast<std::size_t>(j)];
+        for (int i = 0; i < NZ; ++i) F[i].v = f[i];
+        this->evaluate_path_values(p, j, xs.data(), us.data());
+      }
+    }
+    this->prepare_end_values(x);
   }
 
   // Defect coefficient of point j's rates in each row type: HS Simpson uses
@@ -274,8 +305,10 @@ class Collocation final : public OcpTranscription<Model> {
   SparsityPattern jac_pattern_, hess_pattern_;
   std::vector<int> jac_slot_, hess_slot_;
   bool structural_ = false;
-  bool have_cache_ = false;
+  bool have_cache_ = false;   // every jet is at cache_x_
   std::vector<double> cache_x_;
+  bool have_values_ = false;  // the jets' values (only) are at values_x_
+  std::vector<double> values_x_;
   std::vector<std::vector<std::array<PointJet, NZ>>> point_jets_;
   mutable std::vector<double> mu_;
 };

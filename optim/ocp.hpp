@@ -268,7 +268,7 @@ class OcpTranscription : public Nlp {
   Eigen::VectorXd initial_guess() const override { return guess_; }
 
   double objective(const double* x) override {
-    prepare_objective(x);
+    prepare_objective_value(x);
     double smoothing = 0.0;
     for (const SmoothingTerm& t : smoothing_) smoothing += t.weight * (x[t.second] - x[t.first]) * (x[t.second] - x[t.first]);
     double initial = 0.0;
@@ -346,8 +346,10 @@ class OcpTranscription : public Nlp {
     lay_out();
   }
 
-  // What the objective needs at x (the end-point jets, or everything).
+  // What the objective needs at x (the end-point jets, or everything), and
+  // what its value alone needs.
   virtual void prepare_objective(const double* x) = 0;
+  virtual void prepare_objective_value(const double* x) { prepare_objective(x); }
 
   double sign() const { return spec_.maximize ? -1.0 : 1.0; }
   double jump_parameter_coefficient(const PhaseSpec& ph, int i, int j) const {
@@ -387,6 +389,25 @@ class OcpTranscription : public Nlp {
     for (int a = 0; a < NZ; ++a) zf[a] = EndJet::variable(x[end_var(a)], a);
     if constexpr (NT > 0) model_.terminal(zf.data(), terminal_jets_.data());
     end_objective_ = model_.objective(zf.data());
+  }
+  // The values alone, in double, into the jets' value fields (whose
+  // derivatives are then stale): what a line search's trial point needs.
+  void evaluate_path_values(std::size_t p, int j, const double* xs, const double* us) {
+    if constexpr (NC > 0) {
+      std::array<double, NC> c;
+      model_.path(static_cast<int>(p), xs, us, c.data());
+      for (int l = 0; l < NC; ++l) path_jets_[p][static_cast<std::size_t>(j)][l].v = c[l];
+    }
+  }
+  void prepare_end_values(const double* x) {
+    std::array<double, NZ> zf;
+    for (int a = 0; a < NZ; ++a) zf[a] = x[end_var(a)];
+    if constexpr (NT > 0) {
+      std::array<double, NT> t;
+      model_.terminal(zf.data(), t.data());
+      for (int l = 0; l < NT; ++l) terminal_jets_[l].v = t[l];
+    }
+    end_objective_.v = model_.objective(zf.data());
   }
 
   // The rows every transcription shares, from the prepared jets: path and

@@ -158,11 +158,13 @@ class MultipleShooting final : public OcpTranscription<Model> {
         for (int i = 0; i < NZ; ++i) dy[i] = h * f[i];
         return;
       }
-      std::array<PointJet, NX> xs;
-      std::array<PointJet, NU> us;
-      for (int a = 0; a < NX; ++a) xs[a] = PointJet::variable(y[a], a);
-      for (int a = 0; a < NU; ++a) us[a] = PointJet::variable(u[a], NX + a);
-      std::array<PointJet, NZ> F;
+      // The variational equations need the rates' first derivatives only.
+      using RateJet = Jet<NY, false>;
+      std::array<RateJet, NX> xs;
+      std::array<RateJet, NU> us;
+      for (int a = 0; a < NX; ++a) xs[a] = RateJet::variable(y[a], a);
+      for (int a = 0; a < NU; ++a) us[a] = RateJet::variable(u[a], NX + a);
+      std::array<RateJet, NZ> F;
       model_.rates(phase, xs.data(), us.data(), F.data(), F.data() + NX);
       Eigen::Map<const Eigen::Matrix<double, NP, NZ>> sens(y.data() + NZ);  // row-major NZ x NP as NP x NZ
       Eigen::Map<Eigen::Matrix<double, NP, NZ>> dsens(dy.data() + NZ);

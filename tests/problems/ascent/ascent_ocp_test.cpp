@@ -42,8 +42,33 @@ namespace check = ascentopt::testing;
 //   2e-7 at the impulsive terminal point (round-off of its large terminal
 //   terms; it grows as the step shrinks), 8 times below the bound. An entry
 //   above 1e-8 of the same reference must be declared.
+// The constraints and objective at a line search's trial point come from a
+// double evaluation of the models, the derivatives from their jets
+// (optim/collocation.hpp): both must be the same function. At x the two
+// values agree to round-off (measured below; bound 1e-12 of each scaled
+// row, or of one), which a model branching on its scalar type would break.
+template <class Model>
+void expect_values_match_jets(optim::Collocation<Model>& nlp, const Eigen::VectorXd& x) {
+  const int m = nlp.num_constraints();
+  Eigen::VectorXd from_doubles(m), from_jets(m), jac(nlp.jacobian_pattern().size());
+  nlp.constraints(x.data(), from_doubles.data());
+  const double f_doubles = nlp.objective(x.data());
+  nlp.jacobian_values(x.data(), jac.data());  // the jets at x
+  nlp.constraints(x.data(), from_jets.data());
+  const double f_jets = nlp.objective(x.data());
+  const Eigen::VectorXd scale = nlp.constraint_scaling();
+  double worst = 0.0;
+  for (int r = 0; r < m; ++r)
+    worst = std::max(worst, std::abs(from_doubles[r] - from_jets[r]) * scale[r] / std::max(1.0, std::abs(from_jets[r]) * scale[r]));
+  std::printf("trial-point values against the jets': worst scaled row %.2e, objective %.2e\n", worst,
+              std::abs(f_doubles - f_jets) / std::max(1.0, std::abs(f_jets)));
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(std::abs(f_doubles - f_jets), 1e-12 * std::max(1.0, std::abs(f_jets)));
+}
+
 template <class Model>
 void check_derivatives(optim::Collocation<Model>& nlp, const Eigen::VectorXd* at = nullptr, double derivative_step = 1e-7) {
+  expect_values_match_jets(nlp, at ? *at : nlp.initial_guess());
   check::DerivativeCheckOptions o;
   o.step_units = check::StepUnits::scaled;
   o.value_step = 1e-7;
