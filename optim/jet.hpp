@@ -7,12 +7,36 @@
 // Jet<N, false> carries the gradient alone, for the first-order
 // sensitivities of multiple shooting, at a fraction of the cost.
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <type_traits>
 
 #include "core/scalar.hpp"
 
 namespace ascentopt::optim {
+
+// A jet's Hessian: symmetric, so its lower triangle alone, row by row
+// (entry (a, b), b <= a, at a (a + 1) / 2 + b), read as h(a, b) either way
+// round. Every operation computes each stored entry with the arithmetic and
+// the order of the full Eigen matrix's lower triangle, which is what the NLP
+// reads, so the values are the same to the bit (checked operation by
+// operation against the full-matrix jets when this was written); the work
+// per operation is N (N + 1) / 2 entries instead of N^2.
+template <int N>
+struct SymmetricHessian {
+  static constexpr int K = N * (N + 1) / 2;
+  std::array<double, K> e{};
+  static constexpr int index(int a, int b) { return a >= b ? a * (a + 1) / 2 + b : b * (b + 1) / 2 + a; }
+  double operator()(int a, int b) const { return e[static_cast<std::size_t>(index(a, b))]; }
+  double& operator()(int a, int b) { return e[static_cast<std::size_t>(index(a, b))]; }
+  // Row a as a vector (every column, through the symmetry).
+  Eigen::Matrix<double, N, 1> row(int a) const {
+    Eigen::Matrix<double, N, 1> r;
+    for (int b = 0; b < N; ++b) r[b] = (*this)(a, b);
+    return r;
+  }
+};
 
 // What a first-order jet keeps in place of the Hessian: nothing.
 struct NoHessian {};
@@ -20,15 +44,11 @@ struct NoHessian {};
 template <int N, bool Second = true>
 struct Jet {
   using Vec = Eigen::Matrix<double, N, 1>;
-  using Mat = std::conditional_t<Second, Eigen::Matrix<double, N, N>, NoHessian>;
+  using Mat = std::conditional_t<Second, SymmetricHessian<N>, NoHessian>;
+  static constexpr int K = N * (N + 1) / 2;
   double v = 0.0;
   Vec g = Vec::Zero();
-  [[no_unique_address]] Mat h = zero_hessian();
-
-  static Mat zero_hessian() {
-    if constexpr (Second) return Mat::Zero();
-    else return Mat{};
-  }
+  [[no_unique_address]] Mat h{};
 
   Jet() = default;
   Jet(double value) : v(value) {}  // NOLINT: constants promote implicitly, as doubles do
@@ -41,13 +61,15 @@ struct Jet {
   Jet& operator+=(const Jet& o) {
     v += o.v;
     g += o.g;
-    if constexpr (Second) h += o.h;
+    if constexpr (Second)
+      for (int k = 0; k < K; ++k) h.e[k] += o.h.e[k];
     return *this;
   }
   Jet& operator-=(const Jet& o) {
     v -= o.v;
     g -= o.g;
-    if constexpr (Second) h -= o.h;
+    if constexpr (Second)
+      for (int k = 0; k < K; ++k) h.e[k] -= o.h.e[k];
     return *this;
   }
   Jet& operator*=(const Jet& o) { *this = *this * o; return *this; }
@@ -56,7 +78,8 @@ struct Jet {
     Jet r;
     r.v = -v;
     r.g = -g;
-    if constexpr (Second) r.h = -h;
+    if constexpr (Second)
+      for (int k = 0; k < K; ++k) r.h.e[k] = -h.e[k];
     return r;
   }
 
@@ -70,13 +93,19 @@ struct Jet {
     Jet r;
     r.v = a.v * b.v;
     r.g = a.g * b.v + b.g * a.v;
-    if constexpr (Second) r.h = a.h * b.v + b.h * a.v + a.g * b.g.transpose() + b.g * a.g.transpose();
+    if constexpr (Second) {
+      int k = 0;
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j <= i; ++j, ++k)
+          r.h.e[k] = a.h.e[k] * b.v + b.h.e[k] * a.v + a.g[i] * b.g[j] + b.g[i] * a.g[j];
+    }
     return r;
   }
   friend Jet operator*(Jet a, double b) {
     a.v *= b;
     a.g *= b;
-    if constexpr (Second) a.h *= b;
+    if constexpr (Second)
+      for (int k = 0; k < K; ++k) a.h.e[k] *= b;
     return a;
   }
   friend Jet operator*(double b, Jet a) { return a * b; }
@@ -89,7 +118,11 @@ struct Jet {
     Jet r;
     r.v = f;
     r.g = df * x.g;
-    if constexpr (Second) r.h = df * x.h + d2f * (x.g * x.g.transpose());
+    if constexpr (Second) {
+      int k = 0;
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j <= i; ++j, ++k) r.h.e[k] = df * x.h.e[k] + d2f * x.g[i] * x.g[j];
+    }
     return r;
   }
   friend Jet reciprocal(const Jet& x) {
@@ -169,9 +202,13 @@ Jet<N, S> atan2(const Jet<N, S>& y, const Jet<N, S>& x) {
   Jet<N, S> r;
   r.v = std::atan2(y.v, x.v);
   r.g = ty * y.g + tx * x.g;
-  if constexpr (S)
-    r.h = ty * y.h + tx * x.h + tyy * y.g * y.g.transpose() + txx * x.g * x.g.transpose() +
-          txy * (y.g * x.g.transpose() + x.g * y.g.transpose());
+  if constexpr (S) {
+    int k = 0;
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j <= i; ++j, ++k)
+        r.h.e[k] = ty * y.h.e[k] + tx * x.h.e[k] + tyy * y.g[i] * y.g[j] + txx * x.g[i] * x.g[j] +
+                   txy * (y.g[i] * x.g[j] + x.g[i] * y.g[j]);
+  }
   return r;
 }
 

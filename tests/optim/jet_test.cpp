@@ -193,7 +193,7 @@ TEST(Jet, ThreeInputsKeepTheirOwnSlots) {
   const J3 q = exp(x) * sin(z);
   EXPECT_NEAR(q.h(0, 2), std::exp(xv) * std::cos(zv), 1e-14);
   EXPECT_NEAR(q.h(2, 2), -std::exp(xv) * std::sin(zv), 1e-14);
-  EXPECT_EQ(q.h.row(1).norm(), 0.0);
+  EXPECT_EQ(q.h.row(1).norm(), 0.0);  // row 1 through the symmetry: both triangles
   EXPECT_EQ(q.g[1], 0.0);
 }
 
