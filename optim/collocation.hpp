@@ -149,9 +149,10 @@ class Collocation final : public OcpTranscription<Model> {
   // Every jet at x: values, first and second derivatives.
   void prepare(const double* x) {
     if (have_cache_ && at(cache_x_, x)) return;
+    // Invalid until every point is evaluated: a model that throws at x (a
+    // trial point outside its domain) leaves no cache claiming x.
+    have_cache_ = have_values_ = false;
     cache_x_.assign(x, x + n_);
-    have_cache_ = true;
-    have_values_ = false;
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       for (int j = 0; j < points(p); ++j) {
         std::array<PointJet, NX> xs;
@@ -163,15 +164,15 @@ class Collocation final : public OcpTranscription<Model> {
       }
     }
     prepare_ends(x);
+    have_cache_ = true;
   }
 
   // The jets' values at x alone (their derivatives are then stale until
   // prepare(x) is called at the same point).
   void prepare_values(const double* x) {
     if ((have_cache_ && at(cache_x_, x)) || (have_values_ && at(values_x_, x))) return;
+    have_cache_ = have_values_ = false;  // the values below overwrite the jets'
     values_x_.assign(x, x + n_);
-    have_values_ = true;
-    have_cache_ = false;
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       for (int j = 0; j < points(p); ++j) {
         std::array<double, NX> xs;
@@ -186,6 +187,7 @@ class Collocation final : public OcpTranscription<Model> {
       }
     }
     this->prepare_end_values(x);
+    have_values_ = true;
   }
 
   // Defect coefficient of point j's rates in each row type: HS Simpson uses

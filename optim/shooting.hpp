@@ -204,9 +204,11 @@ class MultipleShooting final : public OcpTranscription<Model> {
   void prepare(const double* x, bool with_sensitivity) {
     const bool same = have_cache_ && std::equal(x, x + n_, cache_x_.data());
     if (same && (have_sensitivity_ || !with_sensitivity)) return;
+    // Invalid until every segment is flown: a segment whose integration
+    // fails at x (a trial point outside the models' domain) throws and
+    // leaves no cache claiming x.
+    have_cache_ = false;
     cache_x_.assign(x, x + n_);
-    have_cache_ = true;
-    have_sensitivity_ = with_sensitivity;
     stats_ = {};
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       for (int k = 0; k < spec_.phases[p].intervals; ++k)
@@ -221,6 +223,8 @@ class MultipleShooting final : public OcpTranscription<Model> {
       }
     }
     prepare_ends(x);
+    have_cache_ = true;
+    have_sensitivity_ = with_sensitivity;
   }
 
   // Every Jacobian entry in a fixed order (the pattern is this order).

@@ -8,6 +8,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <random>
 
@@ -331,3 +333,37 @@ TEST(CollocationMesh, OrbitRaisingOnAGradedMesh) {
 }
 
 }  // namespace
+
+// A model that leaves its domain above a height (as an ascent model does at
+// a trial point outside its tables): the evaluation throws, Ipopt's adapter
+// turns that into an evaluation error, and the point must not stay cached as
+// evaluated. Asked again at that point, the values and the derivatives
+// throw again; a good point in between evaluates.
+struct GoddardWithACeiling : problems::GoddardModel {
+  double ceiling = 1.5;
+  template <class T>
+  void rates(int phase, const T* x, const T* u, T* dx, T* dq) const {
+    double h;
+    if constexpr (std::is_same_v<T, double>) h = x[0];
+    else h = x[0].v;
+    if (h > ceiling) throw std::domain_error("above the ceiling");
+    problems::GoddardModel::rates(phase, x, u, dx, dq);
+  }
+};
+
+TEST(CollocationCache, APointWhereTheModelThrowsIsNotKept) {
+  const GoddardWithACeiling model;
+  optim::Collocation<GoddardWithACeiling> nlp(model, problems::goddard_spec(4, optim::Transcription::hermite_simpson));
+  nlp.set_guess({0.2}, problems::goddard_guess);
+  const Eigen::VectorXd good = nlp.initial_guess();
+  Eigen::VectorXd bad = good;
+  bad[nlp.var(0, 5, 0)] = 2.0;  // one point above the ceiling
+  Eigen::VectorXd g(nlp.num_constraints()), jac(nlp.jacobian_pattern().size());
+  for (int round = 0; round < 2; ++round) {
+    EXPECT_THROW(nlp.constraints(bad.data(), g.data()), std::domain_error) << round;
+    EXPECT_THROW(nlp.objective(bad.data()), std::domain_error) << round;
+    EXPECT_THROW(nlp.jacobian_values(bad.data(), jac.data()), std::domain_error) << round;
+    EXPECT_NO_THROW(nlp.constraints(good.data(), g.data()));
+    EXPECT_NO_THROW(nlp.jacobian_values(good.data(), jac.data()));
+  }
+}
