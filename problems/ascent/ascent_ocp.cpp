@@ -270,9 +270,15 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.z_scale.head(kSlot0) << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
     // An unused slot stays at zero through its defects alone: bounds fixing
     // it would leave those rows without a free variable, a rank-deficient
-    // Jacobian that slowed RABCC's solves threefold.
+    // Jacobian that slowed RABCC's solves threefold. Nor has it a lower
+    // bound: a state that is constant at a bound sits where the barrier
+    // holds each point its own distance inside it (about mu in scaled
+    // units, 1e-5 kg on the Saturn V's 1/m0 scale), so its defects stayed
+    // above Ipopt's absolute 1e-6: apollo11 took three times its
+    // iterations on 5 of 16 round-off variants of its mission, and stalled
+    // on another (docs/bench.md).
     for (int k = 0; k < kSlots; ++k) {
-      p.z_lo[kSlot0 + k] = 0.0;
+      p.z_lo[kSlot0 + k] = k < slots ? 0.0 : -kInf;
       p.z_hi[kSlot0 + k] = k < slots ? slot_propellant[static_cast<std::size_t>(k)] : kInf;
       p.z_scale[kSlot0 + k] = 1.0 / m0;
     }

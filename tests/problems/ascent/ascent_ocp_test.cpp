@@ -689,6 +689,28 @@ TEST(OptimalAscent, Apollo11BeatsHandTuned) {
   ASSERT_TRUE(o.result.resimulation.reached_orbit) << o.result.resimulation.failure_message;
 }
 
+// The Saturn V has no variable-flow stage, so its slot state is constant at
+// zero in every phase. With a lower bound of zero on it, the barrier held
+// each shooting node its own distance inside the bound (about mu, 1e-12 in
+// scaled units, 1e-5 kg), the slot's defects stayed above Ipopt's absolute
+// 1e-6 and the solve ended "solved to acceptable level" after 83
+// iterations with 1.6e-5 kg of violation on this air density, 1.2e-11 off
+// nominal (a round-off variant: 5 of 16 such variants took 56-83
+// iterations where the others take about 19). Without the bound every
+// variant converges in 10-19. Bounds: success, the 1e-6 the solver is
+// asked for, and half the iterations that the stalled solve took.
+TEST(OptimalAscent, AConstantStateIsNotHeldAgainstABound) {
+  problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/apollo11.yaml"));
+  st.mesh_iterations = 1;
+  st.ipopt.max_iterations = 300;
+  core::Mission m = problems::load_mission(source_path("configs/apollo11.yaml")).mission;
+  m.models.atmosphere.density_scale = 1.000000000012;
+  const Optimised o = optimise(m, st, "apollo11.yaml, density x (1 + 1.2e-11)");
+  EXPECT_EQ(o.result.solver.status, "success");
+  EXPECT_LT(o.result.solver.max_violation, 1e-6);
+  EXPECT_LT(o.result.solver.iterations, 42);
+}
+
 TEST(WarmStart, ASolutionRoundTripsAndRestartsAtTheOptimum) {
   // On the non-degenerate Delta II, where a restart that lost the optimum
   // would show in the objective.
