@@ -986,12 +986,22 @@ TEST(GlobeModel, ApolloElevenFromTheCapeAgainstTableFiveTwo) {
 // range and 4 m/s; bounds at about twice these. Against the Table 5.1
 // burns of apollo11_cape.yaml the worst range error falls from 146 km.
 // Table 5.2's own S-IVB ignition range is 19 km behind its neighbours: it
-// has the vehicle cover 963 m in the 3.1 s after separation, at 6.9 km/s.
+// has the vehicle cover 963 m in the 3.1 s after separation, at 6.9 km/s,
+// so a flight within 10 km at both separation and ignition must be between
+// 9.0 and 10 km short at separation (ours: 12.1 km short).
 TEST(GlobeModel, ApolloElevenOnTableFiveTwosEngineTimeline) {
-  const core::SimulationResult flown = core::simulate(load("apollo11_flown.yaml"));
+  const core::Mission flown_mission = load("apollo11_flown.yaml");
+  core::Mission flown_still = flown_mission;
+  flown_still.models.earth_rotation_rate = 0.0;
+  const core::SimulationResult flown = core::simulate(flown_mission), still = core::simulate(flown_still);
   ASSERT_TRUE(flown.reached_orbit) << flown.failure_message;
-  std::printf("  %-30s %7s | %30s\n", "Table 5.2 event", "t s", "flown timeline: dh, drange km, dV");
-  const TableFiveTwoErrors e = table_five_two_errors(flown, true);
+  std::printf("  %-30s %7s | %30s | %30s\n", "Table 5.2 event", "t s", "no rotation: dh, drange km, dV",
+              "flown timeline: dh, drange km, dV");
+  const TableFiveTwoErrors e = table_five_two_errors(flown, true, &still);
+  // Without the rotation (printed beside) the same file is 385 m/s short at
+  // insertion and 23.2 km short in range: the site's 409 m/s, as above.
+  ASSERT_TRUE(still.reached_orbit) << still.failure_message;
+  EXPECT_LT(table_five_two_errors(still, false).insertion_velocity, -300.0);
   std::printf("Apollo 11 on Table 5.2's timeline: worst altitude %.0f m, range %.0f m, inertial velocity %.0f m/s\n",
               e.worst_altitude, e.worst_range, e.worst_velocity);
   EXPECT_LT(e.worst_range, 25000.0);
