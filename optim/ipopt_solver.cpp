@@ -8,8 +8,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #if defined(__GLIBC__)
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #endif
 
 namespace ascentopt::optim {
@@ -206,6 +210,22 @@ void keep_solver_memory_in_heap() {
   // of the mmap threshold, which is what makes the behaviour repeatable.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#if defined(MADV_HUGEPAGE)
+  // The heap grows in 64 MiB steps of address space and asks for
+  // transparent huge pages, so what a solve touches faults in 2 MiB at a
+  // time, not 4 KiB (as glibc's own glibc.malloc.hugetlb=1 tunable does,
+  // which only the environment can set). Pages are still only taken when
+  // touched; where THP is off the advice is ignored.
+  mallopt(M_TOP_PAD, 64 << 20);
+  void* probe = std::malloc(std::size_t{1} << 20);  // below the mmap threshold: grows the heap by it and the pad
+  const auto huge = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(probe) + huge - 1) & ~(huge - 1);
+  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
+  // Only a block from the main heap (not a sanitizer's or an mmap'd one).
+  if (probe && end > begin && end - begin <= (std::uintptr_t{66} << 20))
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  std::free(probe);
+#endif
 #endif
 }
 

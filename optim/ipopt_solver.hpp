@@ -53,7 +53,10 @@ SolveResult solve_with_ipopt(Nlp& nlp, const IpoptOptions& options, const Primal
 // MUMPS allocates and frees its arrays around every factorisation; above
 // glibc's default (dynamic) mmap threshold each of those is a fresh mapping
 // whose pages fault in again, which cost 10-20 % of a Goddard or SSTO solve
-// (docs/bench.md, "Where the time goes"). Process-wide, so the program
+// (docs/bench.md, "Where the time goes"). It also asks for transparent huge
+// pages on the heap's first 64 MiB, so a short process's first solve faults
+// its memory in 2 MiB at a time (Delta III's whole process 0.123 -> 0.111 s,
+// at 2-23 MiB more resident memory). Process-wide, so the program
 // calls it once at start-up (app/main.cpp); a library user may too. A no-op
 // where the C library is not glibc.
 void keep_solver_memory_in_heap();
