@@ -85,3 +85,11 @@ target:                             # the five elements; the true anomaly is fre
   inclination_deg: 28.5
   raan_deg: 269.8
   argument_of_periapsis_deg: 130.5
+
+optimize:
+  ipopt:
+    # Ipopt's adaptive barrier update without its fall-back to the monotone
+    # mode: 19 iterations instead of 24 on this problem, the same optimum to
+    # the digits printed (docs/bench.md). Not the program's default: RABCC's
+    # first mesh takes 199 iterations instead of 26 with it.
+    options: {adaptive_mu_globalization: never-monotone-mode}

@@ -20,4 +20,9 @@ optimize:
   mesh_iterations: 1       # the singular arc keeps the interval error from vanishing; one solve on 200 intervals
   ipopt:
     tol: 1.0e-8
+    # Ipopt's adaptive barrier update without its fall-back to the monotone
+    # mode: 69 iterations instead of 82, the same optimum to the digits printed
+    # (docs/bench.md); not the program's default (RABCC's first mesh takes
+    # 199 iterations instead of 26 with it).
+    options: {adaptive_mu_globalization: never-monotone-mode}
     max_iter: 3000

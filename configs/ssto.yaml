@@ -30,3 +30,8 @@ optimize:
   mesh_tolerance: 1.0e-6
   ipopt:
     tol: 1.0e-8
+    # Ipopt's adaptive barrier update without its fall-back to the monotone
+    # mode: 38 iterations instead of 43, the same optimum to the digits printed
+    # (docs/bench.md); not the program's default (RABCC's first mesh takes
+    # 199 iterations instead of 26 with it).
+    options: {adaptive_mu_globalization: never-monotone-mode}
