@@ -216,13 +216,15 @@ void keep_solver_memory_in_heap() {
   // time, not 4 KiB (as glibc's own glibc.malloc.hugetlb=1 tunable does,
   // which only the environment can set). Pages are still only taken when
   // touched; where THP is off the advice is ignored.
-  mallopt(M_TOP_PAD, 64 << 20);
-  void* probe = std::malloc(std::size_t{1} << 20);  // below the mmap threshold: grows the heap by it and the pad
-  const auto huge = std::uintptr_t{2} << 20;
+  constexpr std::uintptr_t pad = std::uintptr_t{64} << 20, probe_size = std::uintptr_t{1} << 20;
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+  mallopt(M_TOP_PAD, static_cast<int>(pad));
+  void* probe = std::malloc(probe_size);  // below the mmap threshold: grows the heap by it and the pad
   const auto begin = (reinterpret_cast<std::uintptr_t>(probe) + huge - 1) & ~(huge - 1);
   const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
-  // Only a block from the main heap (not a sanitizer's or an mmap'd one).
-  if (probe && end > begin && end - begin <= (std::uintptr_t{66} << 20))
+  // Only a block from the main heap, which the growth just made at most
+  // probe + pad long (not a sanitizer's block, nor an mmap'd one).
+  if (probe && end > begin && end - begin <= probe_size + pad)
     madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
   std::free(probe);
 #endif

@@ -1,12 +1,14 @@
 // The Ipopt adapter (optim/ipopt_solver.hpp) on NLPs with closed-form
 // optima: what a solve returns, the limited-memory path, evaluation errors
 // turned into shorter steps, the user scaling handed to Ipopt, and a stop
-// requested from the iteration observer.
+// requested from the iteration observer; and keep_solver_memory_in_heap's
+// huge pages.
 #include "optim/ipopt_solver.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -308,12 +310,16 @@ TEST(IpoptSolver, StopRequestedBeforeTheSolveHoldsUntilCleared) {
   EXPECT_GT(r.iterations, 0);
 }
 
-// keep_solver_memory_in_heap asks for transparent huge pages on the heap:
-// 16 MiB allocated and touched after it (4096 pages of 4 KiB) fault in far
-// fewer times than that (measured: 77; 4097 without the call). The bound is
-// half the small pages' count, since the kernel falls back to small pages
-// where it finds no free 2 MiB block. Skipped where the kernel gives no huge
-// pages on request (THP "never") and under AddressSanitizer, whose
+// keep_solver_memory_in_heap asks for transparent huge pages on the heap
+// the program starts with: 16 MiB allocated and touched after it (4096
+// pages of 4 KiB) fault in far fewer times than that (measured: 77-387;
+// 4097 without the call). The bound is half the small pages' count, since
+// the kernel falls back to small pages where it finds no free 2 MiB block.
+// The function is for start-up, so the check runs in a freshly started copy
+// of this test program (gtest's "threadsafe" death-test style re-executes
+// it): run after the other tests in one process, the heap they grew has
+// free space that the call does not advise. Skipped where the kernel gives
+// no huge pages on request (THP "never") and under AddressSanitizer, whose
 // allocator is not glibc's heap.
 TEST(SolverMemory, TheHeapFaultsInHugePages) {
 #if defined(__SANITIZE_ADDRESS__)
@@ -323,18 +329,22 @@ TEST(SolverMemory, TheHeapFaultsInHugePages) {
   std::string modes;
   std::getline(thp, modes);
   if (modes.find("[never]") != std::string::npos || modes.empty()) GTEST_SKIP() << "transparent huge pages: " << modes;
-  ascentopt::optim::keep_solver_memory_in_heap();
-  auto faults = [] {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_minflt;
-  };
-  const long before = faults();
-  std::vector<char> block(std::size_t{16} << 20, 1);
-  const long taken = faults() - before;
-  std::printf("16 MiB touched: %ld page faults\n", taken);
-  EXPECT_EQ(block[block.size() / 2], 1);
-  EXPECT_LT(taken, 2048);
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        ascentopt::optim::keep_solver_memory_in_heap();
+        auto faults = [] {
+          rusage u{};
+          getrusage(RUSAGE_SELF, &u);
+          return u.ru_minflt;
+        };
+        const long before = faults();
+        std::vector<char> block(std::size_t{16} << 20, 1);
+        const long taken = faults() - before;
+        std::fprintf(stderr, "16 MiB touched: %ld page faults\n", taken);
+        std::exit(taken < 2048 && block[block.size() / 2] == 1 ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "16 MiB touched");
 }
 
 }  // namespace
