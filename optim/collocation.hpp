@@ -1,7 +1,9 @@
 #pragma once
 // Multi-phase direct collocation of an optimal-control model (optim/ocp.hpp's
-// OcpModel) into an Nlp: Hermite-Simpson (separated: midpoint states and
-// controls are variables) or trapezoidal. Exact sparse derivatives: the
+// OcpModel) into an Nlp: Hermite-Simpson, separated (midpoint states and
+// controls are variables) or compressed (the midpoint states are the
+// nodes' Hermite interpolant, eliminated), or trapezoidal. Exact sparse
+// derivatives: the
 // model is evaluated once per collocation point with second-order jets over
 // that point's states and controls, and every defect row is assembled from
 // those small blocks (one block type bound to all points of a phase); the
@@ -24,7 +26,7 @@ class Collocation final : public OcpTranscription<Model> {
  public:
   using Base::NX, Base::NQ, Base::NU, Base::NC, Base::NT, Base::NZ, Base::NY, Base::S;
   using typename Base::PointJet;
-  using Base::var, Base::duration_var, Base::width, Base::points, Base::tau, Base::spec;
+  using Base::var, Base::duration_var, Base::width, Base::points, Base::tau, Base::spec, Base::point_has_states;
 
   Collocation(const Model& model, OcpSpec spec) : Base(model, std::move(spec), grid_for(spec.transcription)) { layout(); }
 
@@ -105,9 +107,11 @@ class Collocation final : public OcpTranscription<Model> {
   static PointGrid grid_for(Transcription t) {
     if (t == Transcription::multiple_shooting)
       throw std::invalid_argument("collocation: multiple shooting is optim::MultipleShooting");
+    if (t == Transcription::hermite_simpson_compressed) return PointGrid{2, 1, "collocation", false};
     return t == Transcription::hermite_simpson ? PointGrid{2, 2, "collocation"} : PointGrid{1, 1, "collocation"};
   }
-  bool hs() const { return spec_.transcription == Transcription::hermite_simpson; }
+  bool hs() const { return is_hermite_simpson(spec_.transcription); }
+  bool compressed() const { return spec_.transcription == Transcription::hermite_simpson_compressed; }
 
   void layout() {
     const std::size_t np = spec_.phases.size();
@@ -155,12 +159,25 @@ class Collocation final : public OcpTranscription<Model> {
     cache_x_.assign(x, x + n_);
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       for (int j = 0; j < points(p); ++j) {
+        if (!point_has_states(j)) continue;
         std::array<PointJet, NX> xs;
         std::array<PointJet, NU> us;
         point_inputs(x, p, j, xs, us);
         auto& F = point_jets_[p][static_cast<std::size_t>(j)];
         model_.rates(static_cast<int>(p), xs.data(), us.data(), F.data(), F.data() + NX);
         evaluate_path(p, j, xs, us);
+      }
+      // A compressed midpoint's jets are over its derived states (and its
+      // controls); walk_jacobian and walk_hessian chain them to the nodes.
+      for (int k = 0; compressed() && k < spec_.phases[p].intervals; ++k) {
+        const std::array<double, NX> xm = midpoint_states(x, p, k);
+        std::array<PointJet, NX> xs;
+        std::array<PointJet, NU> us;
+        for (int a = 0; a < NX; ++a) xs[a] = PointJet::variable(xm[a], a);
+        for (int a = 0; a < NU; ++a) us[a] = PointJet::variable(x[var(p, 2 * k + 1, NZ + a)], NX + a);
+        auto& F = point_jets_[p][static_cast<std::size_t>(2 * k + 1)];
+        model_.rates(static_cast<int>(p), xs.data(), us.data(), F.data(), F.data() + NX);
+        evaluate_path(p, 2 * k + 1, xs, us);
       }
     }
     prepare_ends(x);
@@ -174,10 +191,16 @@ class Collocation final : public OcpTranscription<Model> {
     have_cache_ = have_values_ = false;  // the values below overwrite the jets'
     values_x_.assign(x, x + n_);
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
+      for (int pass = 0; pass < 2; ++pass)  // a compressed midpoint's states come from both its nodes' rates
       for (int j = 0; j < points(p); ++j) {
+        if (point_has_states(j) != (pass == 0)) continue;
         std::array<double, NX> xs;
         std::array<double, NU> us;
-        for (int a = 0; a < NX; ++a) xs[a] = x[var(p, j, a)];
+        if (point_has_states(j)) {
+          for (int a = 0; a < NX; ++a) xs[a] = x[var(p, j, a)];
+        } else {
+          xs = midpoint_states(x, p, j / 2);
+        }
         for (int a = 0; a < NU; ++a) us[a] = x[var(p, j, NZ + a)];
         std::array<double, NZ> f;
         model_.rates(static_cast<int>(p), xs.data(), us.data(), f.data(), f.data() + NX);
@@ -188,6 +211,69 @@ class Collocation final : public OcpTranscription<Model> {
     }
     this->prepare_end_values(x);
     have_values_ = true;
+  }
+
+  // The dynamic states at interval k's midpoint as compressed
+  // Hermite-Simpson derives them, from the nodes' states and rate values
+  // (prepared): x_m = (x_a + x_b) / 2 + h (f_a - f_b) / 8.
+  std::array<double, NX> midpoint_states(const double* x, std::size_t p, int k) const {
+    const auto& F = point_jets_[p];
+    const int a = 2 * k, b = 2 * k + 2;
+    const double h = x[duration_var(p)] * width(p, k);
+    std::array<double, NX> xm;
+    for (int i = 0; i < NX; ++i)
+      xm[i] = 0.5 * (x[var(p, a, i)] + x[var(p, b, i)]) + h / 8.0 * (F[a][i].v - F[b][i].v);
+    return xm;
+  }
+
+  Eigen::VectorXd derived_state(const Eigen::VectorXd& x, std::size_t p, int j) const override {
+    const int k = j / 2, a = 2 * k, b = 2 * k + 2;
+    const double h = x[duration_var(p)] * width(p, k);
+    auto rates_at = [&](int point) {
+      std::array<double, NZ> f;
+      std::array<double, NU> u;
+      for (int i = 0; i < NU; ++i) u[i] = x[var(p, point, NZ + i)];
+      model_.rates(static_cast<int>(p), &x[var(p, point, 0)], u.data(), f.data(), f.data() + NX);
+      return f;
+    };
+    const std::array<double, NZ> fa = rates_at(a), fb = rates_at(b);
+    Eigen::VectorXd z(NZ);
+    for (int i = 0; i < NZ; ++i) z[i] = 0.5 * (x[var(p, a, i)] + x[var(p, b, i)]) + h / 8.0 * (fa[i] - fb[i]);
+    return z;
+  }
+
+  // Compressed Hermite-Simpson: the derivatives of a midpoint's inputs
+  // y_m = (x_m, u_m) with respect to the interval's variables Y = (inputs
+  // of node a, inputs of node b, u_m, T), from the nodes' prepared jets.
+  static constexpr int NM = 2 * NY + NU + 1;  // |Y|
+  using MidpointChain = Eigen::Matrix<double, NY, NM>;
+  MidpointChain midpoint_chain(double duration, std::size_t p, int k) const {
+    const auto& F = point_jets_[p];
+    const int a = 2 * k, b = 2 * k + 2;
+    const double w = width(p, k), h = duration * w;
+    MidpointChain D = MidpointChain::Zero();
+    for (int c = 0; c < NX; ++c) {
+      for (int d = 0; d < NY; ++d) {
+        D(c, d) = h / 8.0 * F[a][c].g[d];
+        D(c, NY + d) = -h / 8.0 * F[b][c].g[d];
+      }
+      D(c, c) += 0.5;
+      D(c, NY + c) += 0.5;
+      D(c, NM - 1) = w / 8.0 * (F[a][c].v - F[b][c].v);
+    }
+    for (int c = 0; c < NU; ++c) D(NX + c, 2 * NY + c) = 1.0;
+    return D;
+  }
+  // The variable index of each entry of Y.
+  std::array<int, NM> midpoint_chain_vars(std::size_t p, int k) const {
+    std::array<int, NM> v;
+    for (int d = 0; d < NY; ++d) {
+      v[static_cast<std::size_t>(d)] = input_var(p, 2 * k, d);
+      v[static_cast<std::size_t>(NY + d)] = input_var(p, 2 * k + 2, d);
+    }
+    for (int c = 0; c < NU; ++c) v[static_cast<std::size_t>(2 * NY + c)] = var(p, 2 * k + 1, NZ + c);
+    v[NM - 1] = duration_var(p);
+    return v;
   }
 
   // Defect coefficient of point j's rates in each row type: HS Simpson uses
@@ -209,6 +295,7 @@ class Collocation final : public OcpTranscription<Model> {
           if (hs()) {
             const int a = 2 * k, m = 2 * k + 1, b = 2 * k + 2;
             g[row + i] = x[var(p, b, i)] - x[var(p, a, i)] - h / 6.0 * (F[a][i].v + 4.0 * F[m][i].v + F[b][i].v);
+            if (compressed()) continue;
             g[row + NZ + i] =
                 x[var(p, m, i)] - 0.5 * (x[var(p, a, i)] + x[var(p, b, i)]) - h / 8.0 * (F[a][i].v - F[b][i].v);
           } else {
@@ -241,7 +328,8 @@ class Collocation final : public OcpTranscription<Model> {
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       const int K = spec_.phases[p].intervals;
       const auto& F = point_jets_[p];
-      for (int k = 0; k < K; ++k) {
+      for (int k = 0; compressed() && k < K; ++k) compressed_jacobian(x, p, k, emit);
+      for (int k = 0; !compressed() && k < K; ++k) {
         const double w = width(p, k);
         const double h = structural_ ? 1.0 : x[duration_var(p)] * w;
         defect_rows(k, [&](int row_offset, const std::array<Term, 3>& self, const std::array<Term, 3>& rates, double scale) {
@@ -265,6 +353,49 @@ class Collocation final : public OcpTranscription<Model> {
     this->end_jacobian(emit);
   }
 
+  // Compressed Hermite-Simpson, interval k: the Simpson row
+  // x_b - x_a - h/6 (f_a + 4 f_m + f_b), its midpoint rates chained to the
+  // nodes (dense in the interval's variables), and the midpoint's path rows.
+  template <class Sink>
+  void compressed_jacobian(const double* x, std::size_t p, int k, const Sink& emit) const {
+    const auto& F = point_jets_[p];
+    const int a = 2 * k, m = 2 * k + 1, b = 2 * k + 2;
+    const double duration = structural_ ? 1.0 : x[duration_var(p)];
+    const double w = width(p, k), h = duration * w;
+    const MidpointChain D = midpoint_chain(duration, p, k);
+    const std::array<int, NM> vars = midpoint_chain_vars(p, k);
+    for (int i = 0; i < NZ; ++i) {
+      const int row = defect_row(p, k) + i;
+      Eigen::Matrix<double, 1, NY> gm;
+      for (int c = 0; c < NY; ++c) gm[c] = F[m][i].g[c];
+      Eigen::Matrix<double, 1, NM> d = (-4.0 * h / 6.0) * (gm * D);
+      for (int c = 0; c < NY; ++c) {
+        d[c] -= h / 6.0 * F[a][i].g[c];
+        d[NY + c] -= h / 6.0 * F[b][i].g[c];
+      }
+      d[NM - 1] -= w / 6.0 * (F[a][i].v + 4.0 * F[m][i].v + F[b][i].v);
+      // x_b and x_a enter the row directly too (as components of Y when i
+      // is a dynamic state; a quadrature state is no rate input).
+      if (i < NX) {
+        d[NY + i] += 1.0;
+        d[i] -= 1.0;
+      } else {
+        emit(row, var(p, b, i), 1.0);
+        emit(row, var(p, a, i), -1.0);
+      }
+      for (int q = 0; q < NM; ++q) emit(row, vars[static_cast<std::size_t>(q)], d[q]);
+    }
+    if constexpr (NC > 0) {
+      const auto& C = path_jet(p, m);
+      for (int l = 0; l < NC; ++l) {
+        Eigen::Matrix<double, 1, NY> gc;
+        for (int c = 0; c < NY; ++c) gc[c] = C[l].g[c];
+        const Eigen::Matrix<double, 1, NM> d = gc * D;
+        for (int q = 0; q < NM; ++q) emit(this->path_row(p, m, l), vars[static_cast<std::size_t>(q)], d[q]);
+      }
+    }
+  }
+
   template <class Sink>
   void walk_hessian(const double* x, double sigma, const double* lambda, const Sink& emit) const {
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
@@ -274,7 +405,8 @@ class Collocation final : public OcpTranscription<Model> {
       // mu[j][i]: the multiplier-weighted coefficient of F_i at point j, per
       // unit of phase duration.
       mu_.assign(static_cast<std::size_t>(points(p)) * NZ, 0.0);
-      for (int k = 0; k < K; ++k) {
+      if (compressed()) compressed_hessian(duration, p, lambda, emit);
+      for (int k = 0; !compressed() && k < K; ++k) {
         const double w = width(p, k);
         defect_rows(k, [&](int row_offset, const std::array<Term, 3>&, const std::array<Term, 3>& rates, double scale) {
           for (int i = 0; i < NZ; ++i) {
@@ -285,6 +417,7 @@ class Collocation final : public OcpTranscription<Model> {
         });
       }
       for (int j = 0; j < points(p); ++j) {
+        if (!point_has_states(j)) continue;  // chained to its nodes above
         const auto& Fj = F[static_cast<std::size_t>(j)];
         const auto& Cj = path_jet(p, j);
         for (int a = 0; a < NY; ++a) {
@@ -302,6 +435,60 @@ class Collocation final : public OcpTranscription<Model> {
       }
     }
     this->end_hessian(sigma, lambda, emit);
+  }
+
+  // Compressed Hermite-Simpson: the Simpson rows' weights on the nodes'
+  // rates (into mu_), and each midpoint's share of the Lagrangian,
+  // phi(y_m(Y), T) = T sum_i mu_m,i f_m,i + sum_l nu_l c_m,l, by the chain
+  // rule: D' phi_yy D + sum_c phi_x,c Hess(x_m,c) + the explicit T terms.
+  // x_m is linear in T f_a and T f_b, so its Hessian is the nodes' rate
+  // Hessians weighted by phi_x w / 8 (added to mu_ for the node loop).
+  template <class Sink>
+  void compressed_hessian(double duration, std::size_t p, const double* lambda, const Sink& emit) const {
+    const auto& F = point_jets_[p];
+    for (int k = 0; k < spec_.phases[p].intervals; ++k) {
+      const int a = 2 * k, m = 2 * k + 1, b = 2 * k + 2;
+      const double w = width(p, k);
+      std::array<double, NZ> mu_m;
+      for (int i = 0; i < NZ; ++i) {
+        const double l = lambda[defect_row(p, k) + i];
+        mu_[static_cast<std::size_t>(a) * NZ + i] -= w / 6.0 * l;
+        mu_[static_cast<std::size_t>(b) * NZ + i] -= w / 6.0 * l;
+        mu_m[static_cast<std::size_t>(i)] = -4.0 * w / 6.0 * l;
+      }
+      Eigen::Matrix<double, NY, NY> W = Eigen::Matrix<double, NY, NY>::Zero();
+      Eigen::Matrix<double, NY, 1> gbar = Eigen::Matrix<double, NY, 1>::Zero(), v;
+      for (int i = 0; i < NZ; ++i)
+        for (int c = 0; c < NY; ++c) {
+          gbar[c] += mu_m[static_cast<std::size_t>(i)] * F[m][i].g[c];
+          for (int d = 0; d <= c; ++d) W(c, d) += duration * mu_m[static_cast<std::size_t>(i)] * F[m][i].h(c, d);
+        }
+      v = duration * gbar;
+      if constexpr (NC > 0) {
+        const auto& C = path_jet(p, m);
+        for (int l = 0; l < NC; ++l) {
+          const double nu = this->path_multiplier(lambda, p, m, l);
+          for (int c = 0; c < NY; ++c) {
+            v[c] += nu * C[l].g[c];
+            for (int d = 0; d <= c; ++d) W(c, d) += nu * C[l].h(c, d);
+          }
+        }
+      }
+      for (int c = 0; c < NY; ++c)
+        for (int d = c + 1; d < NY; ++d) W(c, d) = W(d, c);
+      for (int c = 0; c < NX; ++c) {
+        mu_[static_cast<std::size_t>(a) * NZ + c] += w / 8.0 * v[c];
+        mu_[static_cast<std::size_t>(b) * NZ + c] -= w / 8.0 * v[c];
+      }
+      const MidpointChain D = midpoint_chain(duration, p, k);
+      Eigen::Matrix<double, NM, NM> B = D.transpose() * W * D;
+      const Eigen::Matrix<double, 1, NM> t = gbar.transpose() * D;
+      for (int q = 0; q < NM; ++q) B(NM - 1, q) += t[q];
+      B(NM - 1, NM - 1) += t[NM - 1];  // the (T, T) entry takes both halves of the symmetric pair
+      const std::array<int, NM> vars = midpoint_chain_vars(p, k);
+      for (int q = 0; q < NM; ++q)
+        for (int r = 0; r <= q; ++r) emit(vars[static_cast<std::size_t>(q)], vars[static_cast<std::size_t>(r)], B(q, r));
+    }
   }
 
   SparsityPattern jac_pattern_, hess_pattern_;

@@ -91,7 +91,7 @@ inline bool refine_phase(PhaseSpec& ph, const std::vector<double>& err, const Oc
       // trapezoid; a shooting segment's control error as h^2. The intervals
       // that bring the worst one under the tolerance, with a margin, at most
       // four times as many.
-      const double order = st.transcription == Transcription::hermite_simpson ? 5.0
+      const double order = is_hermite_simpson(st.transcription) ? 5.0
                            : st.transcription == Transcription::trapezoidal   ? 3.0
                                                                               : 2.0;
       const double grow = std::clamp(1.2 * std::pow(worst / st.mesh_tolerance, 1.0 / order), 1.25, 4.0);
@@ -160,7 +160,7 @@ MeshSolveResult solve_on_meshes(OcpSpec& spec, const OcpSolveSettings& st, const
                                 const FirstGuess& first_guess, bool first_is_warm = false,
                                 const PrimalDualStart* first_start = nullptr) {
   MeshSolveResult out;
-  const bool quadratic = st.quadratic_restart && st.transcription == Transcription::hermite_simpson;
+  const bool quadratic = st.quadratic_restart && is_hermite_simpson(st.transcription);
   std::vector<double> durations;
   for (int it = 0; it < st.mesh_iterations; ++it) {
     NlpT nlp = make_nlp(spec);

@@ -45,7 +45,17 @@ concept OcpModel = requires(const M& m, int phase, const double* in, double* out
   { m.objective(jet_in) } -> std::convertible_to<Jet<2>>;
 };
 
-enum class Transcription { hermite_simpson, trapezoidal, multiple_shooting };
+// Hermite-Simpson comes in two forms with the same solutions: separated
+// (the midpoint states are variables, tied by the midpoint interpolation
+// rows) and compressed (the midpoint states are the Hermite interpolant of
+// the nodes, eliminated: fewer variables and rows, denser interval blocks).
+enum class Transcription { hermite_simpson, trapezoidal, multiple_shooting, hermite_simpson_compressed };
+
+// Whether a transcription places node, midpoint, node on every interval,
+// the controls quadratic through them.
+inline bool is_hermite_simpson(Transcription t) {
+  return t == Transcription::hermite_simpson || t == Transcription::hermite_simpson_compressed;
+}
 
 // The name the optimize sections use (`transcription:`).
 inline const char* transcription_name(Transcription t) {
@@ -53,6 +63,7 @@ inline const char* transcription_name(Transcription t) {
     case Transcription::hermite_simpson: return "hermite_simpson";
     case Transcription::trapezoidal: return "trapezoidal";
     case Transcription::multiple_shooting: return "multiple_shooting";
+    case Transcription::hermite_simpson_compressed: return "hermite_simpson_compressed";
   }
   return "?";
 }
@@ -165,6 +176,9 @@ struct PointGrid {
   int points_per_interval;        // 2 for Hermite-Simpson (node and midpoint), else 1
   int defect_rows_per_interval;   // in units of NZ
   const char* name;               // for error messages
+  // Whether every point carries states; false: the midpoints (odd points of
+  // a two-point grid) carry controls only, their states derived.
+  bool midpoint_states = true;
 };
 
 template <OcpModel Model>
@@ -181,7 +195,11 @@ class OcpTranscription : public Nlp {
     guess_ = Eigen::VectorXd::Zero(n_);
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       guess_[duration_var(p)] = durations[p];
-      for (int j = 0; j < points_[p]; ++j) guess(static_cast<int>(p), tau(p, j), &guess_[var(p, j, 0)], &guess_[var(p, j, NZ)]);
+      for (int j = 0; j < points_[p]; ++j) {
+        std::array<double, NZ> z{};
+        guess(static_cast<int>(p), tau(p, j), z.data(), &guess_[var(p, j, NZ)]);
+        if (point_has_states(j)) std::copy(z.begin(), z.end(), &guess_[var(p, j, 0)]);
+      }
     }
     for (int j = 0; j < np_; ++j) guess_[parameter_var(j)] = spec_.parameter_guess.size() == np_ ? spec_.parameter_guess[j] : 0.0;
   }
@@ -202,7 +220,14 @@ class OcpTranscription : public Nlp {
   double width(std::size_t p, int k) const {
     return node_tau_[p][static_cast<std::size_t>(k) + 1] - node_tau_[p][static_cast<std::size_t>(k)];
   }
-  int var(std::size_t p, int j, int comp) const { return phase_offset_[p] + 1 + j * S + comp; }
+  // Variable index of component comp (states, then controls) at point j; a
+  // point without state variables (point_has_states false) has only its
+  // controls, comp >= NZ.
+  int var(std::size_t p, int j, int comp) const {
+    if (grid_.midpoint_states) return phase_offset_[p] + 1 + j * S + comp;
+    return phase_offset_[p] + 1 + (j / 2) * (S + NU) + (j % 2 == 0 ? comp : S + comp - NZ);
+  }
+  bool point_has_states(int j) const { return grid_.midpoint_states || j % 2 == 0; }
   int duration_var(std::size_t p) const { return phase_offset_[p]; }
   int parameters() const { return np_; }
   int parameter_var(int j) const { return parameter_offset_ + j; }
@@ -219,7 +244,7 @@ class OcpTranscription : public Nlp {
       xl[duration_var(p)] = ph.duration_lo;
       xu[duration_var(p)] = ph.duration_hi;
       for (int j = 0; j < points_[p]; ++j) {
-        for (int i = 0; i < NZ; ++i) {
+        for (int i = 0; i < NZ && point_has_states(j); ++i) {
           xl[var(p, j, i)] = ph.z_lo[i];
           xu[var(p, j, i)] = ph.z_hi[i];
         }
@@ -295,7 +320,7 @@ class OcpTranscription : public Nlp {
       const PhaseSpec& ph = spec_.phases[p];
       s[duration_var(p)] = ph.duration_scale;
       for (int j = 0; j < points_[p]; ++j) {
-        for (int i = 0; i < NZ; ++i) s[var(p, j, i)] = ph.z_scale[i];
+        for (int i = 0; i < NZ && point_has_states(j); ++i) s[var(p, j, i)] = ph.z_scale[i];
         for (int i = 0; i < NU; ++i) s[var(p, j, NZ + i)] = ph.u_scale[i];
       }
     }
@@ -331,7 +356,7 @@ class OcpTranscription : public Nlp {
       tr.duration = x[duration_var(p)];
       for (int j = 0; j < points_[p]; ++j) {
         tr.tau.push_back(tau(p, j));
-        tr.z.push_back(x.segment(var(p, j, 0), NZ));
+        tr.z.push_back(point_has_states(j) ? Eigen::VectorXd(x.segment(var(p, j, 0), NZ)) : derived_state(x, p, j));
         tr.u.push_back(x.segment(var(p, j, NZ), NU));
       }
       t0 += tr.duration;
@@ -350,6 +375,11 @@ class OcpTranscription : public Nlp {
   // what its value alone needs.
   virtual void prepare_objective(const double* x) = 0;
   virtual void prepare_objective_value(const double* x) { prepare_objective(x); }
+  // The states at a point without state variables, from the solution x.
+  virtual Eigen::VectorXd derived_state(const Eigen::VectorXd& x, std::size_t p, int j) const {
+    (void)x, (void)p, (void)j;
+    throw std::logic_error("this transcription derives no states");
+  }
 
   double sign() const { return spec_.maximize ? -1.0 : 1.0; }
   double jump_parameter_coefficient(const PhaseSpec& ph, int i, int j) const {
@@ -439,8 +469,10 @@ class OcpTranscription : public Nlp {
   template <class Sink>
   void phase_jacobian(std::size_t p, const Sink& emit) const {
     const PhaseSpec& ph = spec_.phases[p];
+    // The path rows of a point without state variables depend on the
+    // states it is derived from: the transcription emits them.
     for (int j = 0; j < points_[p]; ++j)
-      for (int l = 0; l < NC; ++l)
+      for (int l = 0; l < NC && point_has_states(j); ++l)
         for (int a = 0; a < NY; ++a)
           emit(path_row_[p] + j * NC + l, input_var(p, j, a), path_jets_[p][static_cast<std::size_t>(j)][l].g[a]);
     if (p == 0) return;
@@ -489,6 +521,7 @@ class OcpTranscription : public Nlp {
     }
   }
   double path_multiplier(const double* lambda, std::size_t p, int j, int l) const { return lambda[path_row_[p] + j * NC + l]; }
+  int path_row(std::size_t p, int j, int l) const { return path_row_[p] + j * NC + l; }
   const auto& path_jet(std::size_t p, int j) const { return path_jets_[p][static_cast<std::size_t>(j)]; }
 
   const Model& model_;
@@ -558,7 +591,7 @@ class OcpTranscription : public Nlp {
       node_tau_.push_back(std::move(node));
       points_[p] = grid_.points_per_interval * k + 1;
       phase_offset_[p] = n_;
-      n_ += 1 + points_[p] * S;
+      n_ += 1 + (grid_.midpoint_states ? points_[p] * S : (k + 1) * S + k * NU);
       defect_row_[p] = m_;
       m_ += k * grid_.defect_rows_per_interval * NZ;
       path_row_[p] = m_;

@@ -907,7 +907,7 @@ bool reuse_warm_mesh(const WarmStart& warm, const OptimizeSettings& settings, op
   if (warm.transcription != optim::transcription_name(settings.transcription) ||
       settings.transcription == optim::Transcription::multiple_shooting || warm.phases.size() != spec.phases.size())
     return false;
-  const std::size_t step = settings.transcription == optim::Transcription::hermite_simpson ? 2 : 1;
+  const std::size_t step = optim::is_hermite_simpson(settings.transcription) ? 2 : 1;
   std::vector<std::vector<double>> meshes;
   for (const optim::PhaseTrajectory& ph : warm.phases) {
     const std::size_t n = ph.tau.size();
@@ -1228,7 +1228,7 @@ OptimizeResult optimize_ascent_once(const core::Mission& mission, const Optimize
     resim.vehicle.phases.push_back(burn);
   }
   core::ControlSchedule sc;
-  const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
+  const bool hs = optim::is_hermite_simpson(settings.transcription);
   auto add_sample = [&sc](double t, const double* u) {
     // A phase boundary may carry a control step: keep both sides.
     if (!sc.time.empty() && t <= sc.time.back()) t = sc.time.back() + 1e-6;

@@ -54,9 +54,13 @@ void orbit_raising_guess(int, double tau, double* z, double* u) {
   z[2] = 1.0 / std::sqrt(1.0 + 0.5 * tau);
   z[3] = 1.0 - 0.0749 * 3.32 * tau;
   z[4] = 2.0 * tau;
-  // Thrust outward-forward, then past pi: the guess that leads Ipopt to the
-  // known optimum (others converge to nearby local optima, 1.506-1.524).
-  u[0] = tau < 0.5 ? 0.3 : 3.6;
+  // The thrust turning steadily from outward-forward through pi to
+  // inward-forward. The angle enters through its sine and cosine only, so
+  // each point may sit on any branch; a guess that steps across pi (0.3,
+  // then 3.6) left the solve on nearby local optima on three meshes of five
+  // (60, 80, 150 intervals: 1.52493 to 1.52511), the ramp on none, in
+  // either Hermite-Simpson form (docs/bench.md).
+  u[0] = 0.4 + 5.0 * tau;
 }
 
 const BenchmarkDefinition& orbit_raising_benchmark() {

@@ -12,11 +12,13 @@ std::vector<std::string> solve_setting_keys() {
 }
 
 void read_solve_settings(ConfigMap& o, optim::OcpSolveSettings& st, std::size_t phases) {
-  const std::string transcription = o.choice("transcription", {"hermite_simpson", "trapezoidal", "multiple_shooting"},
-                                             optim::transcription_name(st.transcription));
-  st.transcription = transcription == "trapezoidal"         ? optim::Transcription::trapezoidal
-                     : transcription == "multiple_shooting" ? optim::Transcription::multiple_shooting
-                                                            : optim::Transcription::hermite_simpson;
+  const std::string transcription =
+      o.choice("transcription", {"hermite_simpson", "hermite_simpson_compressed", "trapezoidal", "multiple_shooting"},
+               optim::transcription_name(st.transcription));
+  st.transcription = transcription == "trapezoidal"                  ? optim::Transcription::trapezoidal
+                     : transcription == "multiple_shooting"          ? optim::Transcription::multiple_shooting
+                     : transcription == "hermite_simpson_compressed" ? optim::Transcription::hermite_simpson_compressed
+                                                                     : optim::Transcription::hermite_simpson;
   st.intervals_per_phase = o.integer("intervals_per_phase", 1, 2000, st.intervals_per_phase);
   // `intervals`: one count for every phase, or a list of one per phase.
   if (o.has("intervals")) {

@@ -525,7 +525,7 @@ Launch3dResult optimize_launch3d(const Launch3dProblem& problem, const Launch3dS
   Built b = build(problem, settings);
   Launch3dResult out;
   for (const auto& p : problem.phases) out.phase_names.push_back(p.name);
-  const bool hs = settings.transcription == optim::Transcription::hermite_simpson;
+  const bool hs = optim::is_hermite_simpson(settings.transcription);
   if (warm && warm->size() != b.spec.phases.size()) warm = nullptr;  // not this problem's: a cold start
   const std::vector<optim::PhaseTrajectory> previous =
       settings.transcription == optim::Transcription::multiple_shooting

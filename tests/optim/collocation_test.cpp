@@ -22,6 +22,9 @@ namespace {
 using namespace ascentopt;
 namespace check = ascentopt::testing;
 
+constexpr std::array kCollocations = {optim::Transcription::hermite_simpson, optim::Transcription::hermite_simpson_compressed,
+                                      optim::Transcription::trapezoidal};
+
 // The shared check (tests/nlp_derivative_check.hpp) at a perturbed guess,
 // relative steps 1e-6 (1 + |x|), in the model's units: the gradient from
 // differences of the objective within 1e-6 of its largest entry (or of
@@ -42,13 +45,19 @@ void check_derivatives(optim::Collocation<Model>& nlp, unsigned seed) {
   std::normal_distribution<double> noise(0.0, 1.0);
   Eigen::VectorXd x = nlp.initial_guess();
   for (int i = 0; i < nlp.num_variables(); ++i) x[i] += 1e-2 * noise(rng) * (1.0 + std::abs(x[i]));
-  // Relative steps 1e-6, model units.
-  const check::DerivativeCheckOptions o = check::ocp_check_options(nlp, [&](int) { return noise(rng); });
-  check::expect_nlp_derivatives(nlp, x, o);
+  // Relative steps 1e-6, model units; 1e-7 for compressed Hermite-Simpson,
+  // whose midpoint drag is exp(500 (1 - h_m)) with h_m itself a function of
+  // the nodes' rates, so the composed rows' third derivatives (the
+  // differences' truncation) are larger: at 1e-6 the worst Goddard entries
+  // reach 1.02 to 6.6 times the bound, and they fall 11-fold at 3e-7 (as
+  // the step squared: truncation, not a wrong term).
+  check::DerivativeCheckOptions o = check::ocp_check_options(nlp, [&](int) { return noise(rng); });
+  if (nlp.spec().transcription == optim::Transcription::hermite_simpson_compressed) o.value_step = o.derivative_step = 1e-7;
+  check::expect_nlp_derivatives(nlp, x, o, optim::transcription_name(nlp.spec().transcription));
 }
 
 TEST(CollocationDerivatives, GoddardHermiteSimpsonAndTrapezoid) {
-  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+  for (auto tr : kCollocations) {
     problems::GoddardModel model;
     optim::Collocation<problems::GoddardModel> nlp(model, problems::goddard_spec(6, tr));
     nlp.set_guess({0.2}, problems::goddard_guess);
@@ -57,23 +66,25 @@ TEST(CollocationDerivatives, GoddardHermiteSimpsonAndTrapezoid) {
 }
 
 TEST(CollocationDerivatives, OrbitRaising) {
-  problems::OrbitRaisingModel model;
-  optim::Collocation<problems::OrbitRaisingModel> nlp(model, problems::orbit_raising_spec(5, optim::Transcription::hermite_simpson));
-  nlp.set_guess({3.32}, problems::orbit_raising_guess);
-  check_derivatives(nlp, 5);
+  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::hermite_simpson_compressed}) {
+    problems::OrbitRaisingModel model;
+    optim::Collocation<problems::OrbitRaisingModel> nlp(model, problems::orbit_raising_spec(5, tr));
+    nlp.set_guess({3.32}, problems::orbit_raising_guess);
+    check_derivatives(nlp, 5);
+  }
 }
 
 TEST(CollocationDerivatives, UnequalMeshControlSmoothingAndRateBounds) {
   // Interval widths enter every defect row and the duration derivatives;
   // the smoothing penalty adds couplings between neighbouring controls.
-  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+  for (auto tr : kCollocations) {
     problems::GoddardModel model;
     optim::OcpSpec spec = problems::goddard_spec(5, tr);
     spec.phases[0].mesh = {0.0, 0.1, 0.15, 0.5, 0.8, 1.0};
     spec.phases[0].control_smoothing = Eigen::VectorXd::Constant(1, 0.3);
     spec.phases[0].u_rate_max = Eigen::VectorXd::Constant(1, 5.0);  // rows linear in u and T
     optim::Collocation<problems::GoddardModel> nlp(model, spec);
-    const bool hs = tr == optim::Transcription::hermite_simpson;
+    const bool hs = optim::is_hermite_simpson(tr);
     EXPECT_DOUBLE_EQ(nlp.tau(0, 2), hs ? 0.1 : 0.15);  // HS: node, midpoint, node, ...
     if (hs) {
       EXPECT_DOUBLE_EQ(nlp.tau(0, 3), 0.125);
@@ -87,7 +98,7 @@ TEST(CollocationDerivatives, LinearTermsInTheFirstPointsState) {
   // A free liftoff mass enters the terminal floor and the payload objective
   // linearly (OcpSpec::terminal_per_initial_state, objective_per_initial_state):
   // their Jacobian and gradient entries sit in the first point's columns.
-  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+  for (auto tr : kCollocations) {
     problems::GoddardModel model;
     optim::OcpSpec spec = problems::goddard_spec(4, tr);
     spec.terminal_per_initial_state = Eigen::MatrixXd::Zero(1, 3);
@@ -123,7 +134,7 @@ TEST(CollocationDerivatives, StaticParametersInJumpsTerminalObjectiveAndLinearRo
   // the terminal floor, the objective and linear rows (the liftoff mass,
   // a depletion-ended phase's length), all linearly: two Goddard phases
   // joined by a jump in the mass, two parameters.
-  for (auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::trapezoidal}) {
+  for (auto tr : kCollocations) {
     problems::GoddardModel model;
     optim::OcpSpec spec = problems::goddard_spec(3, tr);
     spec.phases.push_back(spec.phases[0]);

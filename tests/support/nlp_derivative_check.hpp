@@ -401,10 +401,11 @@ void name_ocp_layout(const optim::OcpTranscription<Model>& nlp, DerivativeCheckO
     vars.push_back({nlp.duration_var(p), ph + "duration"});
     for (int j = 0; j < nlp.points(p); ++j) {
       const std::string point = ph + "point " + std::to_string(j);
-      for (int c = 0; c < T::NZ; ++c) vars.push_back({nlp.var(p, j, c), point + " z" + std::to_string(c)});
+      for (int c = 0; c < T::NZ && nlp.point_has_states(j); ++c) vars.push_back({nlp.var(p, j, c), point + " z" + std::to_string(c)});
       for (int c = 0; c < T::NU; ++c) vars.push_back({nlp.var(p, j, T::NZ + c), point + " u" + std::to_string(c)});
     }
-    const int k = nlp.intervals(p), per = (nlp.points(p) - 1) / k;  // defect blocks per interval
+    // Defect blocks per interval: separated Hermite-Simpson has a midpoint block too.
+    const int k = nlp.intervals(p), per = nlp.spec().transcription == optim::Transcription::hermite_simpson ? 2 : 1;
     for (int i = 0; i < k; ++i)
       for (int b = 0; b < per; ++b)
         for (int c = 0; c < T::NZ; ++c)

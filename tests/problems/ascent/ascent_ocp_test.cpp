@@ -117,6 +117,19 @@ TEST(AscentNlp, JacobianAndHessianMatchCentralDifferences) {
   check_ascent_derivatives("delta2.yaml", st);
 }
 
+TEST(AscentNlp, CompressedHermiteSimpsonHasExactDerivatives) {
+  // The midpoint states eliminated: every midpoint rate and path row (the
+  // four ascent rows) chained to both nodes' states, controls and the
+  // phase duration, and the quadrature states' Simpson rows; the throttled
+  // vehicle adds the variable-flow slot and the free phase.
+  problems::OptimizeSettings st;
+  st.intervals_per_phase = 3;
+  st.transcription = optim::Transcription::hermite_simpson_compressed;
+  check_ascent_derivatives("delta2.yaml", st);
+  st.terminal = problems::TerminalCondition::circular;
+  check_ascent_derivatives(throttled_delta2(0.4), st);
+}
+
 TEST(AscentNlp, ThrottledPhasesHaveExactDerivativesToo) {
   // The throttle control in the rates and the axial-acceleration row, the
   // RS-27A's propellant state across three phases and its add-back at the

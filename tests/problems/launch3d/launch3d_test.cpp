@@ -96,20 +96,27 @@ TEST(Launch3d, JacobianAndHessianMatchCentralDifferences) {
   // differences' error: measured 1e-7 of the entry (truncation of the step
   // on the gravity and drag terms; round-off ~1e-10). A difference above
   // 1e-8 of the same reference must be declared.
+  // Compressed Hermite-Simpson has no midpoint states (7 fewer variables
+  // a phase, four phases): its midpoint rates and its two path rows there
+  // are chained to the nodes.
   const problems::LoadedLaunch3d cfg = problems::load_launch3d(source_path("configs/delta3_betts.yaml"));
-  problems::Launch3dSettings st = cfg.settings;
-  st.intervals_per_phase = 1;
-  const std::unique_ptr<problems::Launch3dNlp> built = problems::build_launch3d_nlp(cfg.problem, st);
-  optim::Collocation<problems::Launch3dModel>& nlp = *built->nlp;
-  const Eigen::VectorXd xs = nlp.variable_scaling();
-  std::mt19937 rng(5);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  Eigen::VectorXd x = nlp.initial_guess();
-  for (int i = 0; i < nlp.num_variables(); ++i) x[i] += 1e-3 * noise(rng) / xs[i];
-  check::DerivativeCheckOptions o = check::ocp_check_options(nlp, [&](int) { return noise(rng); });
-  o.step_units = check::StepUnits::scaled;
-  o.gradient.of = check::Tolerance::Of::largest_entry;
-  EXPECT_EQ(check::expect_nlp_derivatives(nlp, x, o).variables, 124);
+  for (const auto& [tr, variables] : {std::pair{optim::Transcription::hermite_simpson, 124},
+                                     std::pair{optim::Transcription::hermite_simpson_compressed, 96}}) {
+    problems::Launch3dSettings st = cfg.settings;
+    st.intervals_per_phase = 1;
+    st.transcription = tr;
+    const std::unique_ptr<problems::Launch3dNlp> built = problems::build_launch3d_nlp(cfg.problem, st);
+    optim::Collocation<problems::Launch3dModel>& nlp = *built->nlp;
+    const Eigen::VectorXd xs = nlp.variable_scaling();
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    Eigen::VectorXd x = nlp.initial_guess();
+    for (int i = 0; i < nlp.num_variables(); ++i) x[i] += 1e-3 * noise(rng) / xs[i];
+    check::DerivativeCheckOptions o = check::ocp_check_options(nlp, [&](int) { return noise(rng); });
+    o.step_units = check::StepUnits::scaled;
+    o.gradient.of = check::Tolerance::Of::largest_entry;
+    EXPECT_EQ(check::expect_nlp_derivatives(nlp, x, o, optim::transcription_name(tr)).variables, variables);
+  }
 }
 
 TEST(Launch3d, CircularTarget) {
