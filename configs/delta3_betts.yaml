@@ -87,6 +87,9 @@ target:                             # the five elements; the true anomaly is fre
   argument_of_periapsis_deg: 130.5
 
 optimize:
+  # The midpoint states eliminated: 19 iterations as separated, each a
+  # smaller factorisation (docs/bench.md).
+  transcription: hermite_simpson_compressed
   ipopt:
     # Ipopt's adaptive barrier update without its fall-back to the monotone
     # mode: 19 iterations instead of 24 on this problem, the same optimum to

@@ -15,7 +15,7 @@ constants:
   max_thrust: 3.5
   final_mass: 0.6
 optimize:
-  transcription: hermite_simpson
+  transcription: hermite_simpson_compressed
   intervals: 200
   mesh_iterations: 1       # the singular arc keeps the interval error from vanishing; one solve on 200 intervals
   ipopt:

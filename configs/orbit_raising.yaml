@@ -12,7 +12,7 @@ constants:
   mass_rate: 0.0749
   duration: 3.32
 optimize:
-  transcription: hermite_simpson
+  transcription: hermite_simpson_compressed
   intervals: 100
   mesh_iterations: 1
   ipopt:

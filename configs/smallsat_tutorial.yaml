@@ -69,7 +69,7 @@ simulation:
   output_interval_s: 1.0
 
 optimize:
-  transcription: hermite_simpson
+  transcription: hermite_simpson_compressed
   intervals_per_phase: 20
   max_thrust_angle_deg: 30
   mesh_iterations: 3

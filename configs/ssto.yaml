@@ -24,7 +24,7 @@ constants:
   target_speed_m_s: 7796.6961
   vacuum: false
 optimize:
-  transcription: hermite_simpson
+  transcription: hermite_simpson_compressed
   intervals: 50
   mesh_iterations: 3       # doubles the intervals while the scaled interval error exceeds the tolerance
   mesh_tolerance: 1.0e-6

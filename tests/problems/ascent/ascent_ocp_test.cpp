@@ -897,24 +897,39 @@ TEST(GlobeAscent, OnTheEquatorWithoutRotationItIsThePlanarOptimum) {
   // the powered phases' lengths to 1e-8 relative. The closing coast (0.03
   // s) is priced only by the 1e-3 kg/rad range tie-breaker, so Ipopt's
   // tolerance fixes it to about 1e-6 s (measured 1.1e-6): bound 1e-5 s.
-  const problems::OptimizeSettings st = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
-  const problems::OptimizeResult planar = problems::optimize_ascent(problems::load_mission(source_path("configs/delta2.yaml")).mission, st);
-  const problems::OptimizeResult globe = problems::optimize_ascent(delta2_on_the_globe(0.0, 90.0, 0.0), st);
-  ASSERT_TRUE(planar.solver.success && globe.solver.success);
-  EXPECT_TRUE(globe.globe);
-  EXPECT_NEAR(globe.final_mass, planar.final_mass, 1e-8 * planar.final_mass);
-  ASSERT_EQ(globe.trajectory.size(), planar.trajectory.size());
-  for (std::size_t p = 0; p + 1 < planar.trajectory.size(); ++p)
-    EXPECT_NEAR(globe.trajectory[p].duration, planar.trajectory[p].duration, 1e-8 * planar.trajectory[p].duration) << p;
-  EXPECT_NEAR(globe.trajectory.back().duration, planar.trajectory.back().duration, 1e-5);
-  std::printf("final mass %.9f against %.9f (%.2e)\n", globe.final_mass, planar.final_mass,
-              globe.final_mass / planar.final_mass - 1.0);
-  EXPECT_NEAR(globe.inclination, 0.0, 1e-9);
-  for (const auto& phase : globe.site)
-    for (const auto& point : phase) {
-      EXPECT_EQ(point[0], 0.0);
-      EXPECT_EQ(point[1], 0.0);
+  // That holds for separated Hermite-Simpson. Compressed (configs/delta2.yaml's
+  // transcription), the two solves end on different barrier parameters, and
+  // the coast's length is the barrier's (mu / the tie-breaker's 1.2e-6
+  // kg/s): 0.060 s planar against 0.032 s on the globe, 3e-8 kg of
+  // tie-breaker, the mass in orbit the same to 7e-16. So the coast is
+  // compared under the separated form only; every other figure under both.
+  const problems::OptimizeSettings configured = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
+  for (const auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::hermite_simpson_compressed}) {
+    SCOPED_TRACE(optim::transcription_name(tr));
+    problems::OptimizeSettings st = configured;
+    st.transcription = tr;
+    const problems::OptimizeResult planar =
+        problems::optimize_ascent(problems::load_mission(source_path("configs/delta2.yaml")).mission, st);
+    const problems::OptimizeResult globe = problems::optimize_ascent(delta2_on_the_globe(0.0, 90.0, 0.0), st);
+    ASSERT_TRUE(planar.solver.success && globe.solver.success);
+    EXPECT_TRUE(globe.globe);
+    EXPECT_NEAR(globe.final_mass, planar.final_mass, 1e-8 * planar.final_mass);
+    ASSERT_EQ(globe.trajectory.size(), planar.trajectory.size());
+    for (std::size_t p = 0; p + 1 < planar.trajectory.size(); ++p)
+      EXPECT_NEAR(globe.trajectory[p].duration, planar.trajectory[p].duration, 1e-8 * planar.trajectory[p].duration) << p;
+    if (tr == optim::Transcription::hermite_simpson) {
+      EXPECT_NEAR(globe.trajectory.back().duration, planar.trajectory.back().duration, 1e-5);
     }
+    std::printf("%s: final mass %.9f against %.9f (%.2e), coast %.6f against %.6f s\n", optim::transcription_name(tr),
+                globe.final_mass, planar.final_mass, globe.final_mass / planar.final_mass - 1.0,
+                globe.trajectory.back().duration, planar.trajectory.back().duration);
+    EXPECT_NEAR(globe.inclination, 0.0, 1e-9);
+    for (const auto& phase : globe.site)
+      for (const auto& point : phase) {
+        EXPECT_EQ(point[0], 0.0);
+        EXPECT_EQ(point[1], 0.0);
+      }
+  }
 }
 
 TEST(GlobeAscent, DeltaIIFromTheCapeReachesItsInclinationAlongTheGreatCircle) {
