@@ -109,6 +109,11 @@ tune:
 # narrow and its mesh is refined where the error is.
 optimize:
   transcription: hermite_simpson
+  # Separated, the ledger's states in the NLP: the smaller NLPs (compressed,
+  # or the ledger integrated after the solve) end on other local optima of
+  # this winged ascent (7171.4-7171.6 kg) after 9.2-19.7 s against 8.4 s
+  # (docs/bench.md).
+  ledger_after_solve: false
   intervals_per_phase: 20
   vertical_rise_s: 0                  # launched at 150 m/s: the launch angle is free
   min_wing_angle_deg: -5

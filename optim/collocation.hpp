@@ -27,6 +27,7 @@ class Collocation final : public OcpTranscription<Model> {
   using Base::NX, Base::NQ, Base::NU, Base::NC, Base::NT, Base::NZ, Base::NY, Base::S;
   using typename Base::PointJet;
   using Base::var, Base::duration_var, Base::width, Base::points, Base::tau, Base::spec, Base::point_has_states;
+  using Base::is_variable_state, Base::variable_states, Base::variable_state;
 
   Collocation(const Model& model, OcpSpec spec) : Base(model, std::move(spec), grid_for(spec.transcription)) { layout(); }
 
@@ -60,6 +61,9 @@ class Collocation final : public OcpTranscription<Model> {
   std::vector<double> interval_errors(const Eigen::VectorXd& x, std::size_t p, int substeps = 16) const {
     const PhaseSpec& ph = spec_.phases[p];
     std::vector<double> err(static_cast<std::size_t>(ph.intervals), 0.0);
+    // Every state, passengers (integrated by the transcription's rule) too.
+    const std::vector<PhaseTrajectory> tr = this->trajectory(x);
+    const std::vector<Eigen::VectorXd>& zs = tr[p].z;
     for (int k = 0; k < ph.intervals; ++k) {
       const double h = x[duration_var(p)] * width(p, k);
       const int j0 = hs() ? 2 * k : k, j1 = hs() ? 2 * k + 2 : k + 1;
@@ -82,7 +86,7 @@ class Collocation final : public OcpTranscription<Model> {
         model_.rates(static_cast<int>(p), z.data(), u.data(), dz.data(), dz.data() + NX);
         return dz;
       };
-      Eigen::Matrix<double, NZ, 1> z = x.segment(var(p, j0, 0), NZ);
+      Eigen::Matrix<double, NZ, 1> z = zs[static_cast<std::size_t>(j0)];
       const double ds = 1.0 / substeps;
       for (int n = 0; n < substeps; ++n) {
         const double s = n * ds;
@@ -93,7 +97,7 @@ class Collocation final : public OcpTranscription<Model> {
         z += h * ds / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
       }
       double e = 0.0;
-      for (int i = 0; i < NZ; ++i) e = std::max(e, std::abs(z[i] - x[var(p, j1, i)]) * ph.z_scale[i]);
+      for (int i = 0; i < NZ; ++i) e = std::max(e, std::abs(z[i] - zs[static_cast<std::size_t>(j1)][i]) * ph.z_scale[i]);
       err[static_cast<std::size_t>(k)] = e;
     }
     return err;
@@ -101,7 +105,7 @@ class Collocation final : public OcpTranscription<Model> {
 
  private:
   using Base::model_, Base::spec_, Base::grid_, Base::n_, Base::m_;
-  using Base::input_var, Base::defect_row, Base::point_inputs, Base::evaluate_path, Base::prepare_ends;
+  using Base::input_var, Base::defect_row, Base::state_row, Base::point_inputs, Base::evaluate_path, Base::prepare_ends;
   using Base::path_jet, Base::path_multiplier;
 
   static PointGrid grid_for(Transcription t) {
@@ -237,8 +241,9 @@ class Collocation final : public OcpTranscription<Model> {
       return f;
     };
     const std::array<double, NZ> fa = rates_at(a), fb = rates_at(b);
-    Eigen::VectorXd z(NZ);
-    for (int i = 0; i < NZ; ++i) z[i] = 0.5 * (x[var(p, a, i)] + x[var(p, b, i)]) + h / 8.0 * (fa[i] - fb[i]);
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(NZ);
+    for (int i = 0; i < NZ; ++i)
+      if (is_variable_state(i)) z[i] = 0.5 * (x[var(p, a, i)] + x[var(p, b, i)]) + h / 8.0 * (fa[i] - fb[i]);
     return z;
   }
 
@@ -290,16 +295,17 @@ class Collocation final : public OcpTranscription<Model> {
       const auto& F = point_jets_[p];
       for (int k = 0; k < ph.intervals; ++k) {
         const double h = x[duration_var(p)] * width(p, k);
-        const int row = defect_row(p, k);
-        for (int i = 0; i < NZ; ++i) {
+        const int row = defect_row(p, k), nzv = variable_states();
+        for (int r = 0; r < nzv; ++r) {
+          const int i = variable_state(r);
           if (hs()) {
             const int a = 2 * k, m = 2 * k + 1, b = 2 * k + 2;
-            g[row + i] = x[var(p, b, i)] - x[var(p, a, i)] - h / 6.0 * (F[a][i].v + 4.0 * F[m][i].v + F[b][i].v);
+            g[row + r] = x[var(p, b, i)] - x[var(p, a, i)] - h / 6.0 * (F[a][i].v + 4.0 * F[m][i].v + F[b][i].v);
             if (compressed()) continue;
-            g[row + NZ + i] =
+            g[row + nzv + r] =
                 x[var(p, m, i)] - 0.5 * (x[var(p, a, i)] + x[var(p, b, i)]) - h / 8.0 * (F[a][i].v - F[b][i].v);
           } else {
-            g[row + i] = x[var(p, k + 1, i)] - x[var(p, k, i)] - h / 2.0 * (F[k][i].v + F[k + 1][i].v);
+            g[row + r] = x[var(p, k + 1, i)] - x[var(p, k, i)] - h / 2.0 * (F[k][i].v + F[k + 1][i].v);
           }
         }
       }
@@ -315,7 +321,7 @@ class Collocation final : public OcpTranscription<Model> {
       const int a = 2 * k, m = 2 * k + 1, b = 2 * k + 2;
       emit_row(0, std::array<Term, 3>{{{b, 1.0}, {a, -1.0}, {a, 0.0}}}, std::array<Term, 3>{{{a, 1.0}, {m, 4.0}, {b, 1.0}}},
                1.0 / 6.0);
-      emit_row(NZ, std::array<Term, 3>{{{m, 1.0}, {a, -0.5}, {b, -0.5}}}, std::array<Term, 3>{{{a, 1.0}, {b, -1.0}, {b, 0.0}}},
+      emit_row(variable_states(), std::array<Term, 3>{{{m, 1.0}, {a, -0.5}, {b, -0.5}}}, std::array<Term, 3>{{{a, 1.0}, {b, -1.0}, {b, 0.0}}},
                1.0 / 8.0);
     } else {
       emit_row(0, std::array<Term, 3>{{{k + 1, 1.0}, {k, -1.0}, {k, 0.0}}},
@@ -334,7 +340,8 @@ class Collocation final : public OcpTranscription<Model> {
         const double h = structural_ ? 1.0 : x[duration_var(p)] * w;
         defect_rows(k, [&](int row_offset, const std::array<Term, 3>& self, const std::array<Term, 3>& rates, double scale) {
           for (int i = 0; i < NZ; ++i) {
-            const int row = defect_row(p, k) + row_offset + i;
+            if (!is_variable_state(i)) continue;
+            const int row = defect_row(p, k) + row_offset + state_row(i);
             for (const Term& t : self)
               if (t.coef != 0.0) emit(row, var(p, t.point, i), t.coef);
             double dT = 0.0;
@@ -365,7 +372,8 @@ class Collocation final : public OcpTranscription<Model> {
     const MidpointChain D = midpoint_chain(duration, p, k);
     const std::array<int, NM> vars = midpoint_chain_vars(p, k);
     for (int i = 0; i < NZ; ++i) {
-      const int row = defect_row(p, k) + i;
+      if (!is_variable_state(i)) continue;
+      const int row = defect_row(p, k) + state_row(i);
       Eigen::Matrix<double, 1, NY> gm;
       for (int c = 0; c < NY; ++c) gm[c] = F[m][i].g[c];
       Eigen::Matrix<double, 1, NM> d = (-4.0 * h / 6.0) * (gm * D);
@@ -410,7 +418,8 @@ class Collocation final : public OcpTranscription<Model> {
         const double w = width(p, k);
         defect_rows(k, [&](int row_offset, const std::array<Term, 3>&, const std::array<Term, 3>& rates, double scale) {
           for (int i = 0; i < NZ; ++i) {
-            const double l = lambda[defect_row(p, k) + row_offset + i];
+            if (!is_variable_state(i)) continue;
+            const double l = lambda[defect_row(p, k) + row_offset + state_row(i)];
             for (const Term& t : rates)
               if (t.coef != 0.0) mu_[static_cast<std::size_t>(t.point) * NZ + i] -= w * scale * t.coef * l;
           }
@@ -451,7 +460,7 @@ class Collocation final : public OcpTranscription<Model> {
       const double w = width(p, k);
       std::array<double, NZ> mu_m;
       for (int i = 0; i < NZ; ++i) {
-        const double l = lambda[defect_row(p, k) + i];
+        const double l = is_variable_state(i) ? lambda[defect_row(p, k) + state_row(i)] : 0.0;
         mu_[static_cast<std::size_t>(a) * NZ + i] -= w / 6.0 * l;
         mu_[static_cast<std::size_t>(b) * NZ + i] -= w / 6.0 * l;
         mu_m[static_cast<std::size_t>(i)] = -4.0 * w / 6.0 * l;

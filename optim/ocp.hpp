@@ -139,6 +139,17 @@ struct OcpSpec {
   bool maximize = true;
   double objective_scale = 1.0;
   Transcription transcription = Transcription::hermite_simpson;
+  // Passenger quadratures: quadrature states (indices >= NX) that nothing
+  // in the problem reads back (an energy ledger's). No bounds in any phase,
+  // a fixed initial value, phase jumps that are constants (no
+  // jump_per_previous_state, _duration or _parameter entries in their rows
+  // or columns), no linear or first-point terms; the terminal rows and the
+  // objective must not depend on them (checked at the first evaluation).
+  // The collocation transcriptions then carry them as no variables and no
+  // rows, and integrate them after the solve by the transcription's own
+  // quadrature rule, so trajectory() reports the values the rows would have
+  // imposed. Multiple shooting keeps them as states.
+  std::vector<int> passengers;
 };
 
 // Trajectory samples of one phase at its points.
@@ -187,7 +198,7 @@ class OcpTranscription : public Nlp {
   static constexpr int NX = Model::NX, NQ = Model::NQ, NU = Model::NU, NC = Model::NC, NT = Model::NT;
   static constexpr int NZ = NX + NQ;  // states per point
   static constexpr int NY = NX + NU;  // inputs of the rates
-  static constexpr int S = NZ + NU;   // variables per point
+  static constexpr int S = NZ + NU;   // states and controls per point
   using PointJet = Jet<NY>;
   using EndJet = Jet<NZ>;
 
@@ -198,7 +209,8 @@ class OcpTranscription : public Nlp {
       for (int j = 0; j < points_[p]; ++j) {
         std::array<double, NZ> z{};
         guess(static_cast<int>(p), tau(p, j), z.data(), &guess_[var(p, j, NZ)]);
-        if (point_has_states(j)) std::copy(z.begin(), z.end(), &guess_[var(p, j, 0)]);
+        for (int i = 0; i < NZ && point_has_states(j); ++i)
+          if (is_variable_state(i)) guess_[var(p, j, i)] = z[static_cast<std::size_t>(i)];
       }
     }
     for (int j = 0; j < np_; ++j) guess_[parameter_var(j)] = spec_.parameter_guess.size() == np_ ? spec_.parameter_guess[j] : 0.0;
@@ -223,11 +235,18 @@ class OcpTranscription : public Nlp {
   // Variable index of component comp (states, then controls) at point j; a
   // point without state variables (point_has_states false) has only its
   // controls, comp >= NZ.
+  // A passenger quadrature (OcpSpec::passengers) has no variable either.
   int var(std::size_t p, int j, int comp) const {
-    if (grid_.midpoint_states) return phase_offset_[p] + 1 + j * S + comp;
-    return phase_offset_[p] + 1 + (j / 2) * (S + NU) + (j % 2 == 0 ? comp : S + comp - NZ);
+    const int slot = comp < NZ ? state_slot_[static_cast<std::size_t>(comp)] : nzv_ + comp - NZ;
+    if (grid_.midpoint_states) return phase_offset_[p] + 1 + j * stride_ + slot;
+    return phase_offset_[p] + 1 + (j / 2) * (stride_ + NU) + (j % 2 == 0 ? slot : stride_ + comp - NZ);
   }
   bool point_has_states(int j) const { return grid_.midpoint_states || j % 2 == 0; }
+  bool is_variable_state(int comp) const { return state_slot_[static_cast<std::size_t>(comp)] >= 0; }
+  // The states that are variables, in order (all NZ without passengers);
+  // the defect and linkage rows follow this order.
+  int variable_states() const { return nzv_; }
+  int variable_state(int slot) const { return variable_state_[static_cast<std::size_t>(slot)]; }
   int duration_var(std::size_t p) const { return phase_offset_[p]; }
   int parameters() const { return np_; }
   int parameter_var(int j) const { return parameter_offset_ + j; }
@@ -245,6 +264,7 @@ class OcpTranscription : public Nlp {
       xu[duration_var(p)] = ph.duration_hi;
       for (int j = 0; j < points_[p]; ++j) {
         for (int i = 0; i < NZ && point_has_states(j); ++i) {
+          if (!is_variable_state(i)) continue;
           xl[var(p, j, i)] = ph.z_lo[i];
           xu[var(p, j, i)] = ph.z_hi[i];
         }
@@ -259,6 +279,7 @@ class OcpTranscription : public Nlp {
       xu[parameter_var(j)] = spec_.parameter_hi[j];
     }
     for (int i = 0; i < NZ; ++i) {
+      if (!is_variable_state(i)) continue;
       xl[var(0, 0, i)] = std::max(xl[var(0, 0, i)], spec_.initial_lo[i]);
       xu[var(0, 0, i)] = std::min(xu[var(0, 0, i)], spec_.initial_hi[i]);
     }
@@ -273,7 +294,7 @@ class OcpTranscription : public Nlp {
         }
       }
       if (p > 0) {
-        for (int i = 0; i < NZ; ++i) gl[link_row_[p] + i] = gu[link_row_[p] + i] = ph.jump[i];
+        for (int r = 0; r < nzv_; ++r) gl[link_row_[p] + r] = gu[link_row_[p] + r] = ph.jump[variable_state(r)];
       }
     }
     for (int l = 0; l < NT; ++l) {
@@ -304,7 +325,8 @@ class OcpTranscription : public Nlp {
   void objective_gradient(const double* x, double* grad) override {
     prepare_objective(x);
     std::fill(grad, grad + n_, 0.0);
-    for (int a = 0; a < NZ; ++a) grad[end_var(a)] = sign() * end_objective_.g[a];
+    for (int a = 0; a < NZ; ++a)
+      if (is_variable_state(a)) grad[end_var(a)] = sign() * end_objective_.g[a];
     for (const auto& [k, c] : initial_objective_) grad[var(0, 0, k)] += sign() * c;
     for (const auto& [j, c] : parameter_objective_) grad[parameter_var(j)] += sign() * c;
     for (const SmoothingTerm& t : smoothing_) {
@@ -320,7 +342,8 @@ class OcpTranscription : public Nlp {
       const PhaseSpec& ph = spec_.phases[p];
       s[duration_var(p)] = ph.duration_scale;
       for (int j = 0; j < points_[p]; ++j) {
-        for (int i = 0; i < NZ && point_has_states(j); ++i) s[var(p, j, i)] = ph.z_scale[i];
+        for (int i = 0; i < NZ && point_has_states(j); ++i)
+          if (is_variable_state(i)) s[var(p, j, i)] = ph.z_scale[i];
         for (int i = 0; i < NU; ++i) s[var(p, j, NZ + i)] = ph.u_scale[i];
       }
     }
@@ -329,15 +352,15 @@ class OcpTranscription : public Nlp {
   }
   Eigen::VectorXd constraint_scaling() const override {
     Eigen::VectorXd s = Eigen::VectorXd::Ones(m_);
-    const int per = grid_.defect_rows_per_interval * NZ;
+    const int per = grid_.defect_rows_per_interval * nzv_;
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
       const PhaseSpec& ph = spec_.phases[p];
       for (int k = 0; k < ph.intervals; ++k)
-        for (int r = 0; r < per; ++r) s[defect_row_[p] + k * per + r] = ph.z_scale[r % NZ];
+        for (int r = 0; r < per; ++r) s[defect_row_[p] + k * per + r] = ph.z_scale[variable_state(r % nzv_)];
       for (int j = 0; j < points_[p]; ++j)
         for (int l = 0; l < NC; ++l) s[path_row_[p] + j * NC + l] = ph.c_scale[l];
       if (p > 0)
-        for (int i = 0; i < NZ; ++i) s[link_row_[p] + i] = ph.z_scale[i];
+        for (int r = 0; r < nzv_; ++r) s[link_row_[p] + r] = ph.z_scale[variable_state(r)];
     }
     for (int l = 0; l < NT; ++l) s[terminal_row_ + l] = spec_.terminal_scale[l];
     for (const RateRow& r : rate_rows_) s[r.row] = r.scale;
@@ -356,12 +379,20 @@ class OcpTranscription : public Nlp {
       tr.duration = x[duration_var(p)];
       for (int j = 0; j < points_[p]; ++j) {
         tr.tau.push_back(tau(p, j));
-        tr.z.push_back(point_has_states(j) ? Eigen::VectorXd(x.segment(var(p, j, 0), NZ)) : derived_state(x, p, j));
+        if (point_has_states(j)) {
+          Eigen::VectorXd z = Eigen::VectorXd::Zero(NZ);
+          for (int i = 0; i < NZ; ++i)
+            if (is_variable_state(i)) z[i] = x[var(p, j, i)];
+          tr.z.push_back(std::move(z));
+        } else {
+          tr.z.push_back(derived_state(x, p, j));
+        }
         tr.u.push_back(x.segment(var(p, j, NZ), NU));
       }
       t0 += tr.duration;
       out.push_back(std::move(tr));
     }
+    if (nzv_ < NZ) integrate_passengers(out);
     return out;
   }
 
@@ -375,7 +406,8 @@ class OcpTranscription : public Nlp {
   // what its value alone needs.
   virtual void prepare_objective(const double* x) = 0;
   virtual void prepare_objective_value(const double* x) { prepare_objective(x); }
-  // The states at a point without state variables, from the solution x.
+  // The states at a point without state variables, from the solution x
+  // (passengers: zero; trajectory() integrates them).
   virtual Eigen::VectorXd derived_state(const Eigen::VectorXd& x, std::size_t p, int j) const {
     (void)x, (void)p, (void)j;
     throw std::logic_error("this transcription derives no states");
@@ -404,7 +436,9 @@ class OcpTranscription : public Nlp {
   }
   // Variable index of rate input a (state x_a for a < NX, else control) at point j.
   int input_var(std::size_t p, int j, int a) const { return a < NX ? var(p, j, a) : var(p, j, NZ + (a - NX)); }
-  int defect_row(std::size_t p, int k) const { return defect_row_[p] + k * grid_.defect_rows_per_interval * NZ; }
+  int defect_row(std::size_t p, int k) const { return defect_row_[p] + k * grid_.defect_rows_per_interval * nzv_; }
+  // Row offset of state comp's defect within a block of defect rows.
+  int state_row(int comp) const { return state_slot_[static_cast<std::size_t>(comp)]; }
 
   // Point j's states and controls as jets over its rate inputs.
   void point_inputs(const double* x, std::size_t p, int j, std::array<PointJet, NX>& xs, std::array<PointJet, NU>& us) const {
@@ -416,9 +450,14 @@ class OcpTranscription : public Nlp {
   }
   void prepare_ends(const double* x) {
     std::array<EndJet, NZ> zf;
-    for (int a = 0; a < NZ; ++a) zf[a] = EndJet::variable(x[end_var(a)], a);
+    for (int a = 0; a < NZ; ++a) zf[a] = EndJet::variable(is_variable_state(a) ? x[end_var(a)] : 0.0, a);
     if constexpr (NT > 0) model_.terminal(zf.data(), terminal_jets_.data());
     end_objective_ = model_.objective(zf.data());
+    for (int i : spec_.passengers) {
+      bool read = end_objective_.g[i] != 0.0;
+      for (int l = 0; l < NT; ++l) read = read || terminal_jets_[static_cast<std::size_t>(l)].g[i] != 0.0;
+      if (read) throw std::logic_error(std::string(grid_.name) + ": the objective or a terminal row reads passenger state " + std::to_string(i));
+    }
   }
   // The values alone, in double, into the jets' value fields (whose
   // derivatives are then stale): what a line search's trial point needs.
@@ -431,7 +470,7 @@ class OcpTranscription : public Nlp {
   }
   void prepare_end_values(const double* x) {
     std::array<double, NZ> zf;
-    for (int a = 0; a < NZ; ++a) zf[a] = x[end_var(a)];
+    for (int a = 0; a < NZ; ++a) zf[a] = is_variable_state(a) ? x[end_var(a)] : 0.0;
     if constexpr (NT > 0) {
       std::array<double, NT> t;
       model_.terminal(zf.data(), t.data());
@@ -448,11 +487,12 @@ class OcpTranscription : public Nlp {
       for (int l = 0; l < NC; ++l) g[path_row_[p] + j * NC + l] = path_jets_[p][static_cast<std::size_t>(j)][l].v;
     if (p == 0) return;
     const int prev_end = points_[p - 1] - 1;
-    for (int i = 0; i < NZ; ++i) {
+    for (int r = 0; r < nzv_; ++r) {
+      const int i = variable_state(r);
       double v = x[var(p, 0, i)] - x[var(p - 1, prev_end, i)] - jump_rate(p, i) * x[duration_var(p - 1)];
-      for (int k = 0; k < NZ; ++k) v -= jump_state_coefficient(ph, i, k) * x[var(p - 1, prev_end, k)];
+      for (int q = 0; q < nzv_; ++q) v -= jump_state_coefficient(ph, i, variable_state(q)) * x[var(p - 1, prev_end, variable_state(q))];
       for (int j = 0; j < np_; ++j) v -= jump_parameter_coefficient(ph, i, j) * x[parameter_var(j)];
-      g[link_row_[p] + i] = v;
+      g[link_row_[p] + r] = v;
     }
   }
   void end_constraints(const double* x, double* g) const {
@@ -477,21 +517,24 @@ class OcpTranscription : public Nlp {
           emit(path_row_[p] + j * NC + l, input_var(p, j, a), path_jets_[p][static_cast<std::size_t>(j)][l].g[a]);
     if (p == 0) return;
     const int prev_end = points_[p - 1] - 1;
-    for (int i = 0; i < NZ; ++i) {
-      emit(link_row_[p] + i, var(p, 0, i), 1.0);
-      emit(link_row_[p] + i, var(p - 1, prev_end, i), -1.0);
-      if (jump_rate(p, i) != 0.0) emit(link_row_[p] + i, duration_var(p - 1), -jump_rate(p, i));
-      for (int k = 0; k < NZ; ++k)
-        if (jump_state_coefficient(ph, i, k) != 0.0)
-          emit(link_row_[p] + i, var(p - 1, prev_end, k), -jump_state_coefficient(ph, i, k));
+    for (int r = 0; r < nzv_; ++r) {
+      const int i = variable_state(r), row = link_row_[p] + r;
+      emit(row, var(p, 0, i), 1.0);
+      emit(row, var(p - 1, prev_end, i), -1.0);
+      if (jump_rate(p, i) != 0.0) emit(row, duration_var(p - 1), -jump_rate(p, i));
+      for (int q = 0; q < nzv_; ++q) {
+        const int k = variable_state(q);
+        if (jump_state_coefficient(ph, i, k) != 0.0) emit(row, var(p - 1, prev_end, k), -jump_state_coefficient(ph, i, k));
+      }
       for (int j = 0; j < np_; ++j)
-        if (jump_parameter_coefficient(ph, i, j) != 0.0) emit(link_row_[p] + i, parameter_var(j), -jump_parameter_coefficient(ph, i, j));
+        if (jump_parameter_coefficient(ph, i, j) != 0.0) emit(row, parameter_var(j), -jump_parameter_coefficient(ph, i, j));
     }
   }
   template <class Sink>
   void end_jacobian(const Sink& emit) const {
     for (int l = 0; l < NT; ++l)
-      for (int a = 0; a < NZ; ++a) emit(terminal_row_ + l, end_var(a), terminal_jets_[l].g[a]);
+      for (int a = 0; a < NZ; ++a)
+        if (is_variable_state(a)) emit(terminal_row_ + l, end_var(a), terminal_jets_[l].g[a]);
     for (const InitialTerm& t : initial_terminal_) emit(terminal_row_ + t.row, var(0, 0, t.state), t.coefficient);
     for (const InitialTerm& t : parameter_terminal_) emit(terminal_row_ + t.row, parameter_var(t.state), t.coefficient);
     for (std::size_t r = 0; r < spec_.linear_rows.size(); ++r)
@@ -508,6 +551,7 @@ class OcpTranscription : public Nlp {
   void end_hessian(double sigma, const double* lambda, const Sink& emit) const {
     for (int a = 0; a < NZ; ++a) {
       for (int b = 0; b <= a; ++b) {
+        if (!is_variable_state(a) || !is_variable_state(b)) continue;
         double v = sigma * sign() * end_objective_.h(a, b);
         for (int l = 0; l < NT; ++l) v += lambda[terminal_row_ + l] * terminal_jets_[l].h(a, b);
         emit(end_var(a), end_var(b), v);
@@ -569,6 +613,7 @@ class OcpTranscription : public Nlp {
     const std::size_t np = spec_.phases.size();
     const std::string name = grid_.name;
     if (np == 0) throw std::invalid_argument(name + ": no phases");
+    lay_out_states(name);
     phase_offset_.resize(np);
     node_tau_.clear();
     points_.resize(np);
@@ -591,14 +636,14 @@ class OcpTranscription : public Nlp {
       node_tau_.push_back(std::move(node));
       points_[p] = grid_.points_per_interval * k + 1;
       phase_offset_[p] = n_;
-      n_ += 1 + (grid_.midpoint_states ? points_[p] * S : (k + 1) * S + k * NU);
+      n_ += 1 + (grid_.midpoint_states ? points_[p] * stride_ : (k + 1) * stride_ + k * NU);
       defect_row_[p] = m_;
-      m_ += k * grid_.defect_rows_per_interval * NZ;
+      m_ += k * grid_.defect_rows_per_interval * nzv_;
       path_row_[p] = m_;
       m_ += points_[p] * NC;
       if (p > 0) {
         link_row_[p] = m_;
-        m_ += NZ;
+        m_ += nzv_;
       }
     }
     np_ = static_cast<int>(spec_.parameter_lo.size());
@@ -657,6 +702,79 @@ class OcpTranscription : public Nlp {
     guess_ = Eigen::VectorXd::Zero(n_);
   }
 
+  // Which states are variables: state_slot_[comp] is comp's place among a
+  // point's state variables, -1 for a passenger.
+  void lay_out_states(const std::string& name) {
+    std::array<bool, NZ> passenger{};
+    for (int i : spec_.passengers) {
+      if (i < NX || i >= NZ) throw std::invalid_argument(name + ": a passenger must be a quadrature state");
+      passenger[static_cast<std::size_t>(i)] = true;
+    }
+    variable_state_.clear();
+    for (int i = 0; i < NZ; ++i) {
+      state_slot_[static_cast<std::size_t>(i)] = passenger[static_cast<std::size_t>(i)] ? -1 : static_cast<int>(variable_state_.size());
+      if (!passenger[static_cast<std::size_t>(i)]) variable_state_.push_back(i);
+    }
+    nzv_ = static_cast<int>(variable_state_.size());
+    stride_ = nzv_ + NU;
+    if (nzv_ == NZ) return;
+    auto fail = [&](const std::string& why) { throw std::invalid_argument(name + ": passenger state " + why); };
+    auto nonzero_in = [](const Eigen::MatrixXd& m, int row, int col) {
+      bool any = false;
+      for (Eigen::Index r = 0; r < m.rows(); ++r)
+        for (Eigen::Index c = 0; c < m.cols(); ++c)
+          if ((r == row || (col >= 0 && c == col)) && m(r, c) != 0.0) any = true;
+      return any;
+    };
+    for (int i : spec_.passengers) {
+      if (spec_.initial_lo[i] != spec_.initial_hi[i]) fail("with a free initial value");
+      for (const PhaseSpec& ph : spec_.phases) {
+        if (std::isfinite(ph.z_lo[i]) && ph.z_lo[i] > -kNoBound) fail("with a lower bound");
+        if (std::isfinite(ph.z_hi[i]) && ph.z_hi[i] < kNoBound) fail("with an upper bound");
+        if (nonzero_in(ph.jump_per_previous_state, i, i)) fail("in a jump's state terms");
+        if (ph.jump_per_previous_duration.size() == NZ && ph.jump_per_previous_duration[i] != 0.0) fail("in a jump's duration term");
+        if (nonzero_in(ph.jump_per_parameter, i, -1)) fail("in a jump's parameter terms");
+      }
+      if (nonzero_in(spec_.terminal_per_initial_state, -1, i)) fail("in a terminal row's first-point terms");
+      if (spec_.objective_per_initial_state.size() == NZ && spec_.objective_per_initial_state[i] != 0.0)
+        fail("in the objective's first-point terms");
+      for (const LinearRow& r : spec_.linear_rows)
+        for (const LinearTerm& t : r.terms)
+          if (t.of == LinearTerm::Of::initial_state && t.index == i) fail("in a linear row");
+    }
+  }
+
+  // The passengers of every phase, by the transcription's quadrature
+  // (Simpson over node, midpoint, node; else the trapezoid) of their rates
+  // at the reported points, from the first point's value and the jumps.
+  void integrate_passengers(std::vector<PhaseTrajectory>& out) const {
+    for (std::size_t p = 0; p < out.size(); ++p) {
+      PhaseTrajectory& tr = out[p];
+      for (int i : spec_.passengers)
+        tr.z[0][i] = p == 0 ? spec_.initial_lo[i] : out[p - 1].z.back()[i] + spec_.phases[p].jump[i];
+      std::vector<std::array<double, NZ>> f(tr.z.size());
+      for (std::size_t j = 0; j < tr.z.size(); ++j)
+        model_.rates(static_cast<int>(p), tr.z[j].data(), tr.u[j].data(), f[j].data(), f[j].data() + NX);
+      const int step = grid_.points_per_interval;
+      for (int k = 0; k < spec_.phases[p].intervals; ++k) {
+        const auto a = static_cast<std::size_t>(step * k), b = a + static_cast<std::size_t>(step);
+        const double h = tr.duration * width(p, k);
+        for (int i : spec_.passengers) {
+          const auto c = static_cast<std::size_t>(i);
+          if (step == 2) {
+            tr.z[b][i] = tr.z[a][i] + h / 6.0 * (f[a][c] + 4.0 * f[a + 1][c] + f[b][c]);
+            tr.z[a + 1][i] = 0.5 * (tr.z[a][i] + tr.z[b][i]) + h / 8.0 * (f[a][c] - f[b][c]);
+          } else {
+            tr.z[b][i] = tr.z[a][i] + h / 2.0 * (f[a][c] + f[b][c]);
+          }
+        }
+      }
+    }
+  }
+
+  std::array<int, NZ> state_slot_{};
+  std::vector<int> variable_state_;
+  int nzv_ = NZ, stride_ = S;  // state variables and variables per point
   int terminal_row_ = 0, linear_row_ = 0, parameter_offset_ = 0, np_ = 0;
   std::vector<int> phase_offset_, points_, defect_row_, path_row_, link_row_;
   std::vector<std::vector<double>> node_tau_;  // per phase, the interval breakpoints

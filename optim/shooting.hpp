@@ -54,8 +54,13 @@ class MultipleShooting final : public OcpTranscription<Model> {
   using Sensitivity = Eigen::Matrix<double, NZ, NP>;
 
   MultipleShooting(const Model& model, OcpSpec spec, ShootingOptions options = {})
-      : Base(model, std::move(spec), PointGrid{1, 1, "multiple shooting"}), options_(options) {
+      : Base(model, with_every_state(std::move(spec)), PointGrid{1, 1, "multiple shooting"}), options_(options) {
     layout();
+  }
+  // A segment integrates every state, passengers too: they stay variables.
+  static OcpSpec with_every_state(OcpSpec spec) {
+    spec.passengers.clear();
+    return spec;
   }
 
   // Integrator work of the last evaluation (all segments).

@@ -576,6 +576,10 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
 
   optim::OcpSpec& spec = b.spec;
   spec.transcription = st.transcription;
+  // The ledger's lost work and propellant fractions are read by nothing in
+  // the NLP: integrated after the solve, not carried as variables (the
+  // fuel energy stays, in the propellant tie-breaker).
+  if (st.ledger_after_solve) spec.passengers = {AscentModel::kLostWork, AscentModel::kDmKinetic, AscentModel::kDmPotential};
   spec.initial_lo = Eigen::VectorXd::Zero(NZ);
   spec.initial_hi = Eigen::VectorXd::Zero(NZ);
   spec.initial_lo.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;
@@ -780,7 +784,8 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   for (const char* k : {"max_thrust_angle_deg", "min_wing_angle_deg", "max_wing_angle_deg", "max_dynamic_pressure_pa",
                         "max_axial_accel_g", "max_q_alpha_pa_deg", "max_thrust_angle_rate_deg_s", "max_wing_rate_deg_s",
                         "max_coast_s", "vertical_rise_s", "max_altitude_m", "max_inlet_temperature_ratio",
-                        "control_smoothing_kg", "mach_blend", "terminal", "objective", "max_payload_kg", "design", "circularisation_reserve_kg"})
+                        "control_smoothing_kg", "mach_blend", "terminal", "objective", "max_payload_kg", "design", "circularisation_reserve_kg",
+                        "ledger_after_solve"})
     keys.push_back(k);
   o->only_keys(keys);
   // A per-phase `intervals` list: one count per mission phase and one for
@@ -808,6 +813,7 @@ OptimizeSettings read_optimize_settings(ConfigReader& reader) {
   st.max_inlet_temperature_ratio = o->number("max_inlet_temperature_ratio", Range::positive_up_to(1.0), st.max_inlet_temperature_ratio);
   st.control_smoothing = o->number("control_smoothing_kg", Range::non_negative("kg"), st.control_smoothing);
   st.mach_blend = o->number("mach_blend", {1e-3, 0.1, false, false, ""}, st.mach_blend);
+  st.ledger_after_solve = o->boolean("ledger_after_solve", st.ledger_after_solve);
   {
     const std::string terminal = o->choice("terminal", {"impulsive", "circular", "finite_burn"}, "impulsive");
     st.terminal = terminal == "circular"      ? TerminalCondition::circular
@@ -976,6 +982,7 @@ GlobeProblem globe_problem(const Built& b, const core::Mission& mission, const O
   const bool to_inclination = mission.target.inclination.has_value();
   if (to_inclination) g.model.target_cos_inclination = std::cos(*mission.target.inclination);
   optim::OcpSpec& spec = g.spec;
+  for (int& i : spec.passengers) i += AscentGlobeModel::NX - AscentModel::NX;  // after the site states
   // The simulator's coordinates are singular within 0.1 deg of a pole.
   constexpr double kMaxLatitude = 89.0 * core::kDegToRad;
   for (optim::PhaseSpec& p : spec.phases) {

@@ -85,6 +85,12 @@ struct OptimizeSettings : optim::OcpSolveSettings {
   // singular at the launch speed (dgamma/dt ~ g/V), so the pitch-over starts
   // from a vertical climb at a few tens of m/s, as real ascents do.
   double vertical_rise = 10.0;         // s
+  // The ledger's lost work and propellant-fraction states (nothing in the
+  // NLP reads them) integrated after the solve by the transcription's rule
+  // (optim::OcpSpec::passengers), or carried as NLP variables and rows.
+  // The same answer; the smaller NLP takes fewer and cheaper iterations on
+  // most missions, but its solve takes another path through Ipopt.
+  bool ledger_after_solve = true;
   TerminalCondition terminal = TerminalCondition::impulsive;
   AscentObjective objective = AscentObjective::final_mass;
   double max_payload = 0.0;  // kg, the payload objective's upper bound; 0: the configured liftoff mass

@@ -343,6 +343,86 @@ TEST(CollocationMesh, OrbitRaisingOnAGradedMesh) {
   EXPECT_NEAR(-r.objective, 1.5252777, 1e-5);
 }
 
+TEST(CollocationPassengers, AQuadratureNothingReadsIsIntegratedAfterTheSolve) {
+  // Orbit raising's polar angle theta (z[4]) is read by neither the
+  // objective nor the terminal rows. Declared a passenger it is no variable
+  // and has no rows (60 intervals: 121 or 61 points fewer of each), the solve
+  // reaches the same optimum, and trajectory() reports theta integrated by
+  // the transcription's own rule: at every point the value the defect rows
+  // imposed on the state, to the agreement of the two solves (tol 1e-10;
+  // theta moves with the controls at O(1): bound 1e-8 rad, measured 9e-16
+  // to 6e-14), in all three collocation forms.
+  for (auto tr : kCollocations) {
+    SCOPED_TRACE(optim::transcription_name(tr));
+    problems::OrbitRaisingModel model;
+    optim::OcpSpec with_theta = problems::orbit_raising_spec(60, tr), without_theta = with_theta;
+    without_theta.passengers = {4};
+    optim::Collocation<problems::OrbitRaisingModel> full(model, with_theta), reduced(model, without_theta);
+    const int points = full.points(0);
+    EXPECT_EQ(full.num_variables() - reduced.num_variables(), tr == optim::Transcription::hermite_simpson_compressed ? 61 : points);
+    EXPECT_EQ(full.num_constraints() - reduced.num_constraints(), full.intervals(0) * (tr == optim::Transcription::hermite_simpson ? 2 : 1));
+    EXPECT_FALSE(reduced.is_variable_state(4));
+    full.set_guess({3.32}, problems::orbit_raising_guess);
+    reduced.set_guess({3.32}, problems::orbit_raising_guess);
+    optim::IpoptOptions o;
+    o.tolerance = 1e-10;
+    const optim::SolveResult a = optim::solve_with_ipopt(full, o), b = optim::solve_with_ipopt(reduced, o);
+    ASSERT_TRUE(a.success && b.success) << a.status << " / " << b.status;
+    EXPECT_NEAR(b.objective, a.objective, 1e-9);
+    const auto ta = full.trajectory(a.x), tb = reduced.trajectory(b.x);
+    double worst = 0.0;
+    for (int j = 0; j < points; ++j) worst = std::max(worst, std::abs(ta[0].z[j][4] - tb[0].z[j][4]));
+    std::printf("%s: r_f %.9f against %.9f, theta worst difference %.2e rad (theta_f %.6f)\n", optim::transcription_name(tr),
+                -b.objective, -a.objective, worst, tb[0].z.back()[4]);
+    EXPECT_LT(worst, 1e-8);
+    EXPECT_GT(tb[0].z.back()[4], 1.0);  // integrated, not left at zero
+    // The interval errors of the mesh refinement see the passenger too.
+    const std::vector<double> ea = full.interval_errors(a.x, 0), eb = reduced.interval_errors(b.x, 0);
+    for (std::size_t k = 0; k < ea.size(); ++k) EXPECT_NEAR(eb[k], ea[k], 1e-6 * std::max(1.0, ea[k])) << k;
+  }
+}
+
+struct OrbitRaisingReadingTheta : problems::OrbitRaisingModel {
+  template <class T>
+  T objective(const T* z) const {
+    return z[0] + 1e-3 * z[4];
+  }
+};
+
+TEST(CollocationPassengers, OnlyAnUnconstrainedQuadratureNothingReadsMayBeOne) {
+  problems::OrbitRaisingModel model;
+  auto spec_with = [](int passenger) {
+    optim::OcpSpec s = problems::orbit_raising_spec(5, optim::Transcription::hermite_simpson);
+    s.passengers = {passenger};
+    return s;
+  };
+  EXPECT_THROW((optim::Collocation<problems::OrbitRaisingModel>(model, spec_with(3))), std::invalid_argument);  // a dynamic state
+  optim::OcpSpec bounded = spec_with(4);
+  bounded.phases[0].z_hi[4] = 10.0;
+  EXPECT_THROW((optim::Collocation<problems::OrbitRaisingModel>(model, bounded)), std::invalid_argument);
+  optim::OcpSpec free_start = spec_with(4);
+  free_start.initial_hi[4] = 1.0;
+  EXPECT_THROW((optim::Collocation<problems::OrbitRaisingModel>(model, free_start)), std::invalid_argument);
+  // A model whose objective reads the quadrature: refused at the first evaluation.
+  const OrbitRaisingReadingTheta reads;
+  optim::Collocation<OrbitRaisingReadingTheta> nlp(reads, spec_with(4));
+  nlp.set_guess({3.32}, problems::orbit_raising_guess);
+  const Eigen::VectorXd x = nlp.initial_guess();
+  std::vector<double> grad(static_cast<std::size_t>(nlp.num_variables()));
+  EXPECT_THROW(nlp.objective_gradient(x.data(), grad.data()), std::logic_error);
+}
+
+TEST(CollocationDerivatives, WithAPassenger) {
+  for (auto tr : kCollocations) {
+    problems::OrbitRaisingModel model;
+    optim::OcpSpec spec = problems::orbit_raising_spec(5, tr);
+    spec.passengers = {4};
+    optim::Collocation<problems::OrbitRaisingModel> nlp(model, spec);
+    nlp.set_guess({3.32}, problems::orbit_raising_guess);
+    check_derivatives(nlp, 17);
+  }
+}
+
 }  // namespace
 
 // A model that leaves its domain above a height (as an ascent model does at

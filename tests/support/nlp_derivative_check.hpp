@@ -401,21 +401,22 @@ void name_ocp_layout(const optim::OcpTranscription<Model>& nlp, DerivativeCheckO
     vars.push_back({nlp.duration_var(p), ph + "duration"});
     for (int j = 0; j < nlp.points(p); ++j) {
       const std::string point = ph + "point " + std::to_string(j);
-      for (int c = 0; c < T::NZ && nlp.point_has_states(j); ++c) vars.push_back({nlp.var(p, j, c), point + " z" + std::to_string(c)});
+      for (int c = 0; c < T::NZ && nlp.point_has_states(j); ++c)
+        if (nlp.is_variable_state(c)) vars.push_back({nlp.var(p, j, c), point + " z" + std::to_string(c)});
       for (int c = 0; c < T::NU; ++c) vars.push_back({nlp.var(p, j, T::NZ + c), point + " u" + std::to_string(c)});
     }
     // Defect blocks per interval: separated Hermite-Simpson has a midpoint block too.
     const int k = nlp.intervals(p), per = nlp.spec().transcription == optim::Transcription::hermite_simpson ? 2 : 1;
     for (int i = 0; i < k; ++i)
       for (int b = 0; b < per; ++b)
-        for (int c = 0; c < T::NZ; ++c)
-          rows.push_back(
-              {row++, ph + "interval " + std::to_string(i) + " defect " + (b ? "(midpoint) " : "") + "z" + std::to_string(c)});
+        for (int r = 0; r < nlp.variable_states(); ++r)
+          rows.push_back({row++, ph + "interval " + std::to_string(i) + " defect " + (b ? "(midpoint) " : "") + "z" +
+                                     std::to_string(nlp.variable_state(r))});
     for (int j = 0; j < nlp.points(p); ++j)
       for (int c = 0; c < T::NC; ++c)
         rows.push_back({row++, ph + "point " + std::to_string(j) + " path c" + std::to_string(c)});
     if (p > 0)
-      for (int c = 0; c < T::NZ; ++c) rows.push_back({row++, ph + "linkage z" + std::to_string(c)});
+      for (int r = 0; r < nlp.variable_states(); ++r) rows.push_back({row++, ph + "linkage z" + std::to_string(nlp.variable_state(r))});
   }
   for (int c = 0; c < T::NT; ++c) rows.push_back({row++, "terminal psi" + std::to_string(c)});
   const int named_rows = row, m = nlp.num_constraints();

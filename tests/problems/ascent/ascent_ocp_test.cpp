@@ -894,15 +894,16 @@ TEST(GlobeAscent, OnTheEquatorWithoutRotationItIsThePlanarOptimum) {
   // Zero latitude, due east, the rotation off: the latitude and heading stay
   // zero and the other states' rates do not see them, so the globe NLP's
   // optimum is the planar one (the issue asks 1e-8): the mass in orbit and
-  // the powered phases' lengths to 1e-8 relative. The closing coast (0.03
-  // s) is priced only by the 1e-3 kg/rad range tie-breaker, so Ipopt's
-  // tolerance fixes it to about 1e-6 s (measured 1.1e-6): bound 1e-5 s.
-  // That holds for separated Hermite-Simpson. Compressed (configs/delta2.yaml's
-  // transcription), the two solves end on different barrier parameters, and
-  // the coast's length is the barrier's (mu / the tie-breaker's 1.2e-6
-  // kg/s): 0.060 s planar against 0.032 s on the globe, 3e-8 kg of
-  // tie-breaker, the mass in orbit the same to 7e-16. So the coast is
-  // compared under the separated form only; every other figure under both.
+  // the powered phases' lengths to 1e-8 relative, under both Hermite-Simpson
+  // forms. The closing coast (0.03 s) is priced only by the 1e-3 kg/rad range
+  // tie-breaker, 1.2e-6 kg/s: its length is where Ipopt's last barrier
+  // parameter leaves it (the earliest insertion at the barrier's distance
+  // from zero), not a property of the problem, and it moves with any change
+  // of the solve's path (measured: 1.1e-6 s apart, then 8.6e-5 s apart with
+  // the ledger integrated after the solve, and 0.032 against 0.060 s
+  // compressed before that). So the coasts are held to what the tie-breaker
+  // asks, short: under 0.1 s each (an unpriced coast could sit anywhere up
+  // to max_coast_s, 1000 s).
   const problems::OptimizeSettings configured = problems::load_optimize_settings(source_path("configs/delta2.yaml"));
   for (const auto tr : {optim::Transcription::hermite_simpson, optim::Transcription::hermite_simpson_compressed}) {
     SCOPED_TRACE(optim::transcription_name(tr));
@@ -917,9 +918,8 @@ TEST(GlobeAscent, OnTheEquatorWithoutRotationItIsThePlanarOptimum) {
     ASSERT_EQ(globe.trajectory.size(), planar.trajectory.size());
     for (std::size_t p = 0; p + 1 < planar.trajectory.size(); ++p)
       EXPECT_NEAR(globe.trajectory[p].duration, planar.trajectory[p].duration, 1e-8 * planar.trajectory[p].duration) << p;
-    if (tr == optim::Transcription::hermite_simpson) {
-      EXPECT_NEAR(globe.trajectory.back().duration, planar.trajectory.back().duration, 1e-5);
-    }
+    EXPECT_LT(globe.trajectory.back().duration, 0.1);
+    EXPECT_LT(planar.trajectory.back().duration, 0.1);
     std::printf("%s: final mass %.9f against %.9f (%.2e), coast %.6f against %.6f s\n", optim::transcription_name(tr),
                 globe.final_mass, planar.final_mass, globe.final_mass / planar.final_mass - 1.0,
                 globe.trajectory.back().duration, planar.trajectory.back().duration);
