@@ -628,6 +628,13 @@ AeroForces<T> aero_forces(const AtmosphereState<T>& atm, const T& speed, const T
       return {0.0, q * (0.0 * geometry.wing_area + cd_body * geometry.cross_section), mach, q, false};
     }
   }
+  // No wing (the optimiser removes one it holds at zero incidence): its
+  // shock-expansion evaluation would only be multiplied by zero.
+  if (geometry.wing_area == 0.0) {
+    const T cd_body =
+        body_factor * body_drag_coefficient(mach, geometry.body_drag_coefficient, opt.gamma, opt.regime_blend);
+    return {T(0.0), q * (cd_body * geometry.cross_section), mach, q, false};
+  }
   const WingCoefficients<T> wing = wing_coefficients(mach, alpha_rad, opt);
   const T cd_body =
       body_factor * body_drag_coefficient(mach, geometry.body_drag_coefficient, opt.gamma, opt.regime_blend);

@@ -580,6 +580,9 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
   // the NLP: integrated after the solve, not carried as variables (the
   // fuel energy stays, in the propellant tie-breaker).
   if (st.ledger_after_solve) spec.passengers = {AscentModel::kLostWork, AscentModel::kDmKinetic, AscentModel::kDmPotential};
+  // A slot no variable-flow stage uses is zero throughout, unbounded and
+  // read by nothing: not an NLP variable either.
+  for (int k = slots; k < kSlots; ++k) spec.passengers.push_back(kSlot0 + k);
   spec.initial_lo = Eigen::VectorXd::Zero(NZ);
   spec.initial_hi = Eigen::VectorXd::Zero(NZ);
   spec.initial_lo.head(4) << mission.launch.altitude, mission.launch.speed, core::kPi / 2, m0;

@@ -43,7 +43,7 @@ TEST(Tutorial, TheQuotedFigures) {
         "  margin over the payload (kg)                  228.51            0.00          382.77",
         "  lambda_P,LOSS                                 0.5142          0.5202          0.3876",
         "delta-v loss: drag (m/s)                         854.3           896.8            91.5",
-        "delta-v loss: steering (m/s)                     981.9           707.1           284.9"}}};
+        "delta-v loss: steering (m/s)                     981.9           707.1           284.7"}}};
   for (const Quoted& step : steps) {
     const CommandResult r = run(std::string(step.command) + " " + kConfig);
     ASSERT_EQ(r.code, 0) << step.command << "\n" << r.output;
