@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <concepts>
 #include <functional>
@@ -238,6 +239,7 @@ class OcpTranscription : public Nlp {
   // A passenger quadrature (OcpSpec::passengers) has no variable either.
   int var(std::size_t p, int j, int comp) const {
     const int slot = comp < NZ ? state_slot_[static_cast<std::size_t>(comp)] : nzv_ + comp - NZ;
+    assert(slot >= 0 && (point_has_states(j) || comp >= NZ));  // a passenger, or a derived midpoint state, has no variable
     if (grid_.midpoint_states) return phase_offset_[p] + 1 + j * stride_ + slot;
     return phase_offset_[p] + 1 + (j / 2) * (stride_ + NU) + (j % 2 == 0 ? slot : stride_ + comp - NZ);
   }
