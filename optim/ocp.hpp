@@ -233,10 +233,10 @@ class OcpTranscription : public Nlp {
   double width(std::size_t p, int k) const {
     return node_tau_[p][static_cast<std::size_t>(k) + 1] - node_tau_[p][static_cast<std::size_t>(k)];
   }
-  // Variable index of component comp (states, then controls) at point j; a
+  // Variable index of component comp (states, then controls) at point j. A
   // point without state variables (point_has_states false) has only its
-  // controls, comp >= NZ.
-  // A passenger quadrature (OcpSpec::passengers) has no variable either.
+  // controls, comp >= NZ; a passenger quadrature (OcpSpec::passengers) has
+  // no variable at any point.
   int var(std::size_t p, int j, int comp) const {
     const int slot = comp < NZ ? state_slot_[static_cast<std::size_t>(comp)] : nzv_ + comp - NZ;
     assert(slot >= 0 && (point_has_states(j) || comp >= NZ));  // a passenger, or a derived midpoint state, has no variable
