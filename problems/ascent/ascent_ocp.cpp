@@ -268,7 +268,9 @@ Built build(const core::Mission& mission, const OptimizeSettings& st, const core
     p.z_scale = Eigen::VectorXd(NZ);
     const double energy_ref = std::max(1e-3, m0 * 4.0e6 * 1e-9);  // GJ
     p.z_scale.head(kSlot0) << 1e-5, 1e-3, 1.0, 1.0 / m0, 10.0, 1.0 / energy_ref, 1.0 / energy_ref, 1.0 / m0, 1.0 / m0;
-    // An unused slot stays at zero through its defects alone: bounds fixing
+    // An unused slot is no collocation variable at all (a passenger, in
+    // build() below); multiple shooting keeps it as a state, and there it
+    // stays at zero through its defects alone: bounds fixing
     // it would leave those rows without a free variable, a rank-deficient
     // Jacobian that slowed RABCC's solves threefold. Nor has it a lower
     // bound: a state that is constant at a bound sits where the barrier
