@@ -61,9 +61,10 @@ class Collocation final : public OcpTranscription<Model> {
   std::vector<double> interval_errors(const Eigen::VectorXd& x, std::size_t p, int substeps = 16) const {
     const PhaseSpec& ph = spec_.phases[p];
     std::vector<double> err(static_cast<std::size_t>(ph.intervals), 0.0);
-    // Every state, passengers (integrated by the transcription's rule) too.
-    const std::vector<PhaseTrajectory> tr = this->trajectory(x);
-    const std::vector<Eigen::VectorXd>& zs = tr[p].z;
+    // Every state, passengers too, as the transcription's rows impose them.
+    // A passenger starts from zero here: its rates do not read it, so the
+    // errors are those of its true values.
+    const std::vector<Eigen::VectorXd> zs = this->phase_trajectory(x, p, Eigen::VectorXd::Zero(NZ)).z;
     for (int k = 0; k < ph.intervals; ++k) {
       const double h = x[duration_var(p)] * width(p, k);
       const int j0 = hs() ? 2 * k : k, j1 = hs() ? 2 * k + 2 : k + 1;
@@ -195,23 +196,23 @@ class Collocation final : public OcpTranscription<Model> {
     have_cache_ = have_values_ = false;  // the values below overwrite the jets'
     values_x_.assign(x, x + n_);
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
-      for (int pass = 0; pass < 2; ++pass)  // a compressed midpoint's states come from both its nodes' rates
-      for (int j = 0; j < points(p); ++j) {
-        if (point_has_states(j) != (pass == 0)) continue;
-        std::array<double, NX> xs;
+      auto evaluate = [&](int j, const std::array<double, NX>& xs) {
         std::array<double, NU> us;
-        if (point_has_states(j)) {
-          for (int a = 0; a < NX; ++a) xs[a] = x[var(p, j, a)];
-        } else {
-          xs = midpoint_states(x, p, j / 2);
-        }
         for (int a = 0; a < NU; ++a) us[a] = x[var(p, j, NZ + a)];
         std::array<double, NZ> f;
         model_.rates(static_cast<int>(p), xs.data(), us.data(), f.data(), f.data() + NX);
         auto& F = point_jets_[p][static_cast<std::size_t>(j)];
         for (int i = 0; i < NZ; ++i) F[i].v = f[i];
         this->evaluate_path_values(p, j, xs.data(), us.data());
+      };
+      for (int j = 0; j < points(p); ++j) {
+        if (!point_has_states(j)) continue;
+        std::array<double, NX> xs;
+        for (int a = 0; a < NX; ++a) xs[a] = x[var(p, j, a)];
+        evaluate(j, xs);
       }
+      // A compressed midpoint's states come from both its nodes' rates.
+      for (int k = 0; compressed() && k < spec_.phases[p].intervals; ++k) evaluate(2 * k + 1, midpoint_states(x, p, k));
     }
     this->prepare_end_values(x);
     have_values_ = true;
@@ -225,26 +226,8 @@ class Collocation final : public OcpTranscription<Model> {
     const int a = 2 * k, b = 2 * k + 2;
     const double h = x[duration_var(p)] * width(p, k);
     std::array<double, NX> xm;
-    for (int i = 0; i < NX; ++i)
-      xm[i] = 0.5 * (x[var(p, a, i)] + x[var(p, b, i)]) + h / 8.0 * (F[a][i].v - F[b][i].v);
+    for (int i = 0; i < NX; ++i) xm[i] = hermite_midpoint(x[var(p, a, i)], x[var(p, b, i)], F[a][i].v, F[b][i].v, h);
     return xm;
-  }
-
-  Eigen::VectorXd derived_state(const Eigen::VectorXd& x, std::size_t p, int j) const override {
-    const int k = j / 2, a = 2 * k, b = 2 * k + 2;
-    const double h = x[duration_var(p)] * width(p, k);
-    auto rates_at = [&](int point) {
-      std::array<double, NZ> f;
-      std::array<double, NU> u;
-      for (int i = 0; i < NU; ++i) u[i] = x[var(p, point, NZ + i)];
-      model_.rates(static_cast<int>(p), &x[var(p, point, 0)], u.data(), f.data(), f.data() + NX);
-      return f;
-    };
-    const std::array<double, NZ> fa = rates_at(a), fb = rates_at(b);
-    Eigen::VectorXd z = Eigen::VectorXd::Zero(NZ);
-    for (int i = 0; i < NZ; ++i)
-      if (is_variable_state(i)) z[i] = 0.5 * (x[var(p, a, i)] + x[var(p, b, i)]) + h / 8.0 * (fa[i] - fb[i]);
-    return z;
   }
 
   // Compressed Hermite-Simpson: the derivatives of a midpoint's inputs

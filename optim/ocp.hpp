@@ -183,6 +183,13 @@ inline double jump_state_coefficient(const PhaseSpec& ph, int i, int k) {
   return e.rows() > i && e.cols() > k ? e(i, k) : 0.0;
 }
 
+// Hermite-Simpson's midpoint value of a state from its node values and
+// rates over an interval of length h: (z_a + z_b)/2 + h (f_a - f_b)/8.
+template <class T>
+T hermite_midpoint(const T& za, const T& zb, const T& fa, const T& fb, double h) {
+  return 0.5 * (za + zb) + h / 8.0 * (fa - fb);
+}
+
 // How a transcription places its points and defect rows on each interval.
 struct PointGrid {
   int points_per_interval;        // 2 for Hermite-Simpson (node and midpoint), else 1
@@ -376,26 +383,63 @@ class OcpTranscription : public Nlp {
     std::vector<PhaseTrajectory> out;
     double t0 = 0.0;
     for (std::size_t p = 0; p < spec_.phases.size(); ++p) {
-      PhaseTrajectory tr;
+      // A passenger carries on from the previous phase's end, plus its jump.
+      Eigen::VectorXd first = p == 0 ? spec_.initial_lo : Eigen::VectorXd(out.back().z.back() + spec_.phases[p].jump);
+      PhaseTrajectory tr = phase_trajectory(x, p, first);
       tr.start_time = t0;
-      tr.duration = x[duration_var(p)];
-      for (int j = 0; j < points_[p]; ++j) {
-        tr.tau.push_back(tau(p, j));
-        if (point_has_states(j)) {
-          Eigen::VectorXd z = Eigen::VectorXd::Zero(NZ);
-          for (int i = 0; i < NZ; ++i)
-            if (is_variable_state(i)) z[i] = x[var(p, j, i)];
-          tr.z.push_back(std::move(z));
-        } else {
-          tr.z.push_back(derived_state(x, p, j));
-        }
-        tr.u.push_back(x.segment(var(p, j, NZ), NU));
-      }
       t0 += tr.duration;
       out.push_back(std::move(tr));
     }
-    if (nzv_ < NZ) integrate_passengers(out);
     return out;
+  }
+
+  // Phase p's trajectory at its points (start_time 0). The states that are
+  // no variables are reconstructed as the transcription's rows impose them,
+  // from each point's rates evaluated once: a compressed midpoint's as the
+  // nodes' Hermite interpolant, a passenger by the transcription's
+  // quadrature rule (Simpson over node, midpoint, node, else the trapezoid)
+  // from its value in first (only passengers are read from first).
+  PhaseTrajectory phase_trajectory(const Eigen::VectorXd& x, std::size_t p, const Eigen::VectorXd& first) const {
+    PhaseTrajectory tr;
+    tr.duration = x[duration_var(p)];
+    for (int j = 0; j < points_[p]; ++j) {
+      tr.tau.push_back(tau(p, j));
+      Eigen::VectorXd z = Eigen::VectorXd::Zero(NZ);
+      for (int i = 0; i < NZ && point_has_states(j); ++i)
+        if (is_variable_state(i)) z[i] = x[var(p, j, i)];
+      tr.z.push_back(std::move(z));
+      tr.u.push_back(x.segment(var(p, j, NZ), NU));
+    }
+    if (nzv_ == NZ && grid_.midpoint_states) return tr;  // every state is a variable
+    std::vector<std::array<double, NZ>> f(tr.z.size());
+    auto rates_at = [&](std::size_t j) {
+      model_.rates(static_cast<int>(p), tr.z[j].data(), tr.u[j].data(), f[j].data(), f[j].data() + NX);
+    };
+    const auto step = static_cast<std::size_t>(grid_.points_per_interval);
+    for (std::size_t j = 0; j < tr.z.size(); j += step) rates_at(j);  // the nodes
+    for (int k = 0; k < spec_.phases[p].intervals && step == 2; ++k) {
+      const auto a = static_cast<std::size_t>(2 * k), m = a + 1, b = a + 2;
+      const double h = tr.duration * width(p, k);
+      if (!point_has_states(static_cast<int>(m)))
+        for (int i = 0; i < NZ; ++i)
+          if (is_variable_state(i)) tr.z[m][i] = hermite_midpoint(tr.z[a][i], tr.z[b][i], f[a][i], f[b][i], h);
+      rates_at(m);
+    }
+    for (int i : spec_.passengers) tr.z[0][i] = first[i];
+    for (int k = 0; k < spec_.phases[p].intervals && !spec_.passengers.empty(); ++k) {
+      const auto a = step * static_cast<std::size_t>(k), b = a + step;
+      const double h = tr.duration * width(p, k);
+      for (int i : spec_.passengers) {
+        const auto c = static_cast<std::size_t>(i);
+        if (step == 2) {
+          tr.z[b][i] = tr.z[a][i] + h / 6.0 * (f[a][c] + 4.0 * f[a + 1][c] + f[b][c]);
+          tr.z[a + 1][i] = hermite_midpoint(tr.z[a][i], tr.z[b][i], f[a][c], f[b][c], h);
+        } else {
+          tr.z[b][i] = tr.z[a][i] + h / 2.0 * (f[a][c] + f[b][c]);
+        }
+      }
+    }
+    return tr;
   }
 
  protected:
@@ -408,12 +452,6 @@ class OcpTranscription : public Nlp {
   // what its value alone needs.
   virtual void prepare_objective(const double* x) = 0;
   virtual void prepare_objective_value(const double* x) { prepare_objective(x); }
-  // The states at a point without state variables, from the solution x
-  // (passengers: zero; trajectory() integrates them).
-  virtual Eigen::VectorXd derived_state(const Eigen::VectorXd& x, std::size_t p, int j) const {
-    (void)x, (void)p, (void)j;
-    throw std::logic_error("this transcription derives no states");
-  }
 
   double sign() const { return spec_.maximize ? -1.0 : 1.0; }
   double jump_parameter_coefficient(const PhaseSpec& ph, int i, int j) const {
@@ -743,34 +781,6 @@ class OcpTranscription : public Nlp {
       for (const LinearRow& r : spec_.linear_rows)
         for (const LinearTerm& t : r.terms)
           if (t.of == LinearTerm::Of::initial_state && t.index == i) fail("in a linear row");
-    }
-  }
-
-  // The passengers of every phase, by the transcription's quadrature
-  // (Simpson over node, midpoint, node; else the trapezoid) of their rates
-  // at the reported points, from the first point's value and the jumps.
-  void integrate_passengers(std::vector<PhaseTrajectory>& out) const {
-    for (std::size_t p = 0; p < out.size(); ++p) {
-      PhaseTrajectory& tr = out[p];
-      for (int i : spec_.passengers)
-        tr.z[0][i] = p == 0 ? spec_.initial_lo[i] : out[p - 1].z.back()[i] + spec_.phases[p].jump[i];
-      std::vector<std::array<double, NZ>> f(tr.z.size());
-      for (std::size_t j = 0; j < tr.z.size(); ++j)
-        model_.rates(static_cast<int>(p), tr.z[j].data(), tr.u[j].data(), f[j].data(), f[j].data() + NX);
-      const int step = grid_.points_per_interval;
-      for (int k = 0; k < spec_.phases[p].intervals; ++k) {
-        const auto a = static_cast<std::size_t>(step * k), b = a + static_cast<std::size_t>(step);
-        const double h = tr.duration * width(p, k);
-        for (int i : spec_.passengers) {
-          const auto c = static_cast<std::size_t>(i);
-          if (step == 2) {
-            tr.z[b][i] = tr.z[a][i] + h / 6.0 * (f[a][c] + 4.0 * f[a + 1][c] + f[b][c]);
-            tr.z[a + 1][i] = 0.5 * (tr.z[a][i] + tr.z[b][i]) + h / 8.0 * (f[a][c] - f[b][c]);
-          } else {
-            tr.z[b][i] = tr.z[a][i] + h / 2.0 * (f[a][c] + f[b][c]);
-          }
-        }
-      }
     }
   }
 
